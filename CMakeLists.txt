@@ -1,0 +1,33 @@
+cmake_minimum_required(VERSION 3.16)
+project(coverage_nav)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+set(CN_MSG_DEPS std_msgs geometry_msgs nav_msgs sensor_msgs actionlib_msgs)
+find_package(catkin REQUIRED COMPONENTS
+  roscpp rospy message_generation ${CN_MSG_DEPS}
+  std_srvs actionlib move_base_msgs tf2 tf2_ros tf2_geometry_msgs tf2_sensor_msgs
+  pcl_conversions rosgraph_msgs)
+
+catkin_python_setup()
+
+add_service_files(FILES PlanCoverage.srv Teleport.srv)
+add_action_files(FILES CoverageMission.action)
+generate_messages(DEPENDENCIES ${CN_MSG_DEPS})
+
+catkin_package(
+  INCLUDE_DIRS include
+  CATKIN_DEPENDS message_runtime roscpp rospy ${CN_MSG_DEPS})
+
+include_directories(include ${catkin_INCLUDE_DIRS})
+
+# C++ components: each folder src/<component>/ brings its own targets.
+foreach(component IN ITEMS cloud_filter virtual_boundary navigation localizer)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${component}/component.cmake)
+    include(${CMAKE_CURRENT_SOURCE_DIR}/src/${component}/component.cmake)
+  endif()
+endforeach()

@@ -1,0 +1,59 @@
+# coverage_nav: `make setup` installs and builds, `make test` tests, `make run` runs a mission.
+SHELL := /bin/bash
+.SHELLFLAGS := -eo pipefail -c
+# ROS 1 from Debian needs Debian's Python: /usr/bin first, whatever else is on PATH.
+export PATH := /usr/bin:/bin:/usr/sbin:/sbin:$(PATH)
+ROOT := $(CURDIR)
+WS := $(ROOT)/.catkin_ws
+VENV := $(ROOT)/.venv
+APT_PACKAGES := $(shell grep -v '^\s*\#' config/apt-packages.txt | grep -v '^\s*$$')
+JOBS ?= 2
+PYTEST_ARGS ?=
+
+.PHONY: setup apt venv build test test-python test-cpp run bench clean
+
+setup: apt venv build
+
+# Installs only when a package is missing, so a second run costs a dpkg query.
+apt:
+	@missing=$$(dpkg-query -W -f='$${Package} $${Status}\n' $(APT_PACKAGES) 2>/dev/null \
+	    | awk '$$4 != "installed" {print $$1}'; \
+	  for p in $(APT_PACKAGES); do dpkg-query -W $$p >/dev/null 2>&1 || echo $$p; done); \
+	if [ -n "$$missing" ]; then \
+	  echo "[setup] installing Debian packages: $$(echo $$missing | tr '\n' ' ')"; \
+	  apt-get update; \
+	  DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends $(APT_PACKAGES); \
+	else echo "[setup] Debian packages: all present"; fi
+
+$(VENV)/.stamp: requirements.txt
+	@test -x $(VENV)/bin/python || /usr/bin/python3 -m venv --system-site-packages $(VENV)
+	$(VENV)/bin/python -m pip install --quiet --disable-pip-version-check -r requirements.txt
+	@touch $@
+
+venv: $(VENV)/.stamp
+
+build:
+	@mkdir -p $(WS)/src
+	@test -L $(WS)/src/coverage_nav || ln -sfn $(ROOT) $(WS)/src/coverage_nav
+	cd $(WS) && catkin_make -j$(JOBS) -DCMAKE_BUILD_TYPE=Release \
+	    -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCATKIN_ENABLE_TESTING=ON > $(WS)/build.log 2>&1 \
+	  || (tail -60 $(WS)/build.log; exit 1)
+	@echo "[setup] catkin workspace built ($(WS))"
+
+test: setup test-cpp test-python
+
+test-python:
+	source env.sh && python -m pytest -q -p no:cacheprovider --timeout=600 test/ $(PYTEST_ARGS)
+
+# gtest targets registered by the C++ components (none yet is fine).
+test-cpp:
+	source env.sh && cd $(WS) && catkin_make -j$(JOBS) tests > $(WS)/tests_build.log 2>&1 \
+	  || (tail -60 $(WS)/tests_build.log; exit 1)
+	source env.sh && for t in $$(ls $(WS)/devel/lib/coverage_nav/test_* 2>/dev/null); do \
+	  echo "[gtest] $$t"; $$t --gtest_brief=1; done
+
+run: setup
+	source env.sh && python scripts/run_demo
+
+clean:
+	rm -rf $(WS)

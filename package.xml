@@ -1,0 +1,35 @@
+<?xml version="1.0"?>
+<package format="2">
+  <name>coverage_nav</name>
+  <version>0.1.0</version>
+  <description>
+    Coverage navigation for non-holonomic outdoor vehicles: six coverage-path planners,
+    a move_base-like navigation stack, an AMCL-like localizer, a point-cloud filter with
+    raycast virtual walls, a behaviour-tree coordinator and a headless simulator.
+  </description>
+  <maintainer email="dev@coverage-nav.local">coverage_nav developers</maintainer>
+  <license>BSD-3-Clause</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+  <build_depend>message_generation</build_depend>
+  <exec_depend>message_runtime</exec_depend>
+
+  <depend>roscpp</depend>
+  <depend>rospy</depend>
+  <depend>std_msgs</depend>
+  <depend>std_srvs</depend>
+  <depend>geometry_msgs</depend>
+  <depend>nav_msgs</depend>
+  <depend>sensor_msgs</depend>
+  <depend>actionlib</depend>
+  <depend>actionlib_msgs</depend>
+  <depend>move_base_msgs</depend>
+  <depend>tf2</depend>
+  <depend>tf2_ros</depend>
+  <depend>tf2_geometry_msgs</depend>
+  <depend>tf2_sensor_msgs</depend>
+  <depend>pcl_conversions</depend>
+  <depend>rosgraph_msgs</depend>
+
+  <test_depend>rostest</test_depend>
+</package>

@@ -1,0 +1,1 @@
+"""Thin rospy adapters: message conversions and node classes over the ROS-free cores."""

@@ -1,0 +1,35 @@
+"""Shared fixtures. ROS integration tests share one private roscore per session and
+init rospy once in the test process (rospy cannot re-init); each test ends its nodes."""
+import os
+import sys
+
+import pytest
+
+sys.path.insert(0, os.path.dirname(__file__))
+from rosutil import RosProcesses  # noqa: E402
+
+
+@pytest.fixture(scope="session")
+def ros_master():
+    ros = RosProcesses()
+    os.environ.update({k: ros.env[k] for k in ("ROS_MASTER_URI", "ROS_HOME", "ROS_IP")})
+    yield ros
+    ros.close()
+
+
+@pytest.fixture(scope="session")
+def rospy_node(ros_master):
+    import rospy
+    rospy.init_node("cn_test", anonymous=True, disable_signals=True)
+    yield rospy
+    rospy.signal_shutdown("tests done")
+
+
+@pytest.fixture
+def ros(ros_master, rospy_node):
+    """The session's master; processes spawned through it in this test end with the test."""
+    before = len(ros_master.procs)
+    yield ros_master
+    for proc in ros_master.procs[before:]:
+        ros_master.stop(proc)
+    del ros_master.procs[before:]

@@ -1,0 +1,56 @@
+"""map_server serves the file's grid on /map and /static_map; map_saver writes it back."""
+import time
+
+import numpy as np
+import pytest
+
+from coverage_nav.gridmap import GridMap
+from coverage_nav.mapio import load_map, save_map
+
+
+def wait_for(predicate, timeout=20.0):
+    deadline = time.time() + timeout
+    while time.time() < deadline:
+        if predicate():
+            return True
+        time.sleep(0.1)
+    return False
+
+
+def test_map_server_and_saver_round_trip(ros, tmp_path):
+    import rospy
+    from nav_msgs.msg import OccupancyGrid
+    from nav_msgs.srv import GetMap
+    from coverage_nav.ros.grid_msgs import msg_to_gridmap
+
+    rng = np.random.default_rng(7)
+    data = rng.choice(np.array([-1, 0, 100], dtype=np.int8), size=(40, 60))
+    yml, _ = save_map(GridMap(data=data, resolution=0.05, origin=(1.0, -2.0, 0.0)),
+                      str(tmp_path / "src"))
+    server = ros.spawn(["scripts/map_server", yml, "__name:=ms_rt"], "map_server")
+    got = []
+    sub = rospy.Subscriber("/map", OccupancyGrid, got.append)
+    try:
+        assert wait_for(lambda: got), ros.log("map_server")
+        grid = msg_to_gridmap(got[0])
+        assert np.array_equal(grid.data, data)
+        assert grid.origin[:2] == pytest.approx((1.0, -2.0))
+        rospy.wait_for_service("/static_map", timeout=10)
+        served = msg_to_gridmap(rospy.ServiceProxy("/static_map", GetMap)().map)
+        assert np.array_equal(served.data, data)
+
+        saver = ros.spawn(["scripts/map_saver", "-f", str(tmp_path / "saved")], "map_saver")
+        assert saver.wait(30) == 0, ros.log("map_saver")
+        assert np.array_equal(load_map(str(tmp_path / "saved.yaml")).data, data)
+    finally:
+        sub.unregister()
+        ros.stop(server)
+
+
+def test_map_server_refuses_a_malformed_map_with_its_name(ros, tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("image: nothing.pgm\nresolution: 0.05\norigin: [0, 0, 0]\n")
+    proc = ros.spawn(["scripts/map_server", str(bad), "__name:=ms_bad"], "map_server_bad")
+    assert proc.wait(20) == 1
+    log = ros.log("map_server_bad")
+    assert "bad.yaml" in log and "image" in log and "Traceback" not in log
