@@ -11,6 +11,7 @@ import math
 
 import cv2
 import numpy as np
+from shapely.geometry import Polygon
 
 from coverage_nav.gridmap import GridMap
 
@@ -19,7 +20,11 @@ _SCALE = 1 << _SHIFT
 
 
 class CoverageFootprint:
-    """Disc (``radius``) or polygon (``polygon``, base_link coordinates) footprint."""
+    """Disc (``radius``) or polygon (``polygon``, base_link coordinates) footprint.
+
+    OpenCV fills every pixel its outline touches; drawing the shape half a cell smaller
+    makes the filled cells those whose centres lie inside the true shape.
+    """
 
     def __init__(self, radius: float | None = None, polygon=None):
         if (radius is None) == (polygon is None):
@@ -30,14 +35,29 @@ class CoverageFootprint:
         self.polygon = None if polygon is None else np.asarray(polygon, dtype=float).reshape(-1, 2)
         if self.polygon is not None and len(self.polygon) < 3:
             raise ValueError("CoverageFootprint: polygon needs at least 3 points")
+        self._shrunk = {}
 
-    def outline(self, x: float, y: float, yaw: float) -> np.ndarray:
-        """Footprint polygon in the map frame at pose (x, y, yaw)."""
+    def drawn_radius_px(self, resolution: float) -> float:
+        """Radius in cells to hand OpenCV so that the fill samples cell centres."""
+        return max(self.radius / resolution - 0.5, 0.0)
+
+    def drawn_polygon(self, resolution: float) -> np.ndarray:
+        """The polygon shrunk by half a cell (mitred), cached per resolution."""
+        if resolution not in self._shrunk:
+            shrunk = Polygon(self.polygon).buffer(-0.5 * resolution, join_style=2)
+            pts = self.polygon if shrunk.is_empty else np.asarray(shrunk.exterior.coords)[:-1]
+            self._shrunk[resolution] = pts
+        return self._shrunk[resolution]
+
+    def outline(self, x: float, y: float, yaw: float, resolution: float | None = None) -> np.ndarray:
+        """Footprint polygon in the map frame at pose (x, y, yaw); with ``resolution``,
+        the half-cell-smaller one that is drawn."""
         if self.polygon is None:
+            r = self.radius if resolution is None else self.drawn_radius_px(resolution) * resolution
             t = np.linspace(0, 2 * math.pi, 32, endpoint=False)
-            return np.c_[x + self.radius * np.cos(t), y + self.radius * np.sin(t)]
+            return np.c_[x + r * np.cos(t), y + r * np.sin(t)]
         c, s = math.cos(yaw), math.sin(yaw)
-        p = self.polygon
+        p = self.polygon if resolution is None else self.drawn_polygon(resolution)
         return np.c_[x + c * p[:, 0] - s * p[:, 1], y + s * p[:, 0] + c * p[:, 1]]
 
 
@@ -51,11 +71,28 @@ def stamp(mask: np.ndarray, grid: GridMap, fp: CoverageFootprint, x: float, y: f
           yaw: float = 0.0) -> None:
     """Mark (set to 1) the cells of uint8 ``mask`` whose centres the footprint covers."""
     if fp.polygon is None:
-        c = _to_px(grid, [[x, y]])[0]
-        r = int(round(fp.radius / grid.resolution * _SCALE))
-        cv2.circle(mask, (int(c[0]), int(c[1])), r, 1, -1, cv2.LINE_8, _SHIFT)
+        _disc(mask, grid, fp, x, y)
     else:
-        cv2.fillPoly(mask, [_to_px(grid, fp.outline(x, y, yaw))], 1, cv2.LINE_8, _SHIFT)
+        cv2.fillPoly(mask, [_to_px(grid, fp.outline(x, y, yaw, grid.resolution))], 1,
+                     cv2.LINE_8, _SHIFT)
+
+
+def _disc(mask, grid, fp, x, y):
+    c = _to_px(grid, [[x, y]])[0]
+    r = int(round(fp.drawn_radius_px(grid.resolution) * _SCALE))
+    cv2.circle(mask, (int(c[0]), int(c[1])), r, 1, -1, cv2.LINE_8, _SHIFT)
+
+
+def _capsule_body(mask, grid, fp, p, q):
+    """The rectangle between two disc centres (the caps are stamped separately)."""
+    d = np.array([q[0] - p[0], q[1] - p[1]])
+    length = float(np.hypot(*d))
+    if length < 1e-9:
+        return
+    n = np.array([-d[1], d[0]]) / length * fp.drawn_radius_px(grid.resolution) * grid.resolution
+    a, b = np.asarray(p[:2]), np.asarray(q[:2])
+    cv2.fillConvexPoly(mask, _to_px(grid, np.array([a + n, b + n, b - n, a - n])), 1,
+                       cv2.LINE_8, _SHIFT)
 
 
 def sweep(mask: np.ndarray, grid: GridMap, fp: CoverageFootprint, poses) -> None:
@@ -63,33 +100,27 @@ def sweep(mask: np.ndarray, grid: GridMap, fp: CoverageFootprint, poses) -> None
 
     Discs: a thick line (capsule) per segment. Polygons: the convex hull of the footprint
     at consecutive sub-sampled poses, so translation is exact and rotation is sampled
-    every ~2° or half a cell.
+    every 2°.
     """
     poses = np.asarray(poses, dtype=float).reshape(-1, 3)
     if len(poses) == 0:
         return
     if fp.polygon is None:
-        stamp(mask, grid, fp, *poses[0])
-        pts = _to_px(grid, poses[:, :2])
-        thick = max(1, int(round(2 * fp.radius / grid.resolution)))
-        for a, b in zip(pts[:-1], pts[1:]):
-            if np.any(a != b):
-                cv2.line(mask, tuple(int(v) for v in a), tuple(int(v) for v in b), 1,
-                         thick, cv2.LINE_8, _SHIFT)
-                cv2.circle(mask, (int(b[0]), int(b[1])),
-                           int(round(fp.radius / grid.resolution * _SCALE)), 1, -1,
-                           cv2.LINE_8, _SHIFT)
+        _disc(mask, grid, fp, *poses[0, :2])
+        for p, q in zip(poses[:-1], poses[1:]):
+            _capsule_body(mask, grid, fp, p, q)
+            _disc(mask, grid, fp, *q[:2])
         return
     stamp(mask, grid, fp, *poses[0])
     for p, q in zip(poses[:-1], poses[1:]):
         dyaw = math.atan2(math.sin(q[2] - p[2]), math.cos(q[2] - p[2]))
-        dist = math.hypot(q[0] - p[0], q[1] - p[1])
-        n = max(1, int(math.ceil(max(abs(dyaw) / math.radians(2.0), dist / (0.5 * grid.resolution)
-                                     if abs(dyaw) > 1e-9 else 1))))
-        prev = fp.outline(*p)
+        # The hull of two footprints is exact for translation; rotation is sampled.
+        n = max(1, int(math.ceil(abs(dyaw) / math.radians(2.0))))
+        prev = fp.outline(*p, grid.resolution)
         for k in range(1, n + 1):
             t = k / n
-            cur = fp.outline(p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1]), p[2] + t * dyaw)
+            cur = fp.outline(p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1]), p[2] + t * dyaw,
+                             grid.resolution)
             hull = cv2.convexHull(_to_px(grid, np.vstack([prev, cur])))
             cv2.fillConvexPoly(mask, hull, 1, cv2.LINE_8, _SHIFT)
             prev = cur
