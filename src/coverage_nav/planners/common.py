@@ -1,0 +1,561 @@
+"""Grid helpers shared by the six coverage planners.
+
+Every planner starts with ``prepare(problem)`` and ends with ``finish_plan(...)``; what lies
+between is the algorithm. Pixel coordinates are ``(row, col) = (iy, ix)`` of
+``GridMap.data`` (row 0 is the lowest y, so the pixel frame (col, row) is right-handed like
+the map frame and angles mean the same in both).
+
+Helpers:
+    prepare(problem) -> PreparedArea
+        validates the area polygon, builds the masks (target, configuration space,
+        reachable component, coverable cells), moves a start that lies in an obstacle to
+        the nearest reachable cell (warning in ``prep.warnings``).
+    PreparedArea.to_world(rc) / to_pixel(xy)
+        pixel <-> map-frame conversions.
+    disc_kernel(radius_px)
+        the uint8 disc that ``coverage.stamp`` draws at a pixel centre.
+    covered_mask(prep, poses) / uncovered_mask(prep, poses)
+        what a pose sequence covers (disc stamps, as the metrics count it) / leaves.
+    dominant_direction(mask) and RotatedFrame(mask, angle)
+        main edge direction of an area, and a rotation of the masks that makes it the
+        x axis (for sweep-line planners), with point transforms both ways.
+    line_of_sight(mask, a, b) / segment_free(prep, a, b)
+        straight segment inside a mask.
+    geodesic_distance(prep, sources) / shortest_path(prep, a, b)
+        distances and paths on the reachable configuration space (skimage MCP_Geometric).
+    WorkingGrid(prep, cell_px)
+        coarse cells of side ~ sqrt(2)*r_c: a pose per cell, the cell graph and its
+        all-pairs geodesic distances (scipy csgraph), used for TSP orderings.
+    fill_gaps(prep, rc_seq)
+        greedy extra poses for coverable pixels a sequence misses, inserted where they
+        lengthen the tour least.
+    connect(prep, rc_seq)
+        via points so that consecutive poses are joined by straight collision-free segments.
+    assign_yaw(xy)
+        heading of each pose towards the next one.
+    finish_plan(prep, rc_seq, algorithm, t0, diagnostics)
+        gap filling, connection, yaw, timing -> CoveragePlan.
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import cv2
+import numpy as np
+from scipy import ndimage
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import dijkstra
+from skimage.graph import MCP_Geometric
+
+from coverage_nav.coverage import CoverageFootprint, stamp
+from coverage_nav.gridmap import GridMap
+from coverage_nav.geometry import PolygonError, rasterize_polygon, validate_polygon
+from coverage_nav.planners.base import CoveragePlan, CoverageProblem, PlanningError
+
+# --- parameter defaults (problem.params keys) --------------------------------------
+KEEP_INSIDE_AREA = True   # poses and transits stay inside the polygon (virtual walls)
+FILL_GAPS = True          # add poses for coverable pixels the algorithm missed
+CONNECT = True            # insert via points so straight segments avoid obstacles
+MAX_GAP_POSES = 2000      # safety bound on fill_gaps iterations
+
+
+@dataclass
+class PreparedArea:
+    """A CoverageProblem turned into masks (all bool (H, W) arrays unless noted).
+
+    Attributes:
+        problem, grid: the input.
+        area_region: cells inside the area polygon (all cells when no polygon).
+        target: free cells of the area (∩ the problem's target mask) = what counts.
+        cspace: cells where the robot disc (robot_radius) fits, inside the area when
+            ``keep_inside_area``.
+        reachable: the 8-connected component of ``cspace`` that holds the start.
+        coverable: target cells that a disc of coverage_radius at some reachable cell covers.
+        start_rc: (row, col) start cell (moved into ``reachable`` if needed).
+        start_yaw: rad.
+        rc_px, robot_px: coverage and robot radius in pixels.
+        warnings: human-readable notes (moved start, unreachable parts, ...).
+    """
+
+    problem: CoverageProblem
+    grid: object
+    area_region: np.ndarray
+    target: np.ndarray
+    cspace: np.ndarray
+    reachable: np.ndarray
+    coverable: np.ndarray
+    start_rc: tuple
+    start_yaw: float
+    rc_px: float
+    robot_px: float
+    warnings: list = field(default_factory=list)
+
+    @property
+    def resolution(self) -> float:
+        return self.grid.resolution
+
+    def param(self, name: str, default):
+        return self.problem.params.get(name, default)
+
+    def to_world(self, rc) -> np.ndarray:
+        """(N, 2) pixel (row, col) -> (N, 2) map-frame (x, y) of the cell centres."""
+        rc = np.asarray(rc, dtype=float).reshape(-1, 2)
+        x, y = self.grid.cell_to_world(rc[:, 1], rc[:, 0])
+        return np.c_[x, y]
+
+    def to_pixel(self, xy) -> np.ndarray:
+        """(N, 2) map-frame (x, y) -> (N, 2) int pixel (row, col)."""
+        xy = np.asarray(xy, dtype=float).reshape(-1, 2)
+        ix, iy = self.grid.world_to_cell(xy[:, 0], xy[:, 1])
+        return np.c_[iy, ix]
+
+
+def disc_kernel(radius_px: float) -> np.ndarray:
+    """uint8 (2k+1)^2 disc exactly as ``coverage.stamp`` draws it at a pixel centre.
+
+    Drawn by ``stamp`` itself on a roomy canvas: OpenCV's fixed-point circle differs
+    when it touches the image border, and the masks must agree with the metrics."""
+    k = int(math.ceil(radius_px)) + 1
+    size = 2 * k + 1 + 64
+    canvas = np.zeros((size, size), np.uint8)
+    grid = GridMap(np.zeros((size, size), np.int8), 1.0)
+    stamp(canvas, grid, CoverageFootprint(radius=float(radius_px)), size // 2 + 0.5, size // 2 + 0.5)
+    c = size // 2
+    return canvas[c - k:c + k + 1, c - k:c + k + 1].copy()
+
+
+def _area_region(problem: CoverageProblem) -> np.ndarray:
+    grid = problem.grid
+    if problem.area is None or len(problem.area) == 0:
+        if problem.area is not None:
+            raise PlanningError("area: empty polygon (give None to cover all free space)")
+        return np.ones(grid.data.shape, bool)
+    try:
+        pts = validate_polygon(problem.area, "area")
+    except PolygonError as exc:
+        raise PlanningError(str(exc)) from None
+    region = rasterize_polygon(grid, pts)
+    if not region.any():
+        xmin, xmax, ymin, ymax = grid.extent
+        raise PlanningError(f"area: polygon lies outside the map (map spans x {xmin:.2f}..{xmax:.2f}, "
+                            f"y {ymin:.2f}..{ymax:.2f} m) or is thinner than one cell")
+    return region
+
+
+def _cspace(free: np.ndarray, robot_px: float) -> np.ndarray:
+    """Cells whose centre is at least robot_px from every blocked cell's edge."""
+    padded = np.pad(free.astype(np.uint8), 1)   # outside the map counts as blocked
+    dist = cv2.distanceTransform(padded, cv2.DIST_L2, cv2.DIST_MASK_PRECISE)[1:-1, 1:-1]
+    # distance is centre to centre; a blocked cell's edge is half a cell closer
+    return free & (dist >= robot_px + 0.5)
+
+
+def _nearest_true(mask: np.ndarray, rc) -> tuple:
+    _, idx = ndimage.distance_transform_edt(~mask, return_indices=True)
+    return int(idx[0][rc]), int(idx[1][rc])
+
+
+def _start_cell(problem, cspace, warnings) -> tuple:
+    grid = problem.grid
+    ix, iy = grid.world_to_cell(problem.start[0], problem.start[1])
+    rc = (int(iy), int(ix))
+    inside = bool(grid.in_bounds(ix, iy))
+    if inside and cspace[rc]:
+        return rc
+    clipped = (min(max(rc[0], 0), grid.height - 1), min(max(rc[1], 0), grid.width - 1))
+    new = _nearest_true(cspace, clipped)
+    if not inside:
+        why = "outside the map"
+    elif not grid.free_mask()[rc]:
+        why = "inside an obstacle"
+    else:
+        why = "too close to an obstacle or outside the area"
+    x, y = grid.cell_to_world(new[1], new[0])
+    dist = math.hypot(x - problem.start[0], y - problem.start[1])
+    warnings.append(f"start ({problem.start[0]:.2f}, {problem.start[1]:.2f}) is {why}; "
+                    f"planning from the nearest free start ({float(x):.2f}, {float(y):.2f}), "
+                    f"{dist:.2f} m away")
+    return new
+
+
+def coverable_from(reachable: np.ndarray, target: np.ndarray, rc_px: float) -> np.ndarray:
+    """Target cells that a coverage disc at some reachable cell centre covers."""
+    # stamp's disc is not exactly symmetric (fixed-point rounding): pixel q is covered
+    # from p when q - p lies in the kernel, so dilate with the reflected kernel
+    reach = cv2.dilate(reachable.astype(np.uint8), disc_kernel(rc_px)[::-1, ::-1].copy())
+    return target & reach.astype(bool)
+
+
+def prepare(problem: CoverageProblem) -> PreparedArea:
+    """Validate a problem and build its masks; raises PlanningError with a clear message."""
+    grid = problem.grid
+    for name in ("robot_radius", "coverage_radius"):
+        value = getattr(problem, name)
+        if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+            raise PlanningError(f"{name} must be a positive number of metres, got {value!r}")
+    region = _area_region(problem)
+    free = grid.free_mask()
+    target = region & free
+    if problem.target is not None:
+        tmask = np.asarray(problem.target, dtype=bool)
+        if tmask.shape != free.shape:
+            raise PlanningError(f"target: shape {tmask.shape} differs from the map's {free.shape}")
+        target &= tmask
+    if not target.any():
+        raise PlanningError("area: contains no free cell to cover")
+    robot_px = problem.robot_radius / grid.resolution
+    rc_px = problem.coverage_radius / grid.resolution
+    keep_inside = problem.params.get("keep_inside_area", KEEP_INSIDE_AREA)
+    cspace = _cspace(free & region if keep_inside else free, robot_px)
+    if not cspace.any():
+        raise PlanningError(f"area: no collision-free pose for a robot of radius "
+                            f"{problem.robot_radius:.2f} m (the free space is too narrow)")
+    warnings = []
+    start_rc = _start_cell(problem, cspace, warnings)
+    labels, _ = ndimage.label(cspace, structure=np.ones((3, 3)))
+    reachable = labels == labels[start_rc]
+    coverable = coverable_from(reachable, target, rc_px)
+    if not coverable.any():
+        raise PlanningError("area: no target cell can be covered from the start's free space")
+    lost = int((coverable_from(cspace, target, rc_px) & ~coverable).sum())
+    if lost:
+        warnings.append(f"{lost} target cells are coverable only from free space that the "
+                        f"start cannot reach; they are left out")
+    return PreparedArea(problem, grid, region, target, cspace, reachable, coverable, start_rc,
+                        float(problem.start[2]) if len(problem.start) > 2 else 0.0,
+                        rc_px, robot_px, warnings)
+
+
+# --- coverage of a pose sequence -----------------------------------------------------
+
+def covered_mask(prep: PreparedArea, rc_seq) -> np.ndarray:
+    """Bool mask of what discs of coverage_radius at the (row, col) poses cover."""
+    mask = np.zeros(prep.target.shape, np.uint8)
+    fp = CoverageFootprint(radius=prep.problem.coverage_radius)
+    for x, y in prep.to_world(rc_seq) if len(rc_seq) else []:
+        stamp(mask, prep.grid, fp, x, y)
+    return mask.astype(bool)
+
+
+def uncovered_mask(prep: PreparedArea, rc_seq) -> np.ndarray:
+    return prep.coverable & ~covered_mask(prep, rc_seq)
+
+
+# --- dominant direction and rotation -------------------------------------------------
+
+def dominant_direction(mask: np.ndarray) -> float:
+    """Main edge direction of a region (rad, in [0, pi)), from a length-weighted histogram
+    of its outline's edge directions modulo 90°; of the two perpendicular candidates the
+    one along which the region is longer is returned (fewer, longer lanes)."""
+    contours, _ = cv2.findContours(mask.astype(np.uint8), cv2.RETR_LIST, cv2.CHAIN_APPROX_SIMPLE)
+    hist = np.zeros(90)
+    for c in contours:
+        poly = cv2.approxPolyDP(c, 2.0, True).reshape(-1, 2).astype(float)
+        d = np.roll(poly, -1, axis=0) - poly
+        length = np.hypot(d[:, 0], d[:, 1])
+        ang = np.degrees(np.arctan2(d[:, 1], d[:, 0])) % 90.0
+        np.add.at(hist, np.round(ang).astype(int) % 90, length)
+    # smooth circularly so that 89° and 1° vote together
+    hist = hist + 0.5 * (np.roll(hist, 1) + np.roll(hist, -1))
+    base = math.radians(float(np.argmax(hist)))
+    rr, cc = np.nonzero(mask)
+    pts = np.c_[cc, rr].astype(float)
+
+    def extent(a):
+        proj = pts @ np.array([math.cos(a), math.sin(a)])
+        return proj.max() - proj.min() if len(proj) else 0.0
+    return base if extent(base) >= extent(base + math.pi / 2) else base + math.pi / 2
+
+
+class RotatedFrame:
+    """Rotates masks by -angle (about the image centre, canvas enlarged) so that the
+    direction ``angle`` becomes the +col axis; points map both ways as (row, col)."""
+
+    def __init__(self, shape, angle: float):
+        h, w = shape
+        c, s = abs(math.cos(angle)), abs(math.sin(angle))
+        self.shape = (int(math.ceil(h * c + w * s)) + 2, int(math.ceil(w * c + h * s)) + 2)
+        rot = cv2.getRotationMatrix2D(((w - 1) / 2, (h - 1) / 2), math.degrees(angle), 1.0)
+        # cv2 angles are counter-clockwise for a y-down image; our rows grow upwards,
+        # so this matrix turns the +col axis *to* -angle, which is what we want
+        rot[0, 2] += (self.shape[1] - w) / 2
+        rot[1, 2] += (self.shape[0] - h) / 2
+        self.M = rot
+        self.Minv = cv2.invertAffineTransform(rot)
+        self.src_shape = (h, w)
+
+    def mask(self, mask: np.ndarray) -> np.ndarray:
+        out = cv2.warpAffine(mask.astype(np.uint8), self.M, (self.shape[1], self.shape[0]),
+                             flags=cv2.INTER_NEAREST)
+        return out.astype(bool)
+
+    @staticmethod
+    def _apply(M, rc):
+        rc = np.asarray(rc, dtype=float).reshape(-1, 2)
+        xy = rc[:, ::-1] @ M[:, :2].T + M[:, 2]
+        return xy[:, ::-1]
+
+    def to_rotated(self, rc) -> np.ndarray:
+        return self._apply(self.M, rc)
+
+    def from_rotated(self, rc) -> np.ndarray:
+        return self._apply(self.Minv, rc)
+
+
+# --- straight segments, geodesics --------------------------------------------------------
+
+def line_of_sight(mask: np.ndarray, a, b) -> bool:
+    """True when every cell on the straight segment a -> b ((row, col)) is in mask."""
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    n = int(math.ceil(2 * np.abs(b - a).max())) + 1
+    t = np.linspace(0.0, 1.0, n + 1)[:, None]
+    pts = np.rint(a + t * (b - a)).astype(int)
+    h, w = mask.shape
+    if (pts < 0).any() or (pts[:, 0] >= h).any() or (pts[:, 1] >= w).any():
+        return False
+    return bool(mask[pts[:, 0], pts[:, 1]].all())
+
+
+def segment_free(prep: PreparedArea, a, b) -> bool:
+    return line_of_sight(prep.reachable, a, b)
+
+
+def _mcp(prep: PreparedArea) -> MCP_Geometric:
+    cost = np.where(prep.reachable, 1.0, np.inf)
+    return MCP_Geometric(cost, fully_connected=True)
+
+
+def geodesic_distance(prep: PreparedArea, sources) -> np.ndarray:
+    """Distance (pixels, 8-connected geometric) from the nearest source to every reachable
+    cell; inf elsewhere. ``sources``: (N, 2) (row, col) reachable cells."""
+    mcp = _mcp(prep)
+    dist, _ = mcp.find_costs([tuple(int(v) for v in s) for s in np.reshape(sources, (-1, 2))])
+    return dist
+
+
+def shortest_path(prep: PreparedArea, a, b) -> np.ndarray:
+    """(K, 2) (row, col) cells of a shortest 8-connected path a -> b inside ``reachable``
+    (raises PlanningError when b cannot be reached)."""
+    a, b = tuple(int(v) for v in a), tuple(int(v) for v in b)
+    mcp = _mcp(prep)
+    dist, _ = mcp.find_costs([a], [b], find_all_ends=True)
+    if not np.isfinite(dist[b]):
+        raise PlanningError(f"no collision-free path between cells {a} and {b}")
+    return np.asarray(mcp.traceback(b))
+
+
+def simplify_path(mask: np.ndarray, path: np.ndarray) -> np.ndarray:
+    """Keep the fewest path cells such that consecutive kept cells see each other."""
+    keep, i = [0], 0
+    while i < len(path) - 1:
+        j = len(path) - 1
+        while j > i + 1 and not line_of_sight(mask, path[i], path[j]):
+            j = (i + j) // 2 if j - i > 8 else j - 1
+        keep.append(j)
+        i = j
+    return path[keep]
+
+
+# --- coarse working grid -----------------------------------------------------------------
+
+class WorkingGrid:
+    """Square cells of ``cell_px`` pixels (default floor(sqrt(2)*r_c), so that a disc at a
+    cell's centre covers the whole cell). Each cell with coverable pixels gets one pose:
+    the reachable pixel nearest its centre (within the cell or its ring).
+
+    Attributes:
+        cell_px: side in pixels.
+        poses: (N, 2) (row, col) pose pixel of each used cell.
+        cells: (N, 2) (cell_row, cell_col) index of each used cell.
+        dist: (N, N) geodesic distances (pixels) between the poses.
+    """
+
+    def __init__(self, prep: PreparedArea, cell_px: int | None = None):
+        self.prep = prep
+        self.cell_px = int(cell_px or max(1, math.floor(math.sqrt(2.0) * prep.rc_px)))
+        self.cells, self.poses = self._place()
+        self.dist = self._distances()
+
+    def _place(self):
+        s, h, w = self.cell_px, *self.prep.target.shape
+        ny, nx = -(-h // s), -(-w // s)
+        pad = np.zeros((ny * s, nx * s), bool)
+        pad[:h, :w] = self.prep.coverable
+        has = pad.reshape(ny, s, nx, s).any(axis=(1, 3))
+        # nearest reachable pixel to every pixel, once for the whole map
+        dmap, idx = ndimage.distance_transform_edt(~self.prep.reachable, return_indices=True)
+        cells, poses = [], []
+        for cy, cx in zip(*np.nonzero(has)):
+            centre = (min(int(cy * s + s // 2), h - 1), min(int(cx * s + s // 2), w - 1))
+            pose = (int(idx[0][centre]), int(idx[1][centre]))
+            if dmap[centre] > self.prep.rc_px + s:      # far away: the cell is fringe only
+                pose = self._nearest_covering(pad[cy * s:(cy + 1) * s, cx * s:(cx + 1) * s],
+                                              cy * s, cx * s, idx)
+            cells.append((cy, cx))
+            poses.append(pose)
+        return np.array(cells, int).reshape(-1, 2), np.array(poses, int).reshape(-1, 2)
+
+    @staticmethod
+    def _nearest_covering(block, r0, c0, idx):
+        rr, cc = np.nonzero(block)
+        r, c = int(rr[len(rr) // 2] + r0), int(cc[len(cc) // 2] + c0)
+        return int(idx[0][r, c]), int(idx[1][r, c])
+
+    def _distances(self) -> np.ndarray:
+        return pairwise_geodesic(self.prep, self.poses, neighbour_px=1.5 * self.cell_px + 1)
+
+
+def pairwise_geodesic(prep: PreparedArea, pts, neighbour_px: float) -> np.ndarray:
+    """(N, N) geodesic distances (pixels) between reachable points: a graph whose edges
+    join points closer than ``neighbour_px`` that see each other, shortest paths by
+    Dijkstra; pieces of the graph left apart are joined by exact MCP distances."""
+    pts = np.asarray(pts, float).reshape(-1, 2)
+    n = len(pts)
+    if n == 0:
+        return np.zeros((0, 0))
+    d = np.hypot(*(pts[:, None, :] - pts[None, :, :]).transpose(2, 0, 1))
+    ii, jj = np.nonzero(np.triu(d <= neighbour_px, 1))
+    ok = [k for k in range(len(ii)) if segment_free(prep, pts[ii[k]], pts[jj[k]])]
+    rows, cols, vals = list(ii[ok]), list(jj[ok]), list(d[ii[ok], jj[ok]])
+    dist = _graph_dist(n, rows, cols, vals)
+    mcp_cache = {}
+    while not np.isfinite(dist[0]).all():
+        # join the first unreached point by an exact geodesic from point 0's side
+        j = int(np.nonzero(~np.isfinite(dist[0]))[0][0])
+        if j not in mcp_cache:
+            mcp_cache[j] = geodesic_distance(prep, [pts[j].astype(int)])
+        gj = mcp_cache[j][pts[:, 0].astype(int), pts[:, 1].astype(int)]
+        reached = np.isfinite(dist[0])
+        i = int(np.argmin(np.where(reached, gj, np.inf)))
+        if not np.isfinite(gj[i]):
+            raise PlanningError("working grid: a pose is not connected to the start's free space")
+        rows.append(i), cols.append(j), vals.append(float(gj[i]))
+        dist = _graph_dist(n, rows, cols, vals)
+    return dist
+
+
+def _graph_dist(n, rows, cols, vals) -> np.ndarray:
+    g = coo_matrix((np.asarray(vals, float) + 1e-9, (rows, cols)), shape=(n, n)).tocsr()
+    return dijkstra(g, directed=False)
+
+
+# --- finishing a pose sequence ------------------------------------------------------------
+
+def _cheapest_insert(seq: list, p) -> int:
+    """Index at which inserting p into the open path seq adds the least Euclidean length."""
+    if not seq:
+        return 0
+    arr = np.asarray(seq, float)
+    p = np.asarray(p, float)
+    to_p = np.hypot(*(arr - p).T)
+    step = np.hypot(*np.diff(arr, axis=0).T) if len(arr) > 1 else np.zeros(0)
+    inner = to_p[:-1] + to_p[1:] - step                 # between k and k+1
+    best = int(np.argmin(inner)) + 1 if len(inner) else 1
+    if len(inner) == 0 or to_p[-1] < inner.min():
+        best = len(seq)                                  # append at the end
+    return best
+
+
+def fill_gaps(prep: PreparedArea, rc_seq) -> tuple:
+    """Add poses until every coverable pixel is covered. Each new pose is the reachable
+    pixel within r_c of the first uncovered pixel that covers the most uncovered pixels;
+    it is inserted where the path grows least. Returns (sequence, number added)."""
+    seq = [tuple(int(v) for v in p) for p in np.reshape(rc_seq, (-1, 2))]
+    left = uncovered_mask(prep, seq).astype(np.uint8)
+    ker = disc_kernel(prep.rc_px)
+    k = ker.shape[0] // 2
+    fp = CoverageFootprint(radius=prep.problem.coverage_radius)
+    added = 0
+    h, w = left.shape
+    while left.any() and added < MAX_GAP_POSES:
+        r, c = (int(v[0]) for v in np.nonzero(left))
+        box = (max(r - 2 * k, 0), min(r + 2 * k + 1, h), max(c - 2 * k, 0), min(c + 2 * k + 1, w))
+        r0, r1, c0, c1 = box
+        # gain[p] = uncovered pixels a disc at p would cover (the disc is symmetric)
+        gain = cv2.filter2D(left[r0:r1, c0:c1].astype(np.float32), -1, ker.astype(np.float32),
+                            borderType=cv2.BORDER_CONSTANT)
+        # candidates: reachable pixels p whose disc holds q = (r, c): q - p in the kernel
+        cand = _window(ker[::-1, ::-1], (r - r0, c - c0), gain.shape) & prep.reachable[r0:r1, c0:c1]
+        if not cand.any():          # cannot happen for coverable pixels; be safe
+            left[r, c] = 0
+            continue
+        best = np.unravel_index(int(np.argmax(np.where(cand, gain, -1))), gain.shape)
+        pose = (int(best[0] + r0), int(best[1] + c0))
+        seq.insert(_cheapest_insert(seq, pose), pose)
+        left[r0:r1, c0:c1][_stamp_local(prep, fp, pose, box) > 0] = 0
+        added += 1
+    return seq, added
+
+
+def _window(ker: np.ndarray, centre, shape) -> np.ndarray:
+    """Bool array of ``shape`` holding ``ker`` centred at ``centre`` (clipped)."""
+    out = np.zeros(shape, bool)
+    k = ker.shape[0] // 2
+    r, c = centre
+    rr0, cc0 = max(r - k, 0), max(c - k, 0)
+    rr1, cc1 = min(r + k + 1, shape[0]), min(c + k + 1, shape[1])
+    out[rr0:rr1, cc0:cc1] = ker[rr0 - r + k:rr1 - r + k, cc0 - c + k:cc1 - c + k].astype(bool)
+    return out
+
+
+def _stamp_local(prep, fp, pose, box) -> np.ndarray:
+    r0, r1, c0, c1 = box
+    m = np.zeros(prep.target.shape, np.uint8)
+    x, y = prep.to_world([pose])[0]
+    stamp(m, prep.grid, fp, x, y)
+    return m[r0:r1, c0:c1]
+
+
+def connect(prep: PreparedArea, rc_seq) -> tuple:
+    """Insert via points (a simplified shortest path) wherever the straight segment between
+    consecutive poses leaves the reachable space. Returns (sequence, number of detours)."""
+    seq = np.reshape(np.asarray(rc_seq, int), (-1, 2))
+    out, detours = [seq[0]] if len(seq) else [], 0
+    for a, b in zip(seq[:-1], seq[1:]):
+        if not segment_free(prep, a, b):
+            path = simplify_path(prep.reachable, shortest_path(prep, a, b))
+            out.extend(path[1:-1])
+            detours += 1
+        out.append(b)
+    return np.asarray(out, int).reshape(-1, 2), detours
+
+
+def assign_yaw(xy, start_yaw: float = 0.0) -> np.ndarray:
+    """Yaw of each pose = direction to the next pose (the last keeps the previous one's);
+    a pose that coincides with the next inherits the previous yaw."""
+    xy = np.asarray(xy, float).reshape(-1, 2)
+    yaw = np.full(len(xy), float(start_yaw))
+    if len(xy) < 2:
+        return yaw
+    d = np.diff(xy, axis=0)
+    step = np.hypot(d[:, 0], d[:, 1])
+    prev = float(start_yaw)
+    for i in range(len(d)):
+        if step[i] > 1e-9:
+            prev = math.atan2(d[i, 1], d[i, 0])
+        yaw[i] = prev
+    yaw[-1] = prev
+    return yaw
+
+
+def finish_plan(prep: PreparedArea, rc_seq, algorithm: str, t0: float,
+                diagnostics: dict | None = None) -> CoveragePlan:
+    """Pose sequence (row, col) -> CoveragePlan: fill coverage gaps (param ``fill_gaps``),
+    add via points (param ``connect``), set yaws, time the call from ``t0``
+    (time.perf_counter() taken before ``prepare``)."""
+    diag = dict(diagnostics or {})
+    seq = np.reshape(np.asarray(rc_seq, int), (-1, 2))
+    diag["algorithm_poses"] = int(len(seq))
+    if prep.param("fill_gaps", FILL_GAPS):
+        seq, diag["gap_poses"] = fill_gaps(prep, seq)
+    if prep.param("connect", CONNECT) and len(seq) > 1:
+        seq, diag["detours"] = connect(prep, seq)
+    seq = np.reshape(np.asarray(seq, int), (-1, 2))
+    xy = prep.to_world(seq)
+    poses = np.c_[xy, assign_yaw(xy, prep.start_yaw)] if len(xy) else np.zeros((0, 3))
+    diag["warnings"] = list(prep.warnings)
+    diag["start_used"] = [float(v) for v in prep.to_world([prep.start_rc])[0]]
+    return CoveragePlan(poses=poses, algorithm=algorithm,
+                        planning_time=time.perf_counter() - t0, diagnostics=diag)
