@@ -27,8 +27,12 @@ Helpers:
         coarse cells of side ~ sqrt(2)*r_c: a pose per cell, the cell graph and its
         all-pairs geodesic distances (scipy csgraph), used for TSP orderings.
     fill_gaps(prep, rc_seq)
-        greedy extra poses for coverable pixels a sequence misses, inserted where they
-        lengthen the tour least.
+        greedy extra poses for coverable pixels a sequence misses (largest pieces first,
+        up to the ``fill_goal`` fraction), inserted where they lengthen the tour least.
+    boundary_poses(prep, spacing_px)
+        wall-hugging poses along each outline of the reachable space.
+    pairwise_geodesic(prep, pts, neighbour_px)
+        (N, N) geodesic distance matrix between reachable points.
     connect(prep, rc_seq)
         via points so that consecutive poses are joined by straight collision-free segments.
     assign_yaw(xy)
@@ -58,6 +62,7 @@ from coverage_nav.planners.base import CoveragePlan, CoverageProblem, PlanningEr
 KEEP_INSIDE_AREA = True   # poses and transits stay inside the polygon (virtual walls)
 FILL_GAPS = True          # add poses for coverable pixels the algorithm missed
 CONNECT = True            # insert via points so straight segments avoid obstacles
+FILL_GOAL = 0.99          # fraction of coverable pixels fill_gaps aims at
 MAX_GAP_POSES = 2000      # safety bound on fill_gaps iterations
 
 
@@ -361,8 +366,8 @@ def simplify_path(mask: np.ndarray, path: np.ndarray) -> np.ndarray:
 # --- coarse working grid -----------------------------------------------------------------
 
 class WorkingGrid:
-    """Square cells of ``cell_px`` pixels (default floor(sqrt(2)*r_c), so that a disc at a
-    cell's centre covers the whole cell). Each cell with coverable pixels gets one pose:
+    """Square cells of ``cell_px`` pixels (default floor(sqrt(2)*(r_c - 1 px)), so that the
+    drawn disc at a cell's centre covers the whole cell). Each cell with coverable pixels gets one pose:
     the reachable pixel nearest its centre (within the cell or its ring).
 
     Attributes:
@@ -374,9 +379,16 @@ class WorkingGrid:
 
     def __init__(self, prep: PreparedArea, cell_px: int | None = None):
         self.prep = prep
-        self.cell_px = int(cell_px or max(1, math.floor(math.sqrt(2.0) * prep.rc_px)))
+        self.cell_px = int(cell_px or max(1, math.floor(math.sqrt(2.0) * (prep.rc_px - 1.0))))
         self.cells, self.poses = self._place()
-        self.dist = self._distances()
+        self._dist = None
+
+    @property
+    def dist(self) -> np.ndarray:
+        """(N, N) geodesic distances (pixels) between the poses, computed on first use."""
+        if self._dist is None:
+            self._dist = pairwise_geodesic(self.prep, self.poses, 1.5 * self.cell_px + 1)
+        return self._dist
 
     def _place(self):
         s, h, w = self.cell_px, *self.prep.target.shape
@@ -402,9 +414,6 @@ class WorkingGrid:
         rr, cc = np.nonzero(block)
         r, c = int(rr[len(rr) // 2] + r0), int(cc[len(cc) // 2] + c0)
         return int(idx[0][r, c]), int(idx[1][r, c])
-
-    def _distances(self) -> np.ndarray:
-        return pairwise_geodesic(self.prep, self.poses, neighbour_px=1.5 * self.cell_px + 1)
 
 
 def pairwise_geodesic(prep: PreparedArea, pts, neighbour_px: float) -> np.ndarray:
@@ -458,34 +467,48 @@ def _cheapest_insert(seq: list, p) -> int:
     return best
 
 
-def fill_gaps(prep: PreparedArea, rc_seq) -> tuple:
-    """Add poses until every coverable pixel is covered. Each new pose is the reachable
-    pixel within r_c of the first uncovered pixel that covers the most uncovered pixels;
-    it is inserted where the path grows least. Returns (sequence, number added)."""
+def fill_gaps(prep: PreparedArea, rc_seq, goal: float | None = None) -> tuple:
+    """Add poses until ``goal`` (fraction, param ``fill_goal``) of the coverable pixels is
+    covered. Uncovered pieces are visited largest first; in each, the new pose is the
+    reachable pixel within r_c of its first uncovered pixel that covers the most
+    uncovered pixels, inserted where the path grows least. Returns (sequence, added)."""
+    goal = prep.param("fill_goal", FILL_GOAL) if goal is None else goal
     seq = [tuple(int(v) for v in p) for p in np.reshape(rc_seq, (-1, 2))]
     left = uncovered_mask(prep, seq).astype(np.uint8)
+    allowed = int((1.0 - goal) * prep.coverable.sum())
     ker = disc_kernel(prep.rc_px)
+    fkernel, ckernel = ker.astype(np.float32), ker[::-1, ::-1].copy()
     k = ker.shape[0] // 2
-    fp = CoverageFootprint(radius=prep.problem.coverage_radius)
-    added = 0
     h, w = left.shape
-    while left.any() and added < MAX_GAP_POSES:
-        r, c = (int(v[0]) for v in np.nonzero(left))
-        box = (max(r - 2 * k, 0), min(r + 2 * k + 1, h), max(c - 2 * k, 0), min(c + 2 * k + 1, w))
-        r0, r1, c0, c1 = box
-        # gain[p] = uncovered pixels a disc at p would cover (the disc is symmetric)
-        gain = cv2.filter2D(left[r0:r1, c0:c1].astype(np.float32), -1, ker.astype(np.float32),
-                            borderType=cv2.BORDER_CONSTANT)
-        # candidates: reachable pixels p whose disc holds q = (r, c): q - p in the kernel
-        cand = _window(ker[::-1, ::-1], (r - r0, c - c0), gain.shape) & prep.reachable[r0:r1, c0:c1]
-        if not cand.any():          # cannot happen for coverable pixels; be safe
-            left[r, c] = 0
-            continue
-        best = np.unravel_index(int(np.argmax(np.where(cand, gain, -1))), gain.shape)
-        pose = (int(best[0] + r0), int(best[1] + c0))
-        seq.insert(_cheapest_insert(seq, pose), pose)
-        left[r0:r1, c0:c1][_stamp_local(prep, fp, pose, box) > 0] = 0
-        added += 1
+    labels, n = ndimage.label(left, structure=np.ones((3, 3)))
+    sizes = np.bincount(labels.ravel())[1:]
+    missing, added = int(left.sum()), 0
+    for lab in np.argsort(-sizes, kind="stable") + 1:
+        piece = labels == lab
+        while missing > allowed and added < MAX_GAP_POSES:
+            todo = np.nonzero(piece & left.astype(bool))
+            if len(todo[0]) == 0:
+                break
+            r, c = int(todo[0][0]), int(todo[1][0])
+            box = (max(r - 2 * k, 0), min(r + 2 * k + 1, h), max(c - 2 * k, 0), min(c + 2 * k + 1, w))
+            r0, r1, c0, c1 = box
+            # gain[p] = uncovered pixels a disc at p covers (stamp offsets, correlation)
+            gain = cv2.filter2D(left[r0:r1, c0:c1].astype(np.float32), -1, fkernel,
+                                borderType=cv2.BORDER_CONSTANT)
+            # candidates: reachable p whose disc holds q = (r, c), i.e. q - p in the kernel
+            cand = _window(ckernel, (r - r0, c - c0), gain.shape) & prep.reachable[r0:r1, c0:c1]
+            if not cand.any():      # cannot happen for coverable pixels; be safe
+                left[r, c] = 0
+                continue
+            best = np.unravel_index(int(np.argmax(np.where(cand, gain, -1))), gain.shape)
+            pose = (int(best[0] + r0), int(best[1] + c0))
+            seq.insert(_cheapest_insert(seq, pose), pose)
+            before = int(left[r0:r1, c0:c1].sum())
+            left[r0:r1, c0:c1][_stamp_local(prep, pose, box) > 0] = 0
+            missing -= before - int(left[r0:r1, c0:c1].sum())
+            added += 1
+        if missing <= allowed:
+            break
     return seq, added
 
 
@@ -500,12 +523,36 @@ def _window(ker: np.ndarray, centre, shape) -> np.ndarray:
     return out
 
 
-def _stamp_local(prep, fp, pose, box) -> np.ndarray:
+def _stamp_local(prep, pose, box) -> np.ndarray:
+    """The disc stamp of ``pose`` inside ``box`` = (r0, r1, c0, c1), drawn on the box only."""
     r0, r1, c0, c1 = box
-    m = np.zeros(prep.target.shape, np.uint8)
+    grid = prep.grid
+    sub = GridMap(np.zeros((r1 - r0, c1 - c0), np.int8), grid.resolution,
+                  (grid.origin[0] + c0 * grid.resolution, grid.origin[1] + r0 * grid.resolution, 0.0))
+    m = np.zeros((r1 - r0, c1 - c0), np.uint8)
     x, y = prep.to_world([pose])[0]
-    stamp(m, prep.grid, fp, x, y)
-    return m[r0:r1, c0:c1]
+    stamp(m, sub, CoverageFootprint(radius=prep.problem.coverage_radius), x, y)
+    return m
+
+
+def boundary_poses(prep: PreparedArea, spacing_px: float) -> list:
+    """Poses along the border of the reachable space (one (K, 2) (row, col) array per
+    outline, outer outlines and holes alike), about ``spacing_px`` apart along the outline:
+    wall-hugging passes that cover the strips lanes and grid cells leave at the walls."""
+    contours, _ = cv2.findContours(prep.reachable.astype(np.uint8), cv2.RETR_LIST,
+                                   cv2.CHAIN_APPROX_NONE)
+    out = []
+    for cnt in contours:
+        pts = cnt.reshape(-1, 2)[:, ::-1]                   # (x, y) -> (row, col)
+        if len(pts) < 2:
+            out.append(pts.astype(int))
+            continue
+        step = np.hypot(*np.diff(np.vstack([pts, pts[:1]]), axis=0).T)
+        arc = np.r_[0.0, np.cumsum(step)[:-1]]
+        n = max(1, int(round(arc[-1] / spacing_px)))
+        keep = np.searchsorted(arc, np.linspace(0.0, arc[-1], n, endpoint=False))
+        out.append(pts[np.unique(keep)].astype(int))
+    return out
 
 
 def connect(prep: PreparedArea, rc_seq) -> tuple:
