@@ -1,0 +1,1 @@
+"""Figures of coverage plans and runs (DESIGN §7, §8)."""
