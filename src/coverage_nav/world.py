@@ -1,0 +1,204 @@
+"""World files (DESIGN §6): the map, the real world, obstacles, actors, start and area.
+
+``load_world(path)`` reads ``maps/<name>.world.yaml`` and checks every field; anything
+malformed raises WorldFormatError whose message names the file and the field, e.g.
+``maps/bad.world.yaml: field 'obstacles[1].size' must be 3 numbers, got [1, 2]``.
+"""
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from coverage_nav.config_fields import FieldReader
+from coverage_nav.geometry import PolygonError, validate_polygon
+from coverage_nav.gridmap import GridMap
+from coverage_nav.mapio import MapFormatError, load_map
+
+OBSTACLE_TYPES = ("box", "cylinder")
+ACTOR_TYPES = ("person", "machine")
+
+
+class WorldFormatError(ValueError):
+    """A world file that cannot be used; the message names the file and the field."""
+
+
+@dataclass
+class Box:
+    """A box standing on the ground, centred at (x, y), rotated by yaw; size = (sx, sy, sz) m."""
+
+    x: float
+    y: float
+    yaw: float
+    size: tuple
+    type: str = "box"
+
+    @property
+    def height(self) -> float:
+        return self.size[2]
+
+
+@dataclass
+class Cylinder:
+    x: float
+    y: float
+    radius: float
+    height: float
+    type: str = "cylinder"
+
+
+@dataclass
+class Actor:
+    """A person or machine (a cylinder) walking its waypoints at ``speed`` m/s.
+
+    ``loop``: go round the closed polygon of waypoints; otherwise back and forth.
+    Before ``start_time`` (s of sim time) it stands at the first waypoint.
+    """
+
+    type: str
+    radius: float
+    height: float
+    speed: float
+    loop: bool
+    start_time: float
+    waypoints: np.ndarray
+    _cum: np.ndarray = field(init=False, repr=False)
+    _path: np.ndarray = field(init=False, repr=False)
+
+    def __post_init__(self):
+        pts = np.asarray(self.waypoints, dtype=float).reshape(-1, 2)
+        self.waypoints = pts
+        # One lap as a polyline: the closed polygon, or there and back again.
+        path = np.vstack([pts, pts[:1]]) if self.loop else np.vstack([pts, pts[-2::-1]])
+        self._path = path
+        self._cum = np.r_[0.0, np.cumsum(np.hypot(*np.diff(path, axis=0).T))]
+
+    def position(self, t: float) -> tuple:
+        """(x, y) at sim time t (a pure function of time: deterministic, replayable)."""
+        lap = self._cum[-1]
+        if lap <= 0.0 or self.speed <= 0.0 or t <= self.start_time:
+            return float(self.waypoints[0, 0]), float(self.waypoints[0, 1])
+        s = (self.speed * (t - self.start_time)) % lap
+        i = min(int(np.searchsorted(self._cum, s, side="right")) - 1, len(self._cum) - 2)
+        seg = self._cum[i + 1] - self._cum[i]
+        u = 0.0 if seg <= 0 else (s - self._cum[i]) / seg
+        p = self._path[i] + u * (self._path[i + 1] - self._path[i])
+        return float(p[0]), float(p[1])
+
+
+@dataclass
+class World:
+    """A loaded world file. Poses and polygons are in the map frame (metres, radians)."""
+
+    path: str
+    name: str
+    map: GridMap                 # what the robot is given
+    map_path: str
+    truth_map: GridMap           # the real static world (the map itself unless given)
+    truth_map_path: str
+    start: tuple                 # (x, y, yaw)
+    area: np.ndarray             # (N, 2) coverage polygon
+    obstacles: list = field(default_factory=list)   # Box | Cylinder, not in the map
+    actors: list = field(default_factory=list)      # Actor
+
+
+def _load_grid(r: FieldReader, doc: dict, key: str, required: bool):
+    rel = r.get(doc, key, key, None, required)
+    if rel is None:
+        return None, None
+    path = r.resolve(r.string(rel, key))
+    try:
+        return load_map(path), path
+    except MapFormatError as exc:
+        r.fail(key, f"names a map that cannot be loaded: {exc}")
+
+
+def _obstacle(r: FieldReader, d, name: str):
+    if not isinstance(d, dict):
+        r.fail(name, f"must be a mapping, got {d!r}")
+    kind = r.string(r.get(d, "type", name + ".type"), name + ".type", OBSTACLE_TYPES)
+    x = r.number(r.get(d, "x", name + ".x"), name + ".x")
+    y = r.number(r.get(d, "y", name + ".y"), name + ".y")
+    if kind == "box":
+        yaw = r.number(r.get(d, "yaw", name + ".yaw", 0.0, False), name + ".yaw")
+        size = r.numbers(r.get(d, "size", name + ".size"), name + ".size", 3)
+        if min(size) <= 0:
+            r.fail(name + ".size", f"must be 3 positive numbers, got {size}")
+        return Box(x, y, yaw, tuple(size))
+    radius = r.number(r.get(d, "radius", name + ".radius"), name + ".radius", 0.0, lo_open=True)
+    height = r.number(r.get(d, "height", name + ".height"), name + ".height", 0.0, lo_open=True)
+    return Cylinder(x, y, radius, height)
+
+
+def _actor(r: FieldReader, d, name: str) -> Actor:
+    if not isinstance(d, dict):
+        r.fail(name, f"must be a mapping, got {d!r}")
+    g = lambda key, default=None, req=True: r.get(d, key, f"{name}.{key}", default, req)  # noqa: E731
+    wps = r.points(g("waypoints"), name + ".waypoints", 2)
+    if all(np.allclose(p, wps[0]) for p in wps):
+        r.fail(name + ".waypoints", "must hold at least two distinct points")
+    return Actor(
+        type=r.string(g("type", "person", False), name + ".type", ACTOR_TYPES),
+        radius=r.number(g("radius", 0.3, False), name + ".radius", 0.0, lo_open=True),
+        height=r.number(g("height", 1.8, False), name + ".height", 0.0, lo_open=True),
+        speed=r.number(g("speed", 1.0, False), name + ".speed", 0.0),
+        loop=r.boolean(g("loop", True, False), name + ".loop"),
+        start_time=r.number(g("start_time", 0.0, False), name + ".start_time", 0.0),
+        waypoints=np.asarray(wps))
+
+
+def _list(r: FieldReader, doc: dict, key: str) -> list:
+    items = r.get(doc, key, key, [], required=False)
+    if not isinstance(items, list):
+        r.fail(key, f"must be a list, got {items!r}")
+    return items
+
+
+def _check_start(r: FieldReader, world: World, footprint) -> None:
+    x, y, _ = world.start
+    for grid, key in ((world.map, "map"), (world.truth_map, "truth_map")):
+        ix, iy = grid.world_to_cell(x, y)
+        if not grid.in_bounds(ix, iy):
+            r.fail("robot.start", f"({x}, {y}) lies outside the {key}")
+    from coverage_nav.sim.collision import CollisionChecker  # the sim's own test, no twin
+    fp = footprint if footprint is not None else \
+        [[0.01, 0.01], [-0.01, 0.01], [-0.01, -0.01], [0.01, -0.01]]
+    what = CollisionChecker(world.truth_map, fp, world.obstacles).check(world.start)
+    if what is not None:
+        r.fail("robot.start", f"{list(world.start)} puts the robot inside {what}")
+
+
+def load_world(path: str, footprint=None) -> World:
+    """Load and check a world file.
+
+    Args:
+        path: the ``.world.yaml`` file; map paths in it are relative to its folder.
+        footprint: optional (N, 2) robot polygon; when given, the start pose must leave
+            the whole footprint free (otherwise only the start point is checked).
+    Raises:
+        WorldFormatError naming the file and the field.
+    """
+    r = FieldReader(os.path.normpath(path), WorldFormatError)
+    doc = r.load()
+    grid, map_path = _load_grid(r, doc, "map", True)
+    truth, truth_path = _load_grid(r, doc, "truth_map", False)
+    robot = r.get(doc, "robot", "robot")
+    start = r.numbers(r.get(robot, "start", "robot.start"), "robot.start", 3)
+    area = r.points(r.get(doc, "area", "area"), "area")
+    try:
+        area = validate_polygon(area, "area")
+    except PolygonError as exc:
+        r.fail("area", str(exc).split(": ", 1)[-1])
+    name = os.path.basename(path)
+    world = World(
+        path=os.path.abspath(path), name=name[:-len(".world.yaml")] if name.endswith(".world.yaml")
+        else os.path.splitext(name)[0],
+        map=grid, map_path=map_path, truth_map=truth if truth is not None else grid,
+        truth_map_path=truth_path or map_path, start=(start[0], start[1], math.remainder(start[2], 2 * math.pi)),
+        area=area,
+        obstacles=[_obstacle(r, o, f"obstacles[{i}]") for i, o in enumerate(_list(r, doc, "obstacles"))],
+        actors=[_actor(r, a, f"actors[{i}]") for i, a in enumerate(_list(r, doc, "actors"))])
+    _check_start(r, world, footprint)
+    return world
