@@ -42,3 +42,16 @@ def rasterize_polygon(grid: GridMap, points) -> np.ndarray:
     mask = np.zeros(grid.data.shape, dtype=np.uint8)
     cv2.fillPoly(mask, [np.round(px * 16).astype(np.int32)], 1, cv2.LINE_8, 4)
     return mask.astype(bool)
+
+
+def se2_compose(a, b) -> tuple:
+    """Pose ``b`` (x, y, yaw) given in frame ``a``, expressed in a's parent frame."""
+    c, s = np.cos(a[2]), np.sin(a[2])
+    return (float(a[0] + c * b[0] - s * b[1]), float(a[1] + s * b[0] + c * b[1]),
+            float(np.remainder(a[2] + b[2] + np.pi, 2 * np.pi) - np.pi))
+
+
+def se2_inverse(a) -> tuple:
+    """The inverse transform of pose ``a`` (x, y, yaw)."""
+    c, s = np.cos(a[2]), np.sin(a[2])
+    return (float(-c * a[0] - s * a[1]), float(s * a[0] - c * a[1]), float(-a[2]))
