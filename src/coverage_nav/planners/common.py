@@ -12,6 +12,8 @@ Helpers:
         the nearest reachable cell (warning in ``prep.warnings``).
     PreparedArea.to_world(rc) / to_pixel(xy)
         pixel <-> map-frame conversions.
+    snap_to_reachable(prep, rc)
+        float pixel points -> nearest reachable pixels.
     disc_kernel(radius_px)
         the uint8 disc that ``coverage.stamp`` draws at a pixel centre.
     covered_mask(prep, poses) / uncovered_mask(prep, poses)
@@ -96,6 +98,7 @@ class PreparedArea:
     rc_px: float
     robot_px: float
     warnings: list = field(default_factory=list)
+    _nearest: object = field(default=None, repr=False)
 
     @property
     def resolution(self) -> float:
@@ -231,6 +234,23 @@ def prepare(problem: CoverageProblem) -> PreparedArea:
     return PreparedArea(problem, grid, region, target, cspace, reachable, coverable, start_rc,
                         float(problem.start[2]) if len(problem.start) > 2 else 0.0,
                         rc_px, robot_px, warnings)
+
+
+def snap_to_reachable(prep: PreparedArea, rc) -> np.ndarray:
+    """Round (N, 2) float pixel points, clip them to the map and move those outside
+    ``reachable`` to the nearest reachable pixel (rotations and rounding push border
+    points out)."""
+    rc = np.rint(np.asarray(rc, float)).astype(int).reshape(-1, 2)
+    h, w = prep.reachable.shape
+    rc[:, 0] = rc[:, 0].clip(0, h - 1)
+    rc[:, 1] = rc[:, 1].clip(0, w - 1)
+    bad = ~prep.reachable[rc[:, 0], rc[:, 1]]
+    if bad.any():
+        if prep._nearest is None:
+            prep._nearest = ndimage.distance_transform_edt(~prep.reachable, return_indices=True)[1]
+        near = prep._nearest
+        rc[bad] = np.c_[near[0][rc[bad, 0], rc[bad, 1]], near[1][rc[bad, 0], rc[bad, 1]]]
+    return rc
 
 
 # --- coverage of a pose sequence -----------------------------------------------------
