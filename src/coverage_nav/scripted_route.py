@@ -1,0 +1,70 @@
+"""Scripted routes for recordings and demos: lawnmower and loop waypoints over an area,
+and a pure-pursuit follower that turns in place when the heading error is large (so the
+recordings include the fast turns that make skid-steer odometry drift).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from shapely.geometry import LineString, Polygon
+
+
+def lawnmower(area, spacing: float, margin: float) -> np.ndarray:
+    """Waypoints of back-and-forth lanes along x, ``spacing`` apart, ``margin`` inside."""
+    inner = Polygon(area).buffer(-margin, join_style=2)
+    if inner.is_empty:
+        raise ValueError(f"lawnmower: the area is narrower than twice the margin {margin} m")
+    xmin, ymin, xmax, ymax = inner.bounds
+    points, forward = [], True
+    for y in np.arange(ymin, ymax + 1e-9, spacing):
+        lane = inner.intersection(LineString([(xmin - 1, y), (xmax + 1, y)]))
+        if lane.is_empty or lane.length < 1e-6:
+            continue
+        # The lane's extent: a non-convex area's lane may span a gap (demo routes only).
+        x0, _, x1, _ = lane.bounds
+        a, b = (x0, x1) if forward else (x1, x0)
+        points += [(a, y), (b, y)]
+        forward = not forward
+    return np.asarray(points, float)
+
+
+def loop(area, margin: float, laps: int = 1) -> np.ndarray:
+    """Waypoints round the area's outline ``margin`` inside it, ``laps`` times."""
+    inner = Polygon(area).buffer(-margin, join_style=2)
+    if inner.is_empty:
+        raise ValueError(f"loop: the area is narrower than twice the margin {margin} m")
+    ring = np.asarray(inner.exterior.coords)[:-1]
+    return np.vstack([ring] * laps + [ring[:1]])
+
+
+class PurePursuit:
+    """Follow waypoints with (v, w) commands; rotate in place beyond ``turn_in_place``."""
+
+    def __init__(self, waypoints, max_v: float = 1.0, max_w: float = 1.0,
+                 lookahead: float = 0.6, tolerance: float = 0.15,
+                 turn_in_place: float = math.radians(45)):
+        self.waypoints = np.asarray(waypoints, float).reshape(-1, 2)
+        self.max_v, self.max_w = max_v, max_w
+        self.lookahead, self.tolerance, self.turn_in_place = lookahead, tolerance, turn_in_place
+        self.index = 0
+
+    @property
+    def done(self) -> bool:
+        return self.index >= len(self.waypoints)
+
+    def command(self, x: float, y: float, yaw: float) -> tuple:
+        """(v, w) towards the current waypoint; advances past reached ones."""
+        while not self.done and math.hypot(*(self.waypoints[self.index] - (x, y))) < self.tolerance:
+            self.index += 1
+        if self.done:
+            return 0.0, 0.0
+        gx, gy = self.waypoints[self.index]
+        err = math.atan2(gy - y, gx - x) - yaw
+        err = math.atan2(math.sin(err), math.cos(err))
+        w = float(np.clip(2.0 * err, -self.max_w, self.max_w))
+        if abs(err) > self.turn_in_place:
+            return 0.0, w
+        dist = math.hypot(gx - x, gy - y)
+        v = self.max_v * math.cos(err) * min(1.0, dist / self.lookahead + 0.3)
+        return float(min(v, self.max_v)), w
