@@ -1,12 +1,10 @@
 """Shared fixtures. ROS integration tests share one private roscore per session and
 init rospy once in the test process (rospy cannot re-init); each test ends its nodes."""
 import os
-import sys
 
 import pytest
 
-sys.path.insert(0, os.path.dirname(__file__))
-from rosutil import RosProcesses  # noqa: E402
+from coverage_nav.ros.processes import RosProcesses
 
 
 @pytest.fixture(scope="session")
