@@ -29,6 +29,14 @@ from coverage_nav.sim.odometry import Odometry
 from coverage_nav.sim.settings import SimConfig, load_sim_config
 
 _BISECTIONS = 5          # a blocked step is shortened to the last free 1/32 of it
+_CONTACT_CLEARANCE = 0.05   # m or rad the robot must move from a contact before the next counts
+
+
+def _moved_away(contact_pose, pose) -> bool:
+    """True once the robot left a contact pose, so that creeping along (or pushing on)
+    the same wall is one collision, not one per step."""
+    return (math.hypot(pose[0] - contact_pose[0], pose[1] - contact_pose[1]) >= _CONTACT_CLEARANCE
+            or abs(math.remainder(pose[2] - contact_pose[2], 2 * math.pi)) >= _CONTACT_CLEARANCE)
 
 
 @dataclass
@@ -73,12 +81,12 @@ class Simulator:
         self.pose = tuple(float(v) for v in world.start)
         self.collisions = 0
         self.collision_log = []          # (time, x, y, what)
-        self.trajectory = [(0.0, *self.pose)]
+        self.trajectory = []             # (t, x, y, yaw, odom x, odom y, odom yaw)
         self._contact = None
         self._target = (0.0, 0.0)
         self._last_cmd = -math.inf
         self._stopped_by_watchdog = True
-        self._next_scan = 0.0
+        self._next_scan = 1.0 / self.robot.lidar.rate   # the first sweep ends one period in
         self._last_cover = None
         self._record_coverage()
 
@@ -167,11 +175,12 @@ class Simulator:
         else:
             self.odometry.update(0.0, 0.0, dt)
         if what is None:
-            self._contact = None
+            if self._contact is not None and _moved_away(self._contact[1], self.pose):
+                self._contact = None
             return None
         self.base.stop()
         new_contact = self._contact is None
-        self._contact = what
+        self._contact = (what, self.pose)
         if new_contact:
             self.collisions += 1
             self.collision_log.append((self.time, self.pose[0], self.pose[1], what))
@@ -195,7 +204,7 @@ class Simulator:
         if last is None or math.hypot(x - last[0], y - last[1]) >= 0.5 * self.world.map.resolution:
             self.coverage.add_pose(x, y, yaw)
             self._last_cover = self.pose
-            self.trajectory.append((self.time, x, y, yaw))
+            self.trajectory.append((self.time, x, y, yaw, *self.odometry.pose))
 
     # --- kidnapping -----------------------------------------------------------------
     def teleport(self, x: float, y: float, yaw: float) -> tuple:
@@ -216,6 +225,6 @@ class Simulator:
         self._contact = None
         self.coverage.break_trajectory()
         self._last_cover = None
-        self.trajectory.append((self.time, math.nan, math.nan, math.nan))   # a break
+        self.trajectory.append((self.time,) + (math.nan,) * 6)   # a break in the line
         self._record_coverage()
         return True, f"teleported to ({pose[0]:.2f}, {pose[1]:.2f}, {pose[2]:.2f})"
