@@ -1,0 +1,240 @@
+"""Pieces shared by the walk-based planners (``neural_network``, ``energy_functional``,
+``contour_lines``): 8-neighbour walks over the coarse WorkingGrid, and greedy extra poses
+taken from a candidate set (wall passes, skeleton points) for what a walk leaves.
+
+    graph = CellGraph(prep, WorkingGrid(prep))
+    graph.neighbours[i]        -> (8,) cell indices or -1, in DIRECTIONS order
+    graph.escape(i, todo)      -> cells to drive through to the nearest todo cell
+    seq, n = add_covering_poses(prep, seq, candidates, goal)
+
+Why the extra poses: one pose per cell leaves scallops along walls (a disc whose centre
+is r_c from a wall touches it in one point) and at convex corners; the coverable pixels
+there are reachable only from the outline of the configuration space, so candidates on
+that outline (``common.boundary_poses``) cover them with a few poses.
+"""
+from __future__ import annotations
+
+import heapq
+import math
+
+import cv2
+import numpy as np
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import dijkstra
+
+from coverage_nav.planners import common
+
+# (d_row, d_col) lattice steps, counter-clockwise from +x; rows grow with y, so the
+# heading of a step is atan2(d_row, d_col) in the map frame too
+DIRECTIONS = np.array([(0, 1), (1, 1), (1, 0), (1, -1), (0, -1), (-1, -1), (-1, 0), (-1, 1)])
+HEADINGS = np.arctan2(DIRECTIONS[:, 0], DIRECTIONS[:, 1])
+WALL_SPACING = 0.5          # × r_c between wall-pass candidates
+
+
+def wrap_angle(a):
+    return (np.asarray(a) + math.pi) % (2 * math.pi) - math.pi
+
+
+def clearance(mask: np.ndarray) -> np.ndarray:
+    """Distance (px) from each cell centre to the nearest cell centre outside ``mask``."""
+    return cv2.distanceTransform(np.pad(mask.astype(np.uint8), 1), cv2.DIST_L2,
+                                 cv2.DIST_MASK_PRECISE)[1:-1, 1:-1]
+
+
+def segments_free(mask: np.ndarray, a, b, clear: np.ndarray | None = None) -> np.ndarray:
+    """Vectorised ``common.line_of_sight`` for M segments a[m] -> b[m] ((row, col)).
+
+    With ``clear`` (``clearance(mask)``) a segment that lies in the union of its end
+    points' clearance discs is accepted without sampling (most segments in open space)."""
+    a, b = np.asarray(a, float).reshape(-1, 2), np.asarray(b, float).reshape(-1, 2)
+    out = np.zeros(len(a), bool)
+    todo = np.arange(len(a))
+    if clear is not None and len(a):
+        ia, ib = a.astype(int), b.astype(int)
+        # every rounded sample lies within t + 0.71 px of its end point
+        easy = (np.hypot(*(b - a).T) <= clear[ia[:, 0], ia[:, 1]] + clear[ib[:, 0], ib[:, 1]] - 1.5)
+        out[easy] = True
+        todo = todo[~easy]
+    if len(todo) == 0:
+        return out
+    a, b = a[todo], b[todo]
+    # the same samples as line_of_sight: k/n for n = ceil(2 * chebyshev length) + 1
+    n = np.ceil(2 * np.abs(b - a).max(axis=1)).astype(int) + 1
+    k = np.arange(int(n.max()) + 1)[None, :]
+    t = (np.minimum(k, n[:, None]) / n[:, None])[:, :, None]
+    pts = np.rint(a[:, None, :] + t * (b - a)[:, None, :]).astype(int)
+    h, w = mask.shape
+    inside = ((pts >= 0) & (pts < (h, w))).all(axis=(1, 2))
+    pts = np.clip(pts, 0, (h - 1, w - 1))
+    out[todo] = inside & mask[pts[..., 0], pts[..., 1]].all(axis=1)
+    return out
+
+
+def nearest_visible(prep: common.PreparedArea, pts, clear=None) -> int:
+    """Index of the point of ``pts`` ((N, 2) reachable pixels) nearest to the start among
+    those seen from it in a straight line; the geodesically nearest when none is."""
+    pts = np.asarray(pts).reshape(-1, 2)
+    start = np.asarray(prep.start_rc)
+    d = np.hypot(*(pts - start).T)
+    seen = segments_free(prep.reachable, np.repeat(start[None], len(pts), 0), pts, clear)
+    if seen.any():
+        return int(np.argmin(np.where(seen, d, np.inf)))
+    geo = common.geodesic_distance(prep, [prep.start_rc])
+    return int(np.argmin(geo[pts[:, 0], pts[:, 1]]))
+
+
+class CellGraph:
+    """The WorkingGrid's cells as a lattice with collision-free 8-neighbour moves.
+
+    Attributes:
+        grid: the WorkingGrid (``poses`` (N, 2) pixels, ``cells`` (N, 2) lattice indices).
+        shape: (rows, cols) of the cell lattice.
+        index: (rows, cols) int, the cell index at each lattice position, -1 where none.
+        neighbours: (N, 8) int, the neighbour in each of DIRECTIONS when the straight
+            segment between the two poses is collision-free, else -1.
+        clear: clearance (px) of the reachable space.
+    """
+
+    def __init__(self, prep: common.PreparedArea, grid: common.WorkingGrid):
+        self.prep, self.grid = prep, grid
+        s = grid.cell_px
+        self.shape = (-(-prep.target.shape[0] // s), -(-prep.target.shape[1] // s))
+        n = len(grid.poses)
+        self.index = np.full(self.shape, -1, int)
+        self.index[grid.cells[:, 0], grid.cells[:, 1]] = np.arange(n)
+        self.clear = clearance(prep.reachable)
+        self.neighbours = self._neighbours()
+        self._graph = self._csr()
+
+    def lattice_neighbours(self, i: int) -> np.ndarray:
+        """The cells at the 8 lattice positions around cell i (connected or not)."""
+        lat = self.grid.cells[i] + DIRECTIONS
+        ok = ((lat >= 0) & (lat < self.shape)).all(axis=1)
+        nb = self.index[lat[ok, 0], lat[ok, 1]]
+        return nb[nb >= 0]
+
+    def _neighbours(self) -> np.ndarray:
+        n = len(self.grid.poses)
+        nb = np.full((n, 8), -1, int)
+        lat = self.grid.cells[:, None, :] + DIRECTIONS[None, :, :]            # (N, 8, 2)
+        ok = ((lat >= 0) & (lat < self.shape)).all(axis=2)
+        nb[ok] = self.index[lat[ok][:, 0], lat[ok][:, 1]]
+        # the segment test once per pair (i < j), mirrored onto j's opposite direction
+        i, d = np.nonzero(nb > np.arange(n)[:, None])
+        j = nb[i, d]
+        free = segments_free(self.prep.reachable, self.grid.poses[i], self.grid.poses[j],
+                             self.clear)
+        nb[:] = -1
+        nb[i[free], d[free]] = j[free]
+        nb[j[free], (d[free] + 4) % 8] = i[free]
+        return nb
+
+    def _csr(self):
+        i, d = np.nonzero(self.neighbours >= 0)
+        j = self.neighbours[i, d]
+        length = np.hypot(*(self.grid.poses[i] - self.grid.poses[j]).T) + 1e-9
+        n = len(self.grid.poses)
+        return coo_matrix((length, (i, j)), shape=(n, n)).tocsr()
+
+    def start_cell(self) -> int:
+        """The cell whose pose is nearest to the start (in sight of it if possible)."""
+        return nearest_visible(self.prep, self.grid.poses, self.clear)
+
+    def escape(self, i: int, todo: np.ndarray) -> list:
+        """Cells to drive through, ending at the nearest cell with ``todo[j]`` (bool (N,)):
+        shortest path on the cell graph, or one geodesic jump where the graph is cut.
+        Empty when no todo cell is left."""
+        if not todo.any():
+            return []
+        dist, pred = dijkstra(self._graph, indices=i, return_predecessors=True)
+        cost = np.where(todo, dist, np.inf)
+        j = int(np.argmin(cost))
+        if not np.isfinite(cost[j]):
+            # cut graph: the poses still share the reachable space, and finish_plan's
+            # connect() turns the jump into collision-free via points
+            geo = common.geodesic_distance(self.prep, [self.grid.poses[i]])
+            poses = self.grid.poses
+            return [int(np.argmin(np.where(todo, geo[poses[:, 0], poses[:, 1]], np.inf)))]
+        path = [j]
+        while pred[path[-1]] != i:
+            path.append(int(pred[path[-1]]))
+        return path[::-1]
+
+
+# --- extra covering poses ------------------------------------------------------------------
+
+def _window(shape, p, k):
+    """Slices of the (2k+1)^2 window around p clipped to ``shape``, and the kernel's."""
+    r, c = int(p[0]), int(p[1])
+    r0, r1, c0, c1 = max(r - k, 0), min(r + k + 1, shape[0]), max(c - k, 0), min(c + k + 1, shape[1])
+    return (slice(r0, r1), slice(c0, c1)), (slice(r0 - r + k, r1 - r + k), slice(c0 - c + k, c1 - c + k))
+
+
+def insert_position(prep, seq: np.ndarray, p, clear=None) -> int:
+    """Where inserting p into the open path ``seq`` adds the least length while both new
+    segments stay collision-free (the least length at all when no such place exists)."""
+    if len(seq) == 0:
+        return 0
+    p = np.asarray(p, float)
+    to_p = np.hypot(*(seq - p).T)
+    step = np.hypot(*np.diff(seq, axis=0).T)
+    # position k: between seq[k-1] and seq[k]; 0 = before the first, len = after the last
+    extra = np.r_[to_p[0], to_p[:-1] + to_p[1:] - step, to_p[-1]]
+    order = np.argsort(extra, kind="stable")
+    # the cheapest few places first: long segments are costly to test and rarely win
+    for batch in (order[:8], order[8:64]):
+        ends = np.unique(np.r_[batch - 1, batch].clip(0, len(seq) - 1))
+        seen = dict(zip(ends, segments_free(prep.reachable, np.repeat(p[None], len(ends), 0),
+                                            seq[ends], clear)))
+        for k in batch:
+            if seen[max(k - 1, 0)] and seen[min(k, len(seq) - 1)]:
+                return int(k)
+    return int(order[0])
+
+
+def add_covering_poses(prep: common.PreparedArea, seq, candidates, goal: float,
+                       clear=None, min_gain: int = 1) -> tuple:
+    """Greedy (lazy) set cover: add the candidate poses that cover the most coverable
+    pixels ``seq`` misses, until ``goal`` (fraction of the coverable pixels) is covered or
+    no candidate adds ``min_gain`` pixels; each goes where the path grows least.
+
+    Returns (sequence (M, 2), number added)."""
+    seq = np.reshape(np.asarray(seq, int), (-1, 2))
+    left = common.uncovered_mask(prep, seq)
+    allowed = int((1.0 - goal) * prep.coverable.sum())
+    missing = int(left.sum())
+    cand = np.unique(np.reshape(np.asarray(candidates, int), (-1, 2)), axis=0)
+    if missing <= allowed or len(cand) == 0:
+        return seq, 0
+    ker = common.disc_kernel(prep.rc_px).astype(bool)
+    k = ker.shape[0] // 2
+
+    def gain(p):
+        win, kw = _window(left.shape, p, k)
+        return int(np.count_nonzero(left[win] & ker[kw]))
+
+    heap = [(-g, i) for i, g in enumerate(map(gain, cand)) if g >= min_gain]
+    heapq.heapify(heap)
+    added = []
+    while heap and missing > allowed:
+        _, i = heapq.heappop(heap)
+        g = gain(cand[i])               # gains only shrink: re-check the top one
+        if g < min_gain:
+            continue
+        if heap and g < -heap[0][0]:
+            heapq.heappush(heap, (-g, i))
+            continue
+        win, kw = _window(left.shape, cand[i], k)
+        left[win] &= ~ker[kw]
+        missing -= g
+        added.append(cand[i])
+    for p in added:
+        seq = np.insert(seq, insert_position(prep, seq, p, clear), p, axis=0)
+    return seq, len(added)
+
+
+def wall_candidates(prep: common.PreparedArea) -> np.ndarray:
+    """Poses along the outline of the reachable space, WALL_SPACING·r_c apart (param
+    ``wall_spacing``)."""
+    spacing = max(1.0, prep.param("wall_spacing", WALL_SPACING) * prep.rc_px)
+    return np.vstack(common.boundary_poses(prep, spacing))
