@@ -1,0 +1,29 @@
+# Localizer (issue 7): an AMCL-like particle-filter localizer. ROS-free core libraries
+# (pf/, map/, sensors/), a thin `localizer` node, a benchmark and gtests.
+# Included by the root CMakeLists.txt after catkin_package().
+find_package(Eigen3 REQUIRED)
+set(CN_LOC_DIR ${CMAKE_CURRENT_LIST_DIR})
+set(CN_LOC_TEST_DIR ${CMAKE_CURRENT_LIST_DIR}/../../test/localizer)
+
+add_library(cn_localizer_core STATIC
+  ${CN_LOC_DIR}/pf/kld.cpp
+  ${CN_LOC_DIR}/pf/particle_filter.cpp
+  ${CN_LOC_DIR}/pf/clustering.cpp
+  ${CN_LOC_DIR}/map/likelihood_field.cpp
+  ${CN_LOC_DIR}/sensors/odom_motion_model.cpp
+  ${CN_LOC_DIR}/sensors/laser_model.cpp
+  ${CN_LOC_DIR}/localizer.cpp)
+target_include_directories(cn_localizer_core PUBLIC ${CN_LOC_DIR}/../../include ${EIGEN3_INCLUDE_DIR})
+
+# Synthetic maps, ray-cast scans and drifting odometry for the tests and the benchmark.
+add_library(cn_localizer_testing STATIC ${CN_LOC_DIR}/testing/synthetic.cpp)
+target_link_libraries(cn_localizer_testing cn_localizer_core)
+
+if(CATKIN_ENABLE_TESTING)
+  foreach(part likelihood_field motion_model laser_model particle_filter convergence)
+    catkin_add_gtest(test_localizer_${part} ${CN_LOC_TEST_DIR}/test_${part}.cpp)
+    if(TARGET test_localizer_${part})
+      target_link_libraries(test_localizer_${part} cn_localizer_testing gtest_main)
+    endif()
+  endforeach()
+endif()

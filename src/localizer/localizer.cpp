@@ -1,0 +1,97 @@
+#include "coverage_nav/localizer/localizer.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace coverage_nav {
+namespace localizer {
+
+Localizer::Localizer(const LocalizerParams& params)
+    : params_(params),
+      filter_(params.filter, params.seed),
+      motion_(params.odom),
+      laser_(params.laser) {
+  params_.resample_interval = std::max(1, params_.resample_interval);
+}
+
+void Localizer::setMap(const GridGeometry& geometry, const std::vector<int8_t>& occupancy) {
+  // Build first, then swap: the laser model never points at a half-built field.
+  auto field = std::make_unique<LikelihoodField>(geometry, occupancy,
+                                                 params_.laser_likelihood_max_dist);
+  laser_.setMap(field.get());
+  field_ = std::move(field);
+}
+
+void Localizer::setPose(const Pose2D& mean, const Eigen::Matrix3d& covariance) {
+  filter_.initGaussian(mean, covariance);
+  force_update_ = true;
+  have_odom_ = false;
+  has_estimate_ = false;
+}
+
+bool Localizer::globalLocalization() {
+  if (!hasMap() || field_->freeCells().empty()) return false;
+  filter_.initFrom([this](ParticleFilter::Rng& rng) { return randomFreePose(rng); });
+  force_update_ = true;
+  have_odom_ = false;
+  has_estimate_ = false;
+  return true;
+}
+
+Pose2D Localizer::randomFreePose(ParticleFilter::Rng& rng) const {
+  const std::vector<int>& cells = field_->freeCells();
+  const GridGeometry& g = field_->geometry();
+  const int cell = cells[std::uniform_int_distribution<size_t>(0, cells.size() - 1)(rng)];
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  return Pose2D{g.origin_x + (cell % g.width + u(rng)) * g.resolution,
+                g.origin_y + (cell / g.width + u(rng)) * g.resolution,
+                normalizeAngle(2.0 * M_PI * u(rng))};
+}
+
+bool Localizer::movedEnough(const OdomDelta& d) const {
+  return std::fabs(d.trans) >= params_.update_min_d ||
+         std::fabs(normalizeAngle(d.rot1 + d.rot2)) >= params_.update_min_a;
+}
+
+void Localizer::moveParticles(const OdomDelta& delta) {
+  const OdomDelta stddev = motion_.noiseStddev(delta);
+  filter_.move([&](const Pose2D& p, ParticleFilter::Rng& rng) {
+    return motion_.sample(p, delta, stddev, rng);
+  });
+}
+
+bool Localizer::weighParticles(const RangeScan& scan) {
+  const std::vector<Point2> endpoints = laser_.selectEndpoints(scan);
+  if (endpoints.empty()) return false;
+  const std::vector<Particle>& particles = filter_.particles();
+  std::vector<double> log_lik(particles.size());
+  for (size_t i = 0; i < particles.size(); ++i)
+    log_lik[i] = laser_.logLikelihood(particles[i].pose, endpoints);
+  filter_.weigh(log_lik, static_cast<double>(endpoints.size()));
+  return true;
+}
+
+bool Localizer::processScan(const Pose2D& odom, const RangeScan& scan) {
+  if (!initialized() || !hasMap() || !odom.isFinite()) return false;
+  if (!have_odom_) {  // first scan after (re)initialisation: nothing to move yet
+    odom_last_ = odom;
+    have_odom_ = true;
+  }
+  const OdomDelta delta = OdomMotionModel::decompose(odom_last_, odom);
+  if (!force_update_ && !movedEnough(delta)) return false;
+  moveParticles(delta);
+  odom_last_ = odom;
+  // Without usable beams the belief is carried by the motion alone.
+  if (weighParticles(scan) && ++updates_ % params_.resample_interval == 0)
+    filter_.resample([this](ParticleFilter::Rng& rng) { return randomFreePose(rng); });
+  const PoseEstimate e = filter_.estimate();
+  force_update_ = false;
+  if (!e.mean.isFinite() || !e.covariance.allFinite()) return false;  // never report NaN
+  estimate_ = e;
+  odom_at_estimate_ = odom;
+  has_estimate_ = true;
+  return true;
+}
+
+}  // namespace localizer
+}  // namespace coverage_nav
