@@ -6,7 +6,7 @@ Publishes /clock, /odom + TF odom->base_link, static TF base_link->os_sensor,
 ground truth. Serves /sim/teleport (coverage_nav/Teleport) and /sim/save_report
 (std_srvs/Trigger). Executes /cmd_vel (geometry_msgs/Twist) through the core's watchdog
 and limits. Private parameters: ~world (required), ~robot_config, ~sim_config, ~rtf,
-~lidar (profile), ~fake_localization, ~seed, ~report_dir (written on shutdown too).
+~lidar (profile), ~fake_localization, ~seed, ~report_dir (also written at shutdown).
 """
 from __future__ import annotations
 
@@ -71,7 +71,6 @@ class SimNode:
             rospy.logwarn("sim: coverage_nav/Teleport not built; /sim/teleport is a Pose2D topic")
             rospy.Subscriber("sim/teleport", Pose2D, lambda p: self._teleport(p.x, p.y, p.theta))
         rospy.Service("sim/save_report", Trigger, self._on_save_report)
-        rospy.on_shutdown(self._on_shutdown)
         self._next_status = 0.0
         self.pubs["collisions"].publish(UInt32(0))
 
@@ -105,7 +104,9 @@ class SimNode:
         except (OSError, ValueError) as exc:
             return TriggerResponse(success=False, message=f"cannot write report: {exc}")
 
-    def _on_shutdown(self) -> None:
+    def finish(self) -> None:
+        """Write the report into ~report_dir, if given (called by main once spin ends;
+        not an on_shutdown hook: that runs inside the signal handler, maybe mid-step)."""
         if self.report_dir:
             try:
                 self._write_report()
@@ -166,6 +167,8 @@ def main() -> int:
                   node.sim.robot.lidar.profile, node.rtf or "max", node.fake_localization)
     try:
         node.spin()
-    except rospy.ROSInterruptException:
+    except (rospy.ROSInterruptException, KeyboardInterrupt):
         pass
+    finally:
+        node.finish()
     return 0
