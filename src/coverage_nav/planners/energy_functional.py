@@ -124,7 +124,7 @@ def plan(problem: CoverageProblem) -> CoveragePlan:
     order = walk(graph, graph.start_cell(), prep.start_yaw,
                  bool(prep.param("walls_attract", WALLS_ATTRACT)))
     # wall passes: a few outline poses for the scallops that one pose per cell leaves
-    seq, wall = walks.add_covering_poses(prep, grid.poses[order], walks.wall_candidates(prep),
+    seq, wall = walks.add_covering_poses(prep, grid.poses[order],
                                          prep.param("fill_goal", common.FILL_GOAL), graph.clear)
     diag = {"cells": int(len(grid.cells)), "cell_px": grid.cell_px,
             "revisits": int(len(order) - len(set(order))), "wall_poses": wall}

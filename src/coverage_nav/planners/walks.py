@@ -192,20 +192,39 @@ def insert_position(prep, seq: np.ndarray, p, clear=None) -> int:
     return int(order[0])
 
 
-def add_covering_poses(prep: common.PreparedArea, seq, candidates, goal: float,
-                       clear=None, min_gain: int = 1) -> tuple:
+def covered(prep: common.PreparedArea, seq) -> np.ndarray:
+    """Bool mask under the coverage discs at the (row, col) pixels ``seq``: the stamp
+    kernel OR-ed in place (what ``common.covered_mask`` draws, without a cv2 call each)."""
+    ker = common.disc_kernel(prep.rc_px).astype(bool)
+    k = ker.shape[0] // 2
+    mask = np.zeros(prep.target.shape, bool)
+    for p in np.reshape(seq, (-1, 2)):
+        win, kw = _window(mask.shape, p, k)
+        mask[win] |= ker[kw]
+    return mask
+
+
+def add_covering_poses(prep: common.PreparedArea, seq, goal: float, clear=None,
+                       inner: bool = False, min_gain: int = 1) -> tuple:
     """Greedy (lazy) set cover: add the candidate poses that cover the most coverable
     pixels ``seq`` misses, until ``goal`` (fraction of the coverable pixels) is covered or
     no candidate adds ``min_gain`` pixels; each goes where the path grows least.
+    Candidates: the wall outline (``wall_candidates``), and with ``inner`` the uncovered
+    reachable pixels on a lattice r_c/4 apart (a region's ridge, open corners).
 
     Returns (sequence (M, 2), number added)."""
     seq = np.reshape(np.asarray(seq, int), (-1, 2))
-    left = common.uncovered_mask(prep, seq)
+    left = prep.coverable & ~covered(prep, seq)
     allowed = int((1.0 - goal) * prep.coverable.sum())
     missing = int(left.sum())
-    cand = np.unique(np.reshape(np.asarray(candidates, int), (-1, 2)), axis=0)
-    if missing <= allowed or len(cand) == 0:
+    if missing <= allowed:
         return seq, 0
+    cand = [wall_candidates(prep)]
+    if inner:
+        s = max(1, int(0.25 * prep.rc_px))
+        rr, cc = np.nonzero((left & prep.reachable)[::s, ::s])
+        cand.append(np.c_[rr * s, cc * s])
+    cand = np.unique(np.vstack(cand), axis=0)
     ker = common.disc_kernel(prep.rc_px).astype(bool)
     k = ker.shape[0] // 2
 
@@ -238,3 +257,4 @@ def wall_candidates(prep: common.PreparedArea) -> np.ndarray:
     ``wall_spacing``)."""
     spacing = max(1.0, prep.param("wall_spacing", WALL_SPACING) * prep.rc_px)
     return np.vstack(common.boundary_poses(prep, spacing))
+
