@@ -14,20 +14,23 @@ Steps:
     III. candidate poses: reachable pixels on a lattice (spacing ~ r_c/2) plus poses along
          the walls of the reachable space - common.boundary_poses
     IV.  set cover as an integer programme:  min Σ x_j  s.t.  A x ≥ 1,  x ∈ {0, 1}
-         (A[i, j] = 1 when candidate j covers block i), solved by HiGHS through
-         scipy.optimize.milp with a time limit; the greedy cover when that is smaller
+         (A[i, j] = 1 when candidate j covers block i): exactly by HiGHS
+         (scipy.optimize.milp) for small problems (re-planning leftovers); for whole rooms,
+         where branch and bound takes minutes, the LP relaxation (HiGHS interior point)
+         rounded by an LP-weighted greedy; never worse than the plain greedy cover
     V.   visit order: TSP path from the start over geodesic distances - tsp.solve_path
     VI.  gap filling, via points around obstacles, yaw - common.finish_plan
 
 Parameters (problem.params): ``block_size`` (× r_c, default 0.25), ``candidate_spacing``
-(× r_c, default 0.5), ``milp_time_limit`` (s, default 1.5).
+(× r_c, default 0.5), ``milp_max_candidates`` (default 300), ``milp_time_limit`` and ``lp_time_limit``
+(s, default 1.5).
 """
 from __future__ import annotations
 
 import time
 
 import numpy as np
-from scipy.optimize import Bounds, LinearConstraint, milp
+from scipy.optimize import Bounds, LinearConstraint, linprog, milp
 from scipy.sparse import csr_matrix
 
 from coverage_nav.planners import common, tsp
@@ -36,7 +39,10 @@ from coverage_nav.planners.base import CoveragePlan, CoverageProblem
 NAME = "convex_sensor_placement"
 BLOCK_SIZE = 0.25           # × r_c, side of a target block (at least 2 px)
 CANDIDATE_SPACING = 0.5     # × r_c, lattice spacing of the candidate poses
+MILP_MAX_CANDIDATES = 300   # larger problems use the LP relaxation
 MILP_TIME_LIMIT = 1.5       # s
+LP_TIME_LIMIT = 1.5         # s
+LP_WEIGHT_FLOOR = 0.1       # candidates with LP value 0 still get this weight
 
 
 def candidates(prep: common.PreparedArea, spacing: float) -> np.ndarray:
@@ -48,30 +54,55 @@ def candidates(prep: common.PreparedArea, spacing: float) -> np.ndarray:
     return np.unique(np.vstack(pts), axis=0)
 
 
+def block_boxes(mask: np.ndarray, block: int) -> tuple:
+    """Blocks of ``block``² pixels holding coverable pixels: (B, 4) bounding boxes
+    (r0, c0, r1, c1) of their coverable pixels, and their (block_row, block_col) index."""
+    h, w = mask.shape
+    nby, nbx = -(-h // block), -(-w // block)
+    pad = np.zeros((nby * block, nbx * block), bool)
+    pad[:h, :w] = mask
+    cube = pad.reshape(nby, block, nbx, block)
+    rows_any, cols_any = cube.any(axis=3), cube.any(axis=1)       # (nby, b, nbx), (nby, nbx, b)
+    has = rows_any.any(axis=1)
+    first = lambda m, ax: np.argmax(m, axis=ax)                     # noqa: E731
+    last = lambda m, ax: m.shape[ax] - 1 - np.argmax(np.flip(m, axis=ax), axis=ax)  # noqa: E731
+    by, bx = np.nonzero(has)
+    r0 = by * block + first(rows_any, 1)[by, bx]
+    r1 = by * block + last(rows_any, 1)[by, bx]
+    c0 = bx * block + first(cols_any, 2)[by, bx]
+    c1 = bx * block + last(cols_any, 2)[by, bx]
+    return np.c_[r0, c0, r1, c1], np.c_[by, bx]
+
+
 def coverage_matrix(prep: common.PreparedArea, cand: np.ndarray, block: int) -> tuple:
-    """Sparse A (blocks × candidates): 1 where the candidate's disc covers every coverable
-    pixel of the block; and the number of blocks. Blocks that no candidate covers whole
+    """Sparse A (blocks × candidates): 1 where the candidate's disc holds the bounding box
+    of the block's coverable pixels (its four corners suffice: a drawn disc is convex
+    along rows and columns); and the number of blocks. Blocks that no candidate covers
     are left out (gap filling takes them)."""
-    h, w = prep.coverable.shape
-    nbx = -(-w // block)
-    block_id = (np.arange(h)[:, None] // block) * nbx + np.arange(w)[None, :] // block
-    need = np.bincount(block_id[prep.coverable], minlength=int(block_id.max()) + 1)
-    ker = common.disc_kernel(prep.rc_px)
-    offsets = np.argwhere(ker) - ker.shape[0] // 2          # q - p for the cells p covers
-    q = (cand[:, None, :] + offsets[None, :, :]).reshape(-1, 2)
-    j = np.repeat(np.arange(len(cand)), len(offsets))
-    ok = (q[:, 0] >= 0) & (q[:, 0] < h) & (q[:, 1] >= 0) & (q[:, 1] < w)
-    q, j = q[ok], j[ok]
-    hit = prep.coverable[q[:, 0], q[:, 1]]
-    q, j = q[hit], j[hit]
-    # count, per (candidate, block), the block's coverable pixels the disc covers
-    keys, counts = np.unique(j.astype(np.int64) * len(need) + block_id[q[:, 0], q[:, 1]],
-                             return_counts=True)
-    cj, cb = keys // len(need), keys % len(need)
-    whole = counts == need[cb]
-    used, rows = np.unique(cb[whole], return_inverse=True)
-    a = csr_matrix((np.ones(len(rows)), (rows, cj[whole])), shape=(len(used), len(cand)))
-    return a, int((need > 0).sum())
+    boxes, index = block_boxes(prep.coverable, block)
+    lookup = -np.ones(index.max(axis=0) + 1, int)
+    lookup[index[:, 0], index[:, 1]] = np.arange(len(index))
+    ker = common.disc_kernel(prep.rc_px).astype(bool)
+    k = ker.shape[0] // 2
+    m = k // block + 2                                  # blocks a disc can reach
+    d = np.arange(-m, m + 1)
+    near = np.stack(np.meshgrid(d, d, indexing="ij"), -1).reshape(-1, 2)
+    cb = (cand // block)[:, None, :] + near[None, :, :]            # (M, n, 2) block index
+    j = np.repeat(np.arange(len(cand)), len(near))
+    cb = cb.reshape(-1, 2)
+    ok = (cb >= 0).all(axis=1) & (cb[:, 0] < lookup.shape[0]) & (cb[:, 1] < lookup.shape[1])
+    i = np.full(len(cb), -1)
+    i[ok] = lookup[cb[ok, 0], cb[ok, 1]]
+    j, i = j[i >= 0], i[i >= 0]
+    inside = np.ones(len(i), bool)
+    for rr, cc in ((0, 1), (0, 3), (2, 1), (2, 3)):    # the four box corners
+        o = boxes[i][:, [rr, cc]] - cand[j] + k         # q - p, as a kernel index
+        fits = (o >= 0).all(axis=1) & (o <= 2 * k).all(axis=1)
+        inside &= fits
+        inside[fits] &= ker[o[fits, 0], o[fits, 1]]
+    used, rows = np.unique(i[inside], return_inverse=True)
+    a = csr_matrix((np.ones(len(rows)), (rows, j[inside])), shape=(len(used), len(cand)))
+    return a, len(boxes)
 
 
 def greedy_cover(a: csr_matrix) -> np.ndarray:
@@ -103,17 +134,43 @@ def drop_redundant(a, chosen) -> np.ndarray:
     return np.asarray(keep, int)
 
 
-def set_cover(a: csr_matrix, time_limit: float) -> tuple:
-    """Minimum set cover by MILP (HiGHS). A MILP stopped by its time limit may hold a
-    poor incumbent, so the greedy cover is computed too and the smaller one is kept."""
+def lp_rounding(a: csr_matrix, x: np.ndarray) -> np.ndarray:
+    """Greedy set cover whose gains are weighted by the LP relaxation's values x_j."""
+    a = a.tocsc()
+    left = np.ones(a.shape[0], bool)
+    chosen = []
+    weight = x + LP_WEIGHT_FLOOR
+    while left.any():
+        j = int(np.argmax((a.T @ left.astype(float)) * weight))
+        chosen.append(j)
+        left[a[:, j].nonzero()[0]] = False
+    return drop_redundant(a, chosen)
+
+
+def set_cover(a: csr_matrix, prep: common.PreparedArea) -> tuple:
+    """Set cover  min Σ x_j  s.t.  A x ≥ 1,  x ∈ {0, 1}.
+
+    Small problems: the integer programme itself (scipy.optimize.milp, HiGHS branch and
+    bound). Larger ones, where HiGHS needs minutes: its LP relaxation (HiGHS interior
+    point) rounded by an LP-weighted greedy; the plain greedy cover when the LP does not
+    finish in time. The smallest cover found is kept. Returns (chosen, how)."""
     n = a.shape[1]
-    greedy = greedy_cover(a)
-    res = milp(c=np.ones(n), constraints=LinearConstraint(a, lb=1.0, ub=np.inf),
-               integrality=np.ones(n), bounds=Bounds(0.0, 1.0),
-               options={"time_limit": time_limit, "mip_rel_gap": 0.02})
-    if res.x is not None and (res.x > 0.5).sum() <= len(greedy):
-        return np.nonzero(res.x > 0.5)[0], f"milp: {res.message.strip()}"
-    return greedy, f"greedy ({len(greedy)} poses; milp: {res.message.strip()})"
+    best, how = greedy_cover(a), "greedy"
+    if n <= prep.param("milp_max_candidates", MILP_MAX_CANDIDATES):
+        res = milp(c=np.ones(n), constraints=LinearConstraint(a, lb=1.0, ub=np.inf),
+                   integrality=np.ones(n), bounds=Bounds(0.0, 1.0),
+                   options={"time_limit": prep.param("milp_time_limit", MILP_TIME_LIMIT)})
+        if res.x is not None and (res.x > 0.5).sum() <= len(best):
+            return np.nonzero(res.x > 0.5)[0], f"milp: {res.message.strip()}"
+        return best, how
+    lp = linprog(np.ones(n), A_ub=-a, b_ub=-np.ones(a.shape[0]), bounds=(0.0, 1.0),
+                 method="highs-ipm", options={"time_limit": prep.param("lp_time_limit", LP_TIME_LIMIT)})
+    if lp.status == 0:
+        rounded = lp_rounding(a, lp.x)
+        if len(rounded) < len(best):
+            best, how = rounded, "lp rounding"
+        how += f" (lp bound {lp.fun:.1f})"
+    return best, how
 
 
 def plan(problem: CoverageProblem) -> CoveragePlan:
@@ -122,7 +179,7 @@ def plan(problem: CoverageProblem) -> CoveragePlan:
     block = max(2, int(round(prep.param("block_size", BLOCK_SIZE) * prep.rc_px)))
     cand = candidates(prep, prep.param("candidate_spacing", CANDIDATE_SPACING) * prep.rc_px)
     a, n_blocks = coverage_matrix(prep, cand, block)
-    chosen, how = set_cover(a, prep.param("milp_time_limit", MILP_TIME_LIMIT))
+    chosen, how = set_cover(a, prep)
     poses = cand[chosen]
     poses = poses[np.any(poses != np.asarray(prep.start_rc), axis=1)]
     nodes = np.vstack([np.asarray(prep.start_rc)[None, :], poses])

@@ -70,7 +70,7 @@ def _two_opt_pass(dist, order, pos, neigh) -> bool:
     return improved
 
 
-def _or_opt_move(dist, order, i, length, neigh):
+def _or_opt_move(dist, order, pos, i, length, neigh):
     """Best relocation of order[i:i+length] next to a neighbour of its ends, or None."""
     n = len(order)
     seg = order[i:i + length]
@@ -83,7 +83,7 @@ def _or_opt_move(dist, order, i, length, neigh):
         for u in neigh[end]:
             if u in inside:
                 continue
-            k = int(np.nonzero(order == u)[0][0])
+            k = int(pos[u])
             for kk in (k - 1, k):           # gap (order[kk], order[kk+1])
                 if kk < 0 or i - 1 <= kk <= i + length - 1:
                     continue
@@ -99,13 +99,15 @@ def _or_opt_move(dist, order, i, length, neigh):
 
 def _or_opt_pass(dist, order, neigh) -> tuple:
     improved = False
+    pos = np.empty(len(order), int)
+    pos[order] = np.arange(len(order))
     i = 1
     while i < len(order):
         moved = False
         for length in (1, 2, 3):
             if i + length > len(order):
                 break
-            move = _or_opt_move(dist, order, i, length, neigh)
+            move = _or_opt_move(dist, order, pos, i, length, neigh)
             if move is None:
                 continue
             kk, flip = move
@@ -113,6 +115,7 @@ def _or_opt_pass(dist, order, neigh) -> tuple:
             rest = np.r_[order[:i], order[i + length:]]
             at = kk + 1 if kk < i else kk + 1 - length
             order = np.r_[rest[:at], seg, rest[at:]]
+            pos[order] = np.arange(len(order))
             improved = moved = True
             break
         if not moved:
