@@ -19,6 +19,16 @@ target_include_directories(cn_localizer_core PUBLIC ${CN_LOC_DIR}/../../include 
 add_library(cn_localizer_testing STATIC ${CN_LOC_DIR}/testing/synthetic.cpp)
 target_link_libraries(cn_localizer_testing cn_localizer_core)
 
+add_executable(localizer_bench ${CN_LOC_DIR}/bench/bench_main.cpp)
+target_link_libraries(localizer_bench cn_localizer_testing)
+
+if(DEFINED CATKIN_DEVEL_PREFIX)
+  add_executable(localizer ${CN_LOC_DIR}/ros/localizer_node.cpp ${CN_LOC_DIR}/ros/conversions.cpp
+                           ${CN_LOC_DIR}/ros/node_params.cpp)
+  target_link_libraries(localizer cn_localizer_core ${catkin_LIBRARIES})
+  add_dependencies(localizer ${catkin_EXPORTED_TARGETS})
+endif()
+
 if(CATKIN_ENABLE_TESTING)
   foreach(part likelihood_field motion_model laser_model particle_filter convergence)
     catkin_add_gtest(test_localizer_${part} ${CN_LOC_TEST_DIR}/test_${part}.cpp)

@@ -1,0 +1,128 @@
+// localizer_bench: time per filter update and accuracy of the localizer core on a
+// synthetic drive (ray-cast 512-beam scans, drifting skid-steer odometry).
+//   localizer_bench [--map FILE --waypoints "x,y;x,y;..."] [--particles 500] [--beams 60]
+//                   [--laps 2] [--seed 1] [--json]
+// FILE: "width height resolution origin_x origin_y\n" then width*height int8 cells
+// (scripts/bench_localizer writes it from a map_server YAML). Without --map: a 12 x 10 m room.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "coverage_nav/localizer/localizer.hpp"
+#include "coverage_nav/localizer/testing/synthetic.hpp"
+
+using namespace coverage_nav::localizer;
+using namespace coverage_nav::localizer::synthetic;
+
+namespace {
+
+struct Options {
+  std::string map_file;
+  std::string waypoints = "1.5,1.5;10,1.5;10,8;6,4.5;1.5,8";
+  int particles = 500;
+  int beams = 60;
+  int laps = 2;
+  int seed = 1;
+  bool json = false;
+};
+
+bool parse(int argc, char** argv, Options& o) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    const bool has_value = i + 1 < argc;
+    if (a == "--json") o.json = true;
+    else if (a == "--map" && has_value) o.map_file = argv[++i];
+    else if (a == "--waypoints" && has_value) o.waypoints = argv[++i];
+    else if (a == "--particles" && has_value) o.particles = std::atoi(argv[++i]);
+    else if (a == "--beams" && has_value) o.beams = std::atoi(argv[++i]);
+    else if (a == "--laps" && has_value) o.laps = std::atoi(argv[++i]);
+    else if (a == "--seed" && has_value) o.seed = std::atoi(argv[++i]);
+    else return false;
+  }
+  return o.particles > 0 && o.beams > 0 && o.laps > 0;
+}
+
+bool readMap(const std::string& path, GridMap& map) {
+  std::ifstream in(path, std::ios::binary);
+  GridGeometry& g = map.geometry;
+  if (!(in >> g.width >> g.height >> g.resolution >> g.origin_x >> g.origin_y)) return false;
+  in.get();  // the newline before the cells
+  map.occupancy.resize(static_cast<size_t>(g.width) * g.height);
+  in.read(reinterpret_cast<char*>(map.occupancy.data()), map.occupancy.size());
+  return static_cast<size_t>(in.gcount()) == map.occupancy.size();
+}
+
+std::vector<Pose2D> parseWaypoints(const std::string& text) {
+  std::vector<Pose2D> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ';')) {
+    Pose2D p;
+    if (std::sscanf(item.c_str(), "%lf,%lf", &p.x, &p.y) == 2) out.push_back(p);
+  }
+  return out;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options opt;
+  if (!parse(argc, argv, opt)) {
+    std::fprintf(stderr, "usage: localizer_bench [--map FILE --waypoints \"x,y;...\"] "
+                         "[--particles N] [--beams N] [--laps N] [--seed N] [--json]\n");
+    return 2;
+  }
+  GridMap map = makeRoom(12.0, 10.0, 0.05);
+  if (!opt.map_file.empty() && !readMap(opt.map_file, map)) {
+    std::fprintf(stderr, "localizer_bench: cannot read map file %s\n", opt.map_file.c_str());
+    return 1;
+  }
+  const std::vector<Pose2D> loop = parseWaypoints(opt.waypoints);
+  if (loop.size() < 2) {
+    std::fprintf(stderr, "localizer_bench: need at least two waypoints\n");
+    return 2;
+  }
+  std::vector<Pose2D> route;
+  for (int lap = 0; lap < opt.laps; ++lap) route.insert(route.end(), loop.begin(), loop.end());
+  Drive drive;
+  drive.truth = driveWaypoints(route, 1.0, 1.0, drive.dt);
+  // A fixed particle count, so the timing is for exactly that many.
+  LocalizerParams params;
+  params.filter.min_particles = params.filter.max_particles = opt.particles;
+  params.laser.max_beams = opt.beams;
+  params.seed = opt.seed;
+  Localizer loc(params);
+  loc.setMap(map.geometry, map.occupancy);
+  loc.setPose(drive.truth.front(), Eigen::Vector3d(0.01, 0.01, 0.003).asDiagonal());
+  const DriveLog log = replayDrive(loc, map, drive, SensorSetup{}, opt.seed);
+
+  double sum_pos = 0, sum_yaw = 0, max_pos = 0;
+  for (size_t i = 0; i < log.t.size(); ++i) {
+    sum_pos += log.pos_error[i];
+    sum_yaw += log.yaw_error[i];
+    max_pos = std::max(max_pos, log.pos_error[i]);
+  }
+  const double n = static_cast<double>(log.t.size());
+  std::printf("drive: %.0f s, %zu scans, %zu filter updates, %d particles, %d beams\n",
+              log.t.back(), log.t.size(), log.update_ms.size(), opt.particles, opt.beams);
+  std::printf("update: %.3f ms median\n", median(log.update_ms));
+  std::printf("error: mean %.4f m, mean yaw %.3f deg, max %.4f m; odometry at the end %.3f m\n",
+              sum_pos / n, sum_yaw / n * 180.0 / M_PI, max_pos, log.odom_error.back());
+  if (opt.json)
+    std::printf("{\"update_ms\": %.4f, \"mean_error_m\": %.4f, \"mean_yaw_error_deg\": %.4f, "
+                "\"max_error_m\": %.4f, \"final_odom_error_m\": %.4f, \"particles\": %d, "
+                "\"beams\": %d, \"updates\": %zu}\n",
+                median(log.update_ms), sum_pos / n, sum_yaw / n * 180.0 / M_PI, max_pos,
+                log.odom_error.back(), opt.particles, opt.beams, log.update_ms.size());
+  return 0;
+}
