@@ -1,6 +1,6 @@
 # Simulator parameters (what the simulator ADDS to the world; the noise a localizer
 # ASSUMES lives in its own config). Read by coverage_nav.sim.settings.load_sim_config.
-rtf: 0.0                     # 1, real-time factor of the ROS node: 1 real time, N faster, 0 as fast as possible
+rtf: 1.0                     # 1, real-time factor of the ROS node: 1 real time, N faster, 0 as fast as possible
 dt: 0.02                     # s, physics step of sim time
 seed: 0                      # 1, seed of every random draw (odometry, lidar noise, dust, self-hits)
 watchdog_timeout: 0.5        # s, the base stops when no valid /cmd_vel came for this long

@@ -2,11 +2,11 @@
      roslaunch coverage_nav sim.launch world:=circuit rtf:=0 lidar:=64x1024 fake_localization:=true -->
 <launch>
   <arg name="world" default="simple"/>                 <!-- maps/<world>.world.yaml, or a path -->
-  <arg name="rtf" default="1.0"/>                      <!-- 1 real time, N faster, 0 as fast as possible -->
+  <arg name="rtf" default=""/>                         <!-- 1 real time, N faster, 0 as fast as possible; "" = config/sim.yaml -->
   <arg name="fake_localization" default="false"/>      <!-- TF map->odom from the ground truth -->
-  <arg name="lidar" default="32x512"/>                 <!-- lidar profile: 32x512, 64x1024, 128x2048 -->
+  <arg name="lidar" default=""/>                       <!-- 32x512, 64x1024, 128x2048; "" = config/robot.yaml -->
   <arg name="headless" default="true"/>                <!-- no viewer exists: the sim is always headless -->
-  <arg name="seed" default="0"/>
+  <arg name="seed" default=""/>                        <!-- "" = config/sim.yaml -->
   <arg name="report_dir" default=""/>                  <!-- coverage + trajectory PNGs on shutdown -->
   <arg name="map_server" default="true"/>              <!-- serve the world's map on /map -->
 

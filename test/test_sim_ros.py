@@ -127,3 +127,40 @@ def test_sim_node_refuses_a_bad_world_and_exits(ros, tmp_path):
                      {"PYTHONPATH": os.path.join(ROOT, "src") + os.pathsep + os.environ.get("PYTHONPATH", "")})
     assert proc.wait(30) == 1
     assert "field 'map'" in ros.log("sim_bad")
+
+
+def _rospack_finds_the_package(env) -> bool:
+    import subprocess
+    try:
+        return subprocess.run(["rospack", "find", "coverage_nav"], env=env, capture_output=True,
+                              timeout=20).returncode == 0
+    except (OSError, subprocess.TimeoutExpired):
+        return False
+
+
+def test_sim_launch_starts_headless_with_its_own_master_and_publishes(ros):
+    """roslaunch coverage_nav sim.launch (use_sim_time true), on a master of its own so
+    that /use_sim_time does not leak into the other tests' master."""
+    import subprocess
+    from coverage_nav.ros.processes import free_port
+    port = free_port()
+    env = dict(ros.env, ROS_MASTER_URI=f"http://127.0.0.1:{port}")
+    if not _rospack_finds_the_package(env):
+        pytest.skip("coverage_nav is not on ROS_PACKAGE_PATH (source env.sh after make setup)")
+    ros.spawn(["roslaunch", "-p", str(port), "coverage_nav", "sim.launch", "world:=circuit",
+               "rtf:=0", "fake_localization:=true", "map_server:=false"], "sim_launch",
+              {"ROS_MASTER_URI": env["ROS_MASTER_URI"]})
+    wanted = {"/clock", "/odom", "/ground_truth/odom", "/ouster/points", "/sim/points_labeled",
+              "/sim/collisions", "/ground_truth/coverage_percent", "/tf", "/tf_static"}
+    topics, end = set(), time.time() + 40
+    while time.time() < end and not wanted <= topics:
+        out = subprocess.run(["rostopic", "list"], env=env, capture_output=True, text=True, timeout=20)
+        topics = set(out.stdout.split())
+        time.sleep(0.5)
+    assert wanted <= topics, f"missing {wanted - topics}\n" + ros.log("sim_launch")
+    out = subprocess.run(["rosparam", "get", "/use_sim_time"], env=env, capture_output=True,
+                         text=True, timeout=20)
+    assert out.stdout.strip() == "true"
+    out = subprocess.run(["rostopic", "echo", "-n", "1", "/sim/collisions"], env=env,
+                         capture_output=True, text=True, timeout=30)
+    assert "data: 0" in out.stdout, out.stdout + out.stderr

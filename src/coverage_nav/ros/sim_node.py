@@ -39,16 +39,23 @@ except ImportError:  # pragma: no cover - depends on the build
 STATUS_PERIOD = 1.0   # s of sim time between coverage / collision status messages
 
 
+def _param(name: str, default):
+    """A private parameter; unset or "" means the config file's value (``default``), so
+    launch files need not repeat the defaults of config/*.yaml."""
+    value = rospy.get_param("~" + name, "")
+    return default if value == "" else value
+
+
 class SimNode:
     def __init__(self):
-        robot = load_robot_config(rospy.get_param("~robot_config", "") or None)
-        config = load_sim_config(rospy.get_param("~sim_config", "") or None)
-        self.rtf = float(rospy.get_param("~rtf", config.rtf))
+        robot = load_robot_config(_param("robot_config", None))
+        config = load_sim_config(_param("sim_config", None))
+        self.rtf = float(_param("rtf", config.rtf))
         world = load_world(rospy.get_param("~world"), robot.footprint)
-        self.sim = Simulator(world, robot, config, lidar_profile=rospy.get_param("~lidar", "") or None,
-                             seed=rospy.get_param("~seed", config.seed))
-        self.fake_localization = bool(rospy.get_param("~fake_localization", False))
-        self.report_dir = rospy.get_param("~report_dir", "")
+        self.sim = Simulator(world, robot, config, lidar_profile=_param("lidar", None),
+                             seed=int(_param("seed", config.seed)))
+        self.fake_localization = bool(_param("fake_localization", False))
+        self.report_dir = _param("report_dir", "")
         self.frame = self.sim.robot.lidar.frame_id
         self.lock = threading.Lock()
         self.pubs = {
@@ -160,7 +167,7 @@ def main() -> int:
     rospy.init_node("sim")
     try:
         node = SimNode()
-    except (WorldFormatError, RobotConfigError, SimConfigError, KeyError) as exc:
+    except (WorldFormatError, RobotConfigError, SimConfigError, KeyError, ValueError) as exc:
         rospy.logfatal("sim: cannot start: %s", exc)
         return 1
     rospy.loginfo("sim: world %s, lidar %s, rtf %s, fake_localization %s", node.sim.world.name,

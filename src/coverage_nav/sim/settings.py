@@ -32,7 +32,7 @@ class LidarNoise:
 
 @dataclass
 class SimConfig:
-    rtf: float = 0.0
+    rtf: float = 1.0                 # real-time factor of the node (0: as fast as possible)
     dt: float = 0.02
     seed: int = 0
     watchdog_timeout: float = 0.5
