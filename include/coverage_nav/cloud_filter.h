@@ -1,0 +1,115 @@
+// Point-cloud filter core (ROS-free): a 3-D lidar cloud in, the obstacle points out.
+//
+// Stages, in the order they run (each is a plain function or class, tested on its own):
+//   1. validity: NaN / zero-range points dropped, range band [min_range, max_range] from the
+//      sensor origin;
+//   2. outlier removal on the range image (an organized cloud keeps the sensor's rows and
+//      columns): a return with no neighbour pixel at a similar range is isolated (dust,
+//      spurious returns). Unorganized clouds fall back to a voxel-neighbourhood count;
+//   3. transform into the target frame (base_link) and CropBox removal of the robot's body;
+//   4. local ground estimation (GroundEstimator: a RANSAC plane with slope tolerance plus a
+//      grid of local minima of the residual; in organized clouds, returns on vertical
+//      structures - two beams of a column one above the other - do not vote), then the band
+//      [min_obstacle_height, max_obstacle_height] above the local ground;
+//   5. VoxelGrid: one real point per voxel, the one nearest the robot (keeps scans exact);
+//   6. the flat cloud (z = 0), de-duplicated on a 2-D grid of the same size.
+// The custom stages replace PCL's filters of the same name because those (kd-tree radius
+// search, sort-based VoxelGrid) do not fit the latency budget of 3 ms per 32x512 cloud.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include "coverage_nav/ground_estimator.h"
+#include "coverage_nav/voxel_hash.h"
+
+namespace coverage_nav {
+
+using Cloud = pcl::PointCloud<pcl::PointXYZ>;
+
+/// All parameters of the filter; defaults equal config/cloud_filter.yaml (a test checks it).
+struct CloudFilterParams {
+  // validity and range band, measured from the sensor origin
+  double min_range = 0.3;   ///< m, closer returns are dropped
+  double max_range = 35.0;  ///< m, farther returns are dropped
+  // outlier removal
+  bool outlier_removal = true;
+  int outlier_min_neighbors = 1;          ///< 1, neighbours needed to keep a return
+  double outlier_range_tolerance = 0.2;   ///< m, absolute part of "a similar range"
+  double outlier_range_ratio = 0.05;      ///< 1, relative part (of the range)
+  double outlier_radius = 0.3;            ///< m, neighbourhood for unorganized clouds
+  double outlier_max_range = 10.0;        ///< m, unorganized: farther points are not tested
+  // robot body (CropBox in the target frame)
+  double body_min_x = -0.40, body_max_x = 0.40;  ///< m, footprint bounds
+  double body_min_y = -0.42, body_max_y = 0.42;  ///< m
+  double body_min_z = -0.30, body_max_z = 0.60;  ///< m, below the wheels up to the sensor
+  double footprint_padding = 0.10;               ///< m, added on x and y
+  // height band above the local ground
+  double min_obstacle_height = 0.15;  ///< m
+  double max_obstacle_height = 2.0;   ///< m
+  GroundParams ground;
+  // down-sampling
+  double voxel_size = 0.05;  ///< m, edge of the VoxelGrid cube and of the 2-D grid
+};
+
+/// Each stage's output, filled only when asked for (debug topics).
+struct FilterStages {
+  Cloud valid;      ///< sensor frame: finite, in the range band, not isolated
+  Cloud cropped;    ///< target frame: body removed
+  Cloud obstacles;  ///< target frame: in the height band, before the VoxelGrid
+};
+
+/// Sizes after each stage of the last call (for logs and tests).
+struct FilterCounts {
+  std::size_t input = 0, valid = 0, cropped = 0, obstacles = 0, voxels = 0, flat = 0;
+};
+
+/// Drops invalid points: non-finite, zero, outside [min_range, max_range]. Keeps the layout.
+/// @return a mask, 1 where the point is valid.
+std::vector<uint8_t> validMask(const Cloud& cloud, double min_range, double max_range);
+
+/// Clears (sets to 0) the mask of isolated returns. Organized clouds (height > 1) compare
+/// each return with its 8 neighbour pixels (columns wrap around 360 degrees); unorganized
+/// ones count points in the 3x3x3 voxels of size outlier_radius around each point.
+void removeIsolated(const Cloud& cloud, const CloudFilterParams& p, std::vector<uint8_t>& mask);
+
+/// True if a target-frame point lies in the robot's body box (with footprint_padding).
+bool inBody(const CloudFilterParams& p, float x, float y, float z);
+
+class CloudFilter {
+ public:
+  explicit CloudFilter(const CloudFilterParams& params = CloudFilterParams());
+
+  /// Runs every stage.
+  /// @param sensor_cloud  points in the sensor frame (organized or not; NaN = no return)
+  /// @param sensor_to_target  pose of the sensor in the target frame (base_link)
+  /// @param obstacles  out: 3-D obstacle points in the target frame, one per voxel
+  /// @param flat  out: the same on z = 0, one per 2-D cell
+  /// @param stages  out, optional: each stage's cloud
+  void filter(const Cloud& sensor_cloud, const Eigen::Isometry3f& sensor_to_target,
+              Cloud& obstacles, Cloud& flat, FilterStages* stages = nullptr);
+
+  const CloudFilterParams& params() const { return params_; }
+  const GroundEstimator& ground() const { return ground_; }
+  const FilterCounts& counts() const { return counts_; }
+
+ private:
+  void transformAndCrop(const Cloud& in, const Eigen::Isometry3f& sensor_to_target, const std::vector<uint8_t>& mask,
+                        FilterStages* stages);
+  std::vector<uint8_t> verticalMask(const Cloud& in, const std::vector<uint8_t>& mask) const;
+
+  CloudFilterParams params_;
+  GroundEstimator ground_;
+  VoxelHash voxels_;
+  FilterCounts counts_;
+  // Reused between calls to avoid allocations.
+  Cloud cropped_;                     // target frame, body removed
+  std::vector<uint8_t> candidates_;   // per cropped_ point: may be ground
+  std::vector<Eigen::Vector3f> base_;  // per input point: target-frame position
+};
+
+}  // namespace coverage_nav

@@ -1,0 +1,33 @@
+// LaserScan binning of a flat obstacle cloud, as pointcloud_to_laserscan does it: the nearest
+// point of each angular bin, range limits, and empty bins set to +inf (use_inf) or to
+// range_max + inf_epsilon.
+#pragma once
+
+#include <vector>
+
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+namespace coverage_nav {
+
+/// Scan geometry; names and meaning as in pointcloud_to_laserscan.
+struct ScanParams {
+  double angle_min = -M_PI;              ///< rad, first bin's angle
+  double angle_max = M_PI;               ///< rad, last angle covered
+  double angle_increment = M_PI / 180.;  ///< rad, bin width (1 deg: >= the lidar's column spacing)
+  double range_min = 0.3;                ///< m, nearer points are ignored
+  double range_max = 35.0;               ///< m, farther points are ignored
+  bool use_inf = true;                   ///< empty bins: +inf (true) or range_max + inf_epsilon
+  double inf_epsilon = 1.0;              ///< m, added to range_max when use_inf is false
+
+  /// Number of bins, ceil((angle_max - angle_min) / angle_increment) as the reference node.
+  int size() const;
+  /// The value of an empty bin.
+  float emptyRange() const;
+};
+
+/// Bins the points' (x, y) around the origin; z is ignored.
+/// @param ranges  out: size() ranges in m
+void binScan(const pcl::PointCloud<pcl::PointXYZ>& points, const ScanParams& params, std::vector<float>& ranges);
+
+}  // namespace coverage_nav

@@ -1,0 +1,205 @@
+#include "coverage_nav/cloud_filter.h"
+
+#include <cmath>
+
+namespace coverage_nav {
+
+namespace {
+
+inline float norm3(const pcl::PointXYZ& p) { return std::sqrt(p.x * p.x + p.y * p.y + p.z * p.z); }
+
+inline bool similarRange(float r, float rn, const CloudFilterParams& p) {
+  return std::abs(r - rn) <= p.outlier_range_tolerance + p.outlier_range_ratio * r;
+}
+
+// Organized cloud: rows are beams (rings), columns azimuths that wrap around.
+void removeIsolatedOrganized(const Cloud& cloud, const CloudFilterParams& p, std::vector<uint8_t>& mask) {
+  const int h = static_cast<int>(cloud.height), w = static_cast<int>(cloud.width);
+  std::vector<float> range(cloud.size(), 0.f);
+  for (std::size_t i = 0; i < cloud.size(); ++i)
+    if (mask[i]) range[i] = norm3(cloud.points[i]);
+  std::vector<uint8_t> keep(mask);
+  for (int r = 0; r < h; ++r) {
+    for (int c = 0; c < w; ++c) {
+      const int idx = r * w + c;
+      if (!mask[idx]) continue;
+      int found = 0;
+      for (int dr = -1; dr <= 1 && found < p.outlier_min_neighbors; ++dr) {
+        const int rr = r + dr;
+        if (rr < 0 || rr >= h) continue;
+        for (int dc = -1; dc <= 1; ++dc) {
+          if (dr == 0 && dc == 0) continue;
+          const int cc = (c + dc + w) % w;
+          const int n = rr * w + cc;
+          if (mask[n] && similarRange(range[idx], range[n], p)) ++found;
+        }
+      }
+      if (found < p.outlier_min_neighbors) keep[idx] = 0;
+    }
+  }
+  mask.swap(keep);
+}
+
+// Unorganized cloud: count points in the 27 voxels around each one. Beyond
+// outlier_max_range the beams are farther apart than the voxel, so the test would remove
+// every real far return: those points are kept untested.
+void removeIsolatedUnorganized(const Cloud& cloud, const CloudFilterParams& p, std::vector<uint8_t>& mask) {
+  const float inv = static_cast<float>(1.0 / p.outlier_radius);
+  VoxelHash hash;
+  hash.reset(cloud.size());
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    if (!mask[i]) continue;
+    const auto& q = cloud.points[i];
+    bool inserted;
+    ++hash.value(hash.slot(VoxelHash::key(q.x, q.y, q.z, inv), inserted));
+  }
+  const float max_r = static_cast<float>(p.outlier_max_range);
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    if (!mask[i]) continue;
+    const auto& q = cloud.points[i];
+    if (norm3(q) > max_r) continue;
+    const int ix = static_cast<int>(std::floor(q.x * inv)), iy = static_cast<int>(std::floor(q.y * inv)),
+              iz = static_cast<int>(std::floor(q.z * inv));
+    uint32_t count = 0;
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) count += hash.find(VoxelHash::key(ix + dx, iy + dy, iz + dz), 0);
+    if (count < static_cast<uint32_t>(p.outlier_min_neighbors) + 1) mask[i] = 0;  // +1: itself
+  }
+}
+
+// Keeps one point per cell of `hash` (2-D when flat): the one nearest the robot, so that a
+// scan binned from the result keeps the nearest return of every direction.
+void voxelNearest(const Cloud& in, float size, bool flat, VoxelHash& hash, Cloud& out) {
+  // A size of 0 turns the grid off; a tiny one still works (keys hold +-2^20 cells).
+  const float inv = size > 0.f ? 1.f / size : 1e4f;
+  hash.reset(in.size());
+  out.clear();
+  for (std::size_t i = 0; i < in.size(); ++i) {
+    const auto& q = in.points[i];
+    const uint64_t k = VoxelHash::key(q.x, q.y, flat ? 0.f : q.z, inv);
+    bool inserted;
+    const std::size_t s = hash.slot(k, inserted);
+    if (inserted) {
+      hash.value(s) = static_cast<uint32_t>(out.size());
+      out.push_back(pcl::PointXYZ(q.x, q.y, flat ? 0.f : q.z));
+      continue;
+    }
+    auto& kept = out.points[hash.value(s)];
+    if (q.x * q.x + q.y * q.y < kept.x * kept.x + kept.y * kept.y) kept = pcl::PointXYZ(q.x, q.y, flat ? 0.f : q.z);
+  }
+  out.width = static_cast<uint32_t>(out.size());
+  out.height = 1;
+  out.is_dense = true;
+}
+
+}  // namespace
+
+std::vector<uint8_t> validMask(const Cloud& cloud, double min_range, double max_range) {
+  std::vector<uint8_t> mask(cloud.size(), 0);
+  const float r0 = static_cast<float>(min_range * min_range), r1 = static_cast<float>(max_range * max_range);
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const auto& q = cloud.points[i];
+    const float r2 = q.x * q.x + q.y * q.y + q.z * q.z;  // NaN fails both comparisons
+    mask[i] = r2 >= r0 && r2 <= r1 && r2 > 0.f;
+  }
+  return mask;
+}
+
+void removeIsolated(const Cloud& cloud, const CloudFilterParams& p, std::vector<uint8_t>& mask) {
+  if (p.outlier_min_neighbors <= 0 || cloud.empty()) return;
+  const bool organized = cloud.height > 1 && static_cast<std::size_t>(cloud.width) * cloud.height == cloud.size();
+  if (organized)
+    removeIsolatedOrganized(cloud, p, mask);
+  else
+    removeIsolatedUnorganized(cloud, p, mask);
+}
+
+bool inBody(const CloudFilterParams& p, float x, float y, float z) {
+  const double pad = p.footprint_padding;
+  return x >= p.body_min_x - pad && x <= p.body_max_x + pad && y >= p.body_min_y - pad &&
+         y <= p.body_max_y + pad && z >= p.body_min_z && z <= p.body_max_z;
+}
+
+CloudFilter::CloudFilter(const CloudFilterParams& params) : params_(params), ground_(params.ground) {}
+
+void CloudFilter::transformAndCrop(const Cloud& in, const Eigen::Isometry3f& sensor_to_target,
+                                   const std::vector<uint8_t>& mask, FilterStages* stages) {
+  const Eigen::Matrix3f rot = sensor_to_target.linear();
+  const Eigen::Vector3f t = sensor_to_target.translation();
+  base_.resize(in.size());
+  for (std::size_t i = 0; i < in.size(); ++i) {
+    if (!mask[i]) continue;
+    const auto& q = in.points[i];
+    base_[i] = rot * Eigen::Vector3f(q.x, q.y, q.z) + t;
+  }
+  const std::vector<uint8_t> vertical = verticalMask(in, mask);
+  cropped_.clear();
+  candidates_.clear();
+  cropped_.reserve(in.size());
+  candidates_.reserve(in.size());
+  if (stages) stages->valid.clear();
+  for (std::size_t i = 0; i < in.size(); ++i) {
+    if (!mask[i]) continue;
+    ++counts_.valid;
+    if (stages) stages->valid.push_back(in.points[i]);
+    const Eigen::Vector3f& b = base_[i];
+    if (inBody(params_, b.x(), b.y(), b.z())) continue;
+    cropped_.push_back(pcl::PointXYZ(b.x(), b.y(), b.z()));
+    candidates_.push_back(vertical.empty() || !vertical[i]);
+  }
+  counts_.cropped = cropped_.size();
+}
+
+// Organized clouds: a return whose neighbour pixel in the same column (the beam above or
+// below) sits at nearly the same horizontal distance but clearly higher or lower belongs to
+// a vertical structure. Empty when the cloud is unorganized.
+std::vector<uint8_t> CloudFilter::verticalMask(const Cloud& in, const std::vector<uint8_t>& mask) const {
+  std::vector<uint8_t> vertical;
+  const std::size_t w = in.width, h = in.height;
+  if (h < 2 || w * h != in.size()) return vertical;
+  vertical.assign(in.size(), 0);
+  const float step = static_cast<float>(params_.ground.ground_max_step);
+  const float slope = static_cast<float>(std::tan(params_.ground.ground_max_step_angle * M_PI / 180.0));
+  for (std::size_t r = 0; r + 1 < h; ++r) {
+    for (std::size_t c = 0; c < w; ++c) {
+      const std::size_t i = r * w + c, j = i + w;
+      if (!mask[i] || !mask[j]) continue;
+      const Eigen::Vector3f d = base_[i] - base_[j];
+      const float dz = std::abs(d.z());
+      if (dz > step && dz > slope * std::hypot(d.x(), d.y())) vertical[i] = vertical[j] = 1;
+    }
+  }
+  return vertical;
+}
+
+void CloudFilter::filter(const Cloud& sensor_cloud, const Eigen::Isometry3f& sensor_to_target, Cloud& obstacles,
+                         Cloud& flat, FilterStages* stages) {
+  counts_ = FilterCounts();
+  counts_.input = sensor_cloud.size();
+  std::vector<uint8_t> mask = validMask(sensor_cloud, params_.min_range, params_.max_range);
+  if (params_.outlier_removal) removeIsolated(sensor_cloud, params_, mask);
+
+  transformAndCrop(sensor_cloud, sensor_to_target, mask, stages);
+  ground_.estimate(cropped_, &candidates_);
+  Cloud band;
+  band.reserve(cropped_.size());
+  const float h0 = static_cast<float>(params_.min_obstacle_height), h1 = static_cast<float>(params_.max_obstacle_height);
+  for (const auto& q : cropped_.points) {
+    const float h = ground_.heightAbove(q.x, q.y, q.z);
+    if (h >= h0 && h <= h1) band.push_back(q);
+  }
+  counts_.obstacles = band.size();
+
+  const float voxel = static_cast<float>(params_.voxel_size);
+  voxelNearest(band, voxel, false, voxels_, obstacles);
+  voxelNearest(obstacles, voxel, true, voxels_, flat);
+  counts_.voxels = obstacles.size();
+  counts_.flat = flat.size();
+  if (stages) {
+    stages->cropped = cropped_;
+    stages->obstacles = band;
+  }
+}
+
+}  // namespace coverage_nav

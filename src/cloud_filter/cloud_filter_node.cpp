@@ -1,0 +1,218 @@
+// cloud_filter node: /ouster/points -> /scan, /points_2d, /points_obstacles (in base_link).
+// A thin adapter: it reads parameters, looks up TF and converts messages; the filtering is
+// coverage_nav::CloudFilter. Bad input (NaN, empty, missing fields, unknown frame, old
+// clouds) is dropped with a throttled warning; the node never stops on it.
+//
+// `cloud_filter --print-defaults` prints the compiled-in defaults as YAML (the test compares
+// them with config/cloud_filter.yaml, so the two cannot drift apart).
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <ros/ros.h>
+#include <sensor_msgs/LaserScan.h>
+#include <sensor_msgs/PointCloud2.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
+
+#include "coverage_nav/cloud_filter.h"
+#include "coverage_nav/cloud_io.h"
+#include "coverage_nav/scan_binner.h"
+
+namespace coverage_nav {
+namespace {
+
+constexpr double kWarnPeriod = 5.0;  // s, between repeated warnings of one kind
+
+struct NodeParams {
+  std::string target_frame = "base_link";  // frame of every output
+  double transform_tolerance = 0.1;        // s, how long to wait for TF at the cloud's stamp
+  double max_cloud_age = 1.0;              // s, older clouds are dropped (0: never)
+  double scan_time = 0.1;                  // s, LaserScan.scan_time (the lidar's period)
+  bool debug = false;                      // publish each stage's cloud on ~debug/<stage>
+};
+
+// Every parameter, named once: loading, printing the defaults and checks use this table.
+struct ParamRef {
+  const char* name;
+  double* d = nullptr;
+  int* i = nullptr;
+  bool* b = nullptr;
+  std::string* s = nullptr;
+};
+
+std::vector<ParamRef> paramTable(CloudFilterParams& f, ScanParams& sc, NodeParams& n) {
+  GroundParams& g = f.ground;
+  return {{"target_frame", nullptr, nullptr, nullptr, &n.target_frame},
+          {"transform_tolerance", &n.transform_tolerance}, {"max_cloud_age", &n.max_cloud_age},
+          {"scan_time", &n.scan_time}, {"debug", nullptr, nullptr, &n.debug},
+          {"min_range", &f.min_range}, {"max_range", &f.max_range},
+          {"outlier_removal", nullptr, nullptr, &f.outlier_removal},
+          {"outlier_min_neighbors", nullptr, &f.outlier_min_neighbors},
+          {"outlier_range_tolerance", &f.outlier_range_tolerance}, {"outlier_range_ratio", &f.outlier_range_ratio},
+          {"outlier_radius", &f.outlier_radius}, {"outlier_max_range", &f.outlier_max_range},
+          {"body_min_x", &f.body_min_x}, {"body_max_x", &f.body_max_x}, {"body_min_y", &f.body_min_y},
+          {"body_max_y", &f.body_max_y}, {"body_min_z", &f.body_min_z}, {"body_max_z", &f.body_max_z},
+          {"footprint_padding", &f.footprint_padding},
+          {"min_obstacle_height", &f.min_obstacle_height}, {"max_obstacle_height", &f.max_obstacle_height},
+          {"ground_cell_size", &g.ground_cell_size}, {"ground_grid_range", &g.ground_grid_range},
+          {"ground_fit_range", &g.ground_fit_range}, {"max_ground_slope", &g.max_ground_slope},
+          {"ground_origin_tolerance", &g.ground_origin_tolerance}, {"ground_fit_threshold", &g.ground_fit_threshold},
+          {"ground_ransac_iterations", nullptr, &g.ground_ransac_iterations},
+          {"ground_local_tolerance", &g.ground_local_tolerance}, {"ground_max_step", &g.ground_max_step},
+          {"ground_max_step_angle", &g.ground_max_step_angle},
+          {"voxel_size", &f.voxel_size},
+          {"angle_min", &sc.angle_min}, {"angle_max", &sc.angle_max}, {"angle_increment", &sc.angle_increment},
+          {"range_min", &sc.range_min}, {"range_max", &sc.range_max}, {"use_inf", nullptr, nullptr, &sc.use_inf},
+          {"inf_epsilon", &sc.inf_epsilon}};
+}
+
+void printDefaults() {
+  CloudFilterParams f;
+  ScanParams sc;
+  NodeParams n;
+  for (const auto& p : paramTable(f, sc, n)) {
+    if (p.d) std::printf("%s: %.9g\n", p.name, *p.d);
+    if (p.i) std::printf("%s: %d\n", p.name, *p.i);
+    if (p.b) std::printf("%s: %s\n", p.name, *p.b ? "true" : "false");
+    if (p.s) std::printf("%s: %s\n", p.name, p.s->c_str());
+  }
+}
+
+// Empty when the parameters can be used; otherwise what is wrong.
+std::string checkParams(const CloudFilterParams& f, const ScanParams& sc) {
+  if (!(f.min_range >= 0.0 && f.max_range > f.min_range)) return "need 0 <= min_range < max_range";
+  if (!(f.max_obstacle_height > f.min_obstacle_height)) return "need min_obstacle_height < max_obstacle_height";
+  if (!(f.voxel_size >= 0.0)) return "need voxel_size >= 0";
+  if (!(f.ground.ground_cell_size > 0.0 && f.ground.ground_grid_range > 0.0)) return "need ground_cell_size, ground_grid_range > 0";
+  if (f.ground.ground_grid_range / f.ground.ground_cell_size > 2000.0) return "ground grid too large (ground_grid_range / ground_cell_size > 2000)";
+  if (f.outlier_removal && !(f.outlier_radius > 0.0)) return "need outlier_radius > 0";
+  if (sc.size() <= 0) return "need angle_increment > 0 and angle_min < angle_max";
+  if (!(sc.range_max > sc.range_min)) return "need range_min < range_max";
+  return "";
+}
+
+class CloudFilterNode {
+ public:
+  CloudFilterNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : listener_(tf_) {
+    for (const auto& p : paramTable(fp_, sp_, np_)) {
+      if (p.d) pnh.param(p.name, *p.d, *p.d);
+      if (p.i) pnh.param(p.name, *p.i, *p.i);
+      if (p.b) pnh.param(p.name, *p.b, *p.b);
+      if (p.s) pnh.param(p.name, *p.s, *p.s);
+    }
+    const std::string bad = checkParams(fp_, sp_);
+    if (!bad.empty()) throw std::invalid_argument("cloud_filter parameters: " + bad);
+    filter_ = std::make_unique<CloudFilter>(fp_);
+    scan_pub_ = nh.advertise<sensor_msgs::LaserScan>("scan", 5);
+    flat_pub_ = nh.advertise<sensor_msgs::PointCloud2>("points_2d", 5);
+    obstacles_pub_ = nh.advertise<sensor_msgs::PointCloud2>("points_obstacles", 5);
+    if (np_.debug) {
+      for (const char* stage : {"valid", "cropped", "obstacles"})
+        debug_pubs_.push_back(pnh.advertise<sensor_msgs::PointCloud2>(std::string("debug/") + stage, 2));
+    }
+    sub_ = nh.subscribe("ouster/points", 2, &CloudFilterNode::onCloud, this);
+  }
+
+ private:
+  bool sensorPose(const std_msgs::Header& h, Eigen::Isometry3f& pose) {
+    if (h.frame_id.empty()) {
+      ROS_WARN_THROTTLE(kWarnPeriod, "cloud_filter: cloud has no frame_id, dropped");
+      return false;
+    }
+    std::string err;
+    if (!tf_.canTransform(np_.target_frame, h.frame_id, h.stamp, ros::Duration(np_.transform_tolerance), &err)) {
+      ROS_WARN_THROTTLE(kWarnPeriod, "cloud_filter: no TF %s <- %s at the cloud's stamp (%s), dropped",
+                        np_.target_frame.c_str(), h.frame_id.c_str(), err.c_str());
+      return false;
+    }
+    const auto t = tf_.lookupTransform(np_.target_frame, h.frame_id, h.stamp).transform;
+    pose = Eigen::Translation3f(t.translation.x, t.translation.y, t.translation.z) *
+           Eigen::Quaternionf(t.rotation.w, t.rotation.x, t.rotation.y, t.rotation.z).normalized();
+    return true;
+  }
+
+  void onCloud(const sensor_msgs::PointCloud2ConstPtr& msg) {
+    const double age = (ros::Time::now() - msg->header.stamp).toSec();
+    if (np_.max_cloud_age > 0.0 && !msg->header.stamp.isZero() && age > np_.max_cloud_age) {
+      ROS_WARN_THROTTLE(kWarnPeriod, "cloud_filter: cloud is %.2f s old (max_cloud_age %.2f s), dropped", age,
+                        np_.max_cloud_age);
+      return;
+    }
+    std::string why;
+    if (!readCloud(*msg, cloud_, why)) {
+      ROS_WARN_THROTTLE(kWarnPeriod, "cloud_filter: %s, dropped", why.c_str());
+      return;
+    }
+    Eigen::Isometry3f pose;
+    if (!sensorPose(msg->header, pose)) return;
+    FilterStages* stages = np_.debug ? &stages_ : nullptr;
+    filter_->filter(cloud_, pose, obstacles_, flat_, stages);
+    publish(msg->header, stages);
+  }
+
+  void publish(const std_msgs::Header& in, const FilterStages* stages) {
+    std_msgs::Header h = in;
+    h.frame_id = np_.target_frame;
+    sensor_msgs::LaserScan scan;
+    scan.header = h;
+    scan.angle_min = sp_.angle_min;
+    scan.angle_max = sp_.angle_max;
+    scan.angle_increment = sp_.angle_increment;
+    scan.scan_time = np_.scan_time;
+    scan.range_min = sp_.range_min;
+    scan.range_max = sp_.range_max;
+    binScan(flat_, sp_, scan.ranges);
+    scan_pub_.publish(scan);
+    sensor_msgs::PointCloud2 out;
+    writeCloud(flat_, h, out);
+    flat_pub_.publish(out);
+    writeCloud(obstacles_, h, out);
+    obstacles_pub_.publish(out);
+    if (stages) {
+      writeCloud(stages->valid, in, out);  // the valid stage stays in the sensor frame
+      debug_pubs_[0].publish(out);
+      writeCloud(stages->cropped, h, out);
+      debug_pubs_[1].publish(out);
+      writeCloud(stages->obstacles, h, out);
+      debug_pubs_[2].publish(out);
+    }
+  }
+
+  CloudFilterParams fp_;
+  ScanParams sp_;
+  NodeParams np_;
+  std::unique_ptr<CloudFilter> filter_;
+  tf2_ros::Buffer tf_;
+  tf2_ros::TransformListener listener_;
+  ros::Subscriber sub_;
+  ros::Publisher scan_pub_, flat_pub_, obstacles_pub_;
+  std::vector<ros::Publisher> debug_pubs_;
+  Cloud cloud_, obstacles_, flat_;
+  FilterStages stages_;
+};
+
+}  // namespace
+}  // namespace coverage_nav
+
+int main(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--print-defaults")) {
+      coverage_nav::printDefaults();
+      return 0;
+    }
+  }
+  ros::init(argc, argv, "cloud_filter");
+  ros::NodeHandle nh, pnh("~");
+  try {
+    coverage_nav::CloudFilterNode node(nh, pnh);
+    ros::spin();
+  } catch (const std::exception& e) {
+    ROS_FATAL("%s", e.what());
+    return 1;
+  }
+  return 0;
+}

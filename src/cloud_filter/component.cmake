@@ -1,0 +1,28 @@
+# cloud_filter: the 3-D lidar cloud filtered into /scan, /points_2d and /points_obstacles.
+# Only PCL's common module is needed: the stages are our own (see cloud_filter.h for why).
+find_package(PCL 1.10 REQUIRED COMPONENTS common)
+find_package(Eigen3 REQUIRED)
+
+# Scan binning is shared with virtual_boundary.
+add_library(coverage_nav_scan src/cloud_filter/scan_binner.cpp)
+target_include_directories(coverage_nav_scan SYSTEM PUBLIC ${PCL_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
+
+add_library(coverage_nav_cloud_filter
+  src/cloud_filter/cloud_filter.cpp
+  src/cloud_filter/ground_estimator.cpp
+  src/cloud_filter/cloud_io.cpp
+  src/cloud_filter/synthetic_lidar.cpp)
+target_include_directories(coverage_nav_cloud_filter SYSTEM PUBLIC ${PCL_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
+target_link_libraries(coverage_nav_cloud_filter coverage_nav_scan ${PCL_COMMON_LIBRARIES} ${catkin_LIBRARIES})
+add_dependencies(coverage_nav_cloud_filter ${catkin_EXPORTED_TARGETS})
+
+add_executable(cloud_filter src/cloud_filter/cloud_filter_node.cpp)
+target_link_libraries(cloud_filter coverage_nav_cloud_filter ${catkin_LIBRARIES})
+add_dependencies(cloud_filter ${catkin_EXPORTED_TARGETS})
+
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(test_cloud_filter test/cpp/test_cloud_filter.cpp)
+  if(TARGET test_cloud_filter)
+    target_link_libraries(test_cloud_filter coverage_nav_cloud_filter)
+  endif()
+endif()

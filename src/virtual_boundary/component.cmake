@@ -1,0 +1,22 @@
+# virtual_boundary: the coverage area's edges raycast into /scan_bounded, /points_2d_bounded.
+find_package(PCL 1.10 REQUIRED COMPONENTS common)
+find_package(Eigen3 REQUIRED)
+
+add_library(coverage_nav_virtual_boundary src/virtual_boundary/virtual_boundary.cpp)
+target_include_directories(coverage_nav_virtual_boundary SYSTEM PUBLIC ${PCL_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
+target_link_libraries(coverage_nav_virtual_boundary coverage_nav_scan)
+
+add_executable(virtual_boundary src/virtual_boundary/virtual_boundary_node.cpp)
+target_link_libraries(virtual_boundary coverage_nav_virtual_boundary coverage_nav_cloud_filter ${catkin_LIBRARIES})
+add_dependencies(virtual_boundary ${catkin_EXPORTED_TARGETS})
+
+# The benchmark times both nodes' work, so it is declared here, where both libraries exist.
+add_executable(bench_cloud_filter_bin src/cloud_filter/bench_cloud_filter.cpp)
+target_link_libraries(bench_cloud_filter_bin coverage_nav_virtual_boundary coverage_nav_cloud_filter)
+
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(test_virtual_boundary test/cpp/test_virtual_boundary.cpp)
+  if(TARGET test_virtual_boundary)
+    target_link_libraries(test_virtual_boundary coverage_nav_virtual_boundary)
+  endif()
+endif()

@@ -1,0 +1,294 @@
+// Unit tests of the cloud filter's stages and of the whole filter on a raycast scene.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+#include <Eigen/Geometry>
+
+#include "coverage_nav/cloud_filter.h"
+#include "coverage_nav/cloud_io.h"
+#include "coverage_nav/scan_binner.h"
+#include "coverage_nav/synthetic_lidar.h"
+
+using namespace coverage_nav;
+namespace syn = coverage_nav::synthetic;
+
+namespace {
+
+const float kNan = std::numeric_limits<float>::quiet_NaN();
+
+Eigen::Isometry3f sensorMount(float z = 0.5f) {
+  Eigen::Isometry3f t = Eigen::Isometry3f::Identity();
+  t.translation() = Eigen::Vector3f(0.f, 0.f, z);
+  return t;
+}
+
+Eigen::Matrix3f tilt(float deg_x, float deg_y) {
+  const float k = float(M_PI) / 180.f;
+  return (Eigen::AngleAxisf(deg_y * k, Eigen::Vector3f::UnitY()) *
+          Eigen::AngleAxisf(deg_x * k, Eigen::Vector3f::UnitX())).toRotationMatrix();
+}
+
+struct Figures {
+  double kept = 0.0;  // obstacle and wall returns in the height band represented in the flat cloud
+  double leak = 0.0;  // flat points that come from ground, self or outlier returns
+  std::size_t outputs = 0;
+};
+
+// Scores a filter run against the scene's labels. Output points are real input points
+// (the VoxelGrid keeps one), so each one's label is found by exact position.
+Figures score(const syn::Scan& scan, const Eigen::Isometry3f& mount, const CloudFilterParams& p, const Cloud& obstacles,
+              const Cloud& flat) {
+  std::vector<Eigen::Vector3f> base(scan.cloud.size());
+  for (std::size_t i = 0; i < scan.cloud.size(); ++i) {
+    const auto& q = scan.cloud.points[i];
+    base[i] = mount * Eigen::Vector3f(q.x, q.y, q.z);
+  }
+  Figures f;
+  f.outputs = obstacles.size();
+  std::size_t leaked = 0;
+  for (const auto& o : obstacles.points) {
+    std::size_t best = 0;
+    float bd = std::numeric_limits<float>::max();
+    for (std::size_t i = 0; i < base.size(); ++i) {
+      const float d = (base[i] - Eigen::Vector3f(o.x, o.y, o.z)).squaredNorm();
+      if (d < bd) { bd = d; best = i; }
+    }
+    const uint8_t l = scan.label[best];
+    leaked += l == syn::kGround || l == syn::kSelf || l == syn::kOutlier;
+  }
+  f.leak = obstacles.empty() ? 0.0 : double(leaked) / obstacles.size();
+
+  const float reach = float(p.voxel_size * std::sqrt(2.0) + 1e-3);
+  std::size_t wanted = 0, kept = 0;
+  for (std::size_t i = 0; i < base.size(); ++i) {
+    const uint8_t l = scan.label[i];
+    if (l != syn::kWall && l != syn::kObstacle) continue;
+    const float h = scan.height[i];
+    if (h < p.min_obstacle_height + 0.05 || h > p.max_obstacle_height - 0.05) continue;
+    ++wanted;
+    for (const auto& o : flat.points) {
+      if (std::hypot(o.x - base[i].x(), o.y - base[i].y()) <= reach) { ++kept; break; }
+    }
+  }
+  f.kept = wanted ? double(kept) / wanted : 1.0;
+  return f;
+}
+
+Figures runScene(const Eigen::Matrix3f& rotation, CloudFilter* filter_out = nullptr) {
+  syn::Scan scan = syn::render(syn::defaultScene(32, 512));
+  syn::rotate(scan, rotation);
+  CloudFilter filter;
+  Cloud obstacles, flat;
+  filter.filter(scan.cloud, sensorMount(), obstacles, flat);
+  if (filter_out) *filter_out = filter;
+  return score(scan, sensorMount(), filter.params(), obstacles, flat);
+}
+
+}  // namespace
+
+TEST(CloudFilterStages, ValidMaskDropsNanZeroAndOutOfBand) {
+  Cloud c;
+  c.push_back(pcl::PointXYZ(kNan, 0.f, 0.f));
+  c.push_back(pcl::PointXYZ(0.f, 0.f, 0.f));
+  c.push_back(pcl::PointXYZ(0.1f, 0.f, 0.f));   // nearer than min_range
+  c.push_back(pcl::PointXYZ(5.f, 0.f, 0.f));    // kept
+  c.push_back(pcl::PointXYZ(40.f, 0.f, 0.f));   // beyond max_range
+  const auto m = validMask(c, 0.3, 35.0);
+  EXPECT_EQ(m, (std::vector<uint8_t>{0, 0, 0, 1, 0}));
+}
+
+TEST(CloudFilterStages, IsolatedReturnInAWallIsRemovedOrganized) {
+  // A 5 x 20 range image of a wall at 10 m with one dust return at 2 m in the middle.
+  Cloud c;
+  c.width = 20;
+  c.height = 5;
+  for (int r = 0; r < 5; ++r)
+    for (int k = 0; k < 20; ++k) c.push_back(pcl::PointXYZ(10.f, 0.1f * k, 0.2f * r));
+  c.width = 20;
+  c.height = 5;
+  c.points[2 * 20 + 7] = pcl::PointXYZ(2.f, 0.02f * 7, 0.04f * 2);
+  CloudFilterParams p;
+  auto mask = validMask(c, p.min_range, p.max_range);
+  removeIsolated(c, p, mask);
+  int kept = 0;
+  for (auto m : mask) kept += m;
+  EXPECT_EQ(mask[2 * 20 + 7], 0);
+  EXPECT_EQ(kept, 99);
+}
+
+TEST(CloudFilterStages, IsolatedReturnIsRemovedUnorganized) {
+  Cloud c;
+  for (int k = 0; k < 50; ++k) c.push_back(pcl::PointXYZ(5.f, 0.05f * k, 0.5f));
+  c.push_back(pcl::PointXYZ(2.f, -2.f, 1.f));
+  CloudFilterParams p;
+  auto mask = validMask(c, p.min_range, p.max_range);
+  removeIsolated(c, p, mask);
+  EXPECT_EQ(mask.back(), 0);
+  for (int k = 0; k < 50; ++k) EXPECT_EQ(mask[k], 1) << k;
+}
+
+TEST(CloudFilterStages, BodyBoxIncludesPadding) {
+  CloudFilterParams p;
+  EXPECT_TRUE(inBody(p, 0.45f, 0.f, 0.2f));
+  EXPECT_FALSE(inBody(p, 0.55f, 0.f, 0.2f));
+  EXPECT_FALSE(inBody(p, 0.f, 0.f, 0.7f));
+}
+
+TEST(GroundEstimator, FindsTheTiltedPlaneOfASlope) {
+  syn::Scan scan = syn::render(syn::defaultScene(32, 512));
+  syn::rotate(scan, tilt(10.f, 10.f));
+  CloudFilter filter;
+  Cloud obstacles, flat;
+  filter.filter(scan.cloud, sensorMount(), obstacles, flat);
+  // Ground points, rotated about the sensor: z = a x + b y + c with the rotated normal.
+  const Eigen::Vector3f n = tilt(10.f, 10.f) * Eigen::Vector3f::UnitZ();
+  const GroundPlane& g = filter.ground().plane();
+  EXPECT_NEAR(g.a, -n.x() / n.z(), 0.01);
+  EXPECT_NEAR(g.b, -n.y() / n.z(), 0.01);
+  EXPECT_GT(g.inliers, 50);
+}
+
+TEST(CloudFilter, KeepsObstaclesAndDropsGroundSelfAndDustOnFlatGround) {
+  const Figures f = runScene(Eigen::Matrix3f::Identity());
+  EXPECT_GT(f.outputs, 500u);
+  EXPECT_GE(f.kept, 0.99);
+  EXPECT_LE(f.leak, 0.005);
+}
+
+TEST(CloudFilter, KeepsObstaclesAndDropsGroundWhenTilted10DegAboutXAndY) {
+  for (const auto& r : {tilt(10.f, 10.f), tilt(-10.f, 10.f), tilt(10.f, -10.f)}) {
+    const Figures f = runScene(r);
+    EXPECT_GE(f.kept, 0.99);
+    EXPECT_LE(f.leak, 0.005);
+  }
+}
+
+TEST(CloudFilter, EmptyAndAllNanCloudsGiveEmptyOutputs) {
+  CloudFilter filter;
+  Cloud empty, obstacles, flat;
+  filter.filter(empty, sensorMount(), obstacles, flat);
+  EXPECT_TRUE(obstacles.empty());
+  Cloud nans;
+  nans.width = 4;
+  nans.height = 2;
+  nans.points.assign(8, pcl::PointXYZ(kNan, kNan, kNan));
+  FilterStages stages;
+  filter.filter(nans, sensorMount(), obstacles, flat, &stages);
+  EXPECT_TRUE(obstacles.empty());
+  EXPECT_TRUE(flat.empty());
+  EXPECT_TRUE(stages.valid.empty());
+}
+
+TEST(CloudFilter, VoxelGridKeepsTheNearestPointOfEachVoxel) {
+  // Two returns in one 5 cm voxel of a tall post at 3 m: the nearer survives.
+  Cloud c;
+  for (int k = 0; k < 10; ++k) c.push_back(pcl::PointXYZ(3.01f, 0.01f, 0.3f + 0.1f * k));
+  for (int k = 0; k < 10; ++k) c.push_back(pcl::PointXYZ(3.04f, 0.01f, 0.3f + 0.1f * k));
+  CloudFilterParams p;
+  p.outlier_removal = false;
+  CloudFilter filter(p);
+  Cloud obstacles, flat;
+  filter.filter(c, Eigen::Isometry3f::Identity(), obstacles, flat);
+  ASSERT_EQ(flat.size(), 1u);
+  EXPECT_FLOAT_EQ(flat.points[0].x, 3.01f);
+  EXPECT_FLOAT_EQ(flat.points[0].z, 0.f);
+  EXPECT_EQ(obstacles.size(), 10u);
+}
+
+TEST(ScanBinner, MatchesABruteForceReferenceWithin1cm) {
+  syn::Scan scan = syn::render(syn::defaultScene(32, 512));
+  CloudFilter filter;
+  Cloud obstacles, flat;
+  filter.filter(scan.cloud, sensorMount(), obstacles, flat);
+  ScanParams sp;
+  std::vector<float> ranges;
+  binScan(flat, sp, ranges);
+  ASSERT_EQ(static_cast<int>(ranges.size()), 360);
+  // Reference: every point put in its bin by the same formula, the nearest kept.
+  std::vector<float> ref(sp.size(), std::numeric_limits<float>::infinity());
+  for (const auto& q : flat.points) {
+    const double a = std::atan2(double(q.y), double(q.x)), r = std::hypot(double(q.x), double(q.y));
+    const int bin = static_cast<int>(std::floor((a - sp.angle_min) / sp.angle_increment));
+    if (bin >= 0 && bin < sp.size() && r >= sp.range_min && r <= sp.range_max) ref[bin] = std::min(ref[bin], float(r));
+  }
+  int seen = 0;
+  for (int i = 0; i < sp.size(); ++i) {
+    if (std::isinf(ref[i])) {
+      EXPECT_TRUE(std::isinf(ranges[i])) << i;
+    } else {
+      EXPECT_NEAR(ranges[i], ref[i], 0.01) << i;
+      ++seen;
+    }
+  }
+  EXPECT_GT(seen, 350);  // the yard's walls surround the robot: every bin sees one
+}
+
+TEST(ScanBinner, EmptyBinsAreInfOrRangeMaxPlusEpsilon) {
+  Cloud c;
+  c.push_back(pcl::PointXYZ(2.f, 0.f, 0.f));
+  c.push_back(pcl::PointXYZ(0.1f, 0.f, 0.f));  // nearer than range_min: ignored
+  ScanParams sp;
+  sp.angle_min = -0.5;
+  sp.angle_max = 0.5;
+  sp.angle_increment = 0.1;
+  std::vector<float> r;
+  binScan(c, sp, r);
+  ASSERT_EQ(r.size(), 10u);
+  EXPECT_FLOAT_EQ(r[5], 2.f);
+  EXPECT_TRUE(std::isinf(r[0]));
+  sp.use_inf = false;
+  binScan(c, sp, r);
+  EXPECT_FLOAT_EQ(r[0], float(sp.range_max + sp.inf_epsilon));
+}
+
+TEST(CloudIo, ReadsOusterLayoutMarksZeroRangeAndRefusesMissingFields) {
+  sensor_msgs::PointCloud2 msg;
+  msg.height = 2;
+  msg.width = 3;
+  const char* names[] = {"x", "y", "z", "intensity"};
+  for (int i = 0; i < 4; ++i) {
+    sensor_msgs::PointField f;
+    f.name = names[i];
+    f.offset = 4 * i;
+    f.datatype = sensor_msgs::PointField::FLOAT32;
+    f.count = 1;
+    msg.fields.push_back(f);
+  }
+  sensor_msgs::PointField fr;
+  fr.name = "range";
+  fr.offset = 16;
+  fr.datatype = sensor_msgs::PointField::UINT32;
+  fr.count = 1;
+  msg.fields.push_back(fr);
+  msg.point_step = 20;
+  msg.row_step = 60;
+  msg.data.assign(120, 0);
+  for (int k = 0; k < 6; ++k) {
+    const float xyz[3] = {1.f + k, 2.f, 3.f};
+    const uint32_t range = k == 4 ? 0 : 1000;
+    std::memcpy(&msg.data[20 * k], xyz, 12);
+    std::memcpy(&msg.data[20 * k + 16], &range, 4);
+  }
+  Cloud c;
+  std::string why;
+  ASSERT_TRUE(readCloud(msg, c, why)) << why;
+  EXPECT_EQ(c.width, 3u);
+  EXPECT_EQ(c.height, 2u);
+  EXPECT_FLOAT_EQ(c.points[5].x, 6.f);
+  EXPECT_TRUE(std::isnan(c.points[4].x));
+
+  sensor_msgs::PointCloud2 out;
+  writeCloud(c, msg.header, out);
+  EXPECT_EQ(out.width, 6u);
+  EXPECT_EQ(out.data.size(), 72u);
+
+  msg.fields.erase(msg.fields.begin() + 2);  // no z
+  EXPECT_FALSE(readCloud(msg, c, why));
+  EXPECT_NE(why.find("z"), std::string::npos);
+  msg.data.resize(10);  // truncated buffer
+  msg.fields = out.fields;
+  EXPECT_FALSE(readCloud(msg, c, why));
+}
