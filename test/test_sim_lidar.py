@@ -3,7 +3,6 @@ and the ouster-ros point layout."""
 import math
 
 import numpy as np
-import pytest
 
 from coverage_nav.sim import cloud as C
 from sim_helpers import make_sim
