@@ -69,6 +69,7 @@ BAD = [
     ({"area": []}, "field 'area'"),
     ({"area": [[0, 0], [2, 2], [2, 0], [0, 2]]}, "field 'area' is not a simple polygon"),
     ({"area": [[0, 0], [1, 1], [2, 2]]}, "field 'area'"),
+    ({"area": [[0, 0], [30, 0], [30, 1]]}, "field 'area' reaches outside the map"),
     ({"robot": {"start": [5.0, 5.0, 0.0]}}, "field 'robot.start'"),            # in a wall
     ({"robot": {"start": [50.0, 0.0, 0.0]}}, "outside the map"),
     ({"obstacles": [{"type": "box", "x": 0.3, "y": 0, "size": [1, 1, 1]}]},

@@ -191,6 +191,9 @@ def load_world(path: str, footprint=None) -> World:
         area = validate_polygon(area, "area")
     except PolygonError as exc:
         r.fail("area", str(exc).split(": ", 1)[-1])
+    x0, x1, y0, y1 = grid.extent
+    if area[:, 0].min() < x0 or area[:, 0].max() > x1 or area[:, 1].min() < y0 or area[:, 1].max() > y1:
+        r.fail("area", f"reaches outside the map ([{x0}, {x1}] x [{y0}, {y1}] m)")
     name = os.path.basename(path)
     world = World(
         path=os.path.abspath(path), name=name[:-len(".world.yaml")] if name.endswith(".world.yaml")
