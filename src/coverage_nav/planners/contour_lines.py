@@ -14,7 +14,9 @@ Steps:
     IV.  contour levels per cell, from the distance d_c to the cell's border:
              c_i = r_c + i·ω (robot centre r_c from the wall, i.e. d_c = i·ω)
          with ω = 2·r_c·(1 - overlap); overlap = 0 is the paper's c_i = r_c + 2·i·r_c,
-         whose neighbouring discs only touch and leave slivers between poses
+         whose neighbouring discs only touch and leave slivers between poses. Per cell,
+         ω shrinks just enough that the innermost contour lies r_c·(1 - overlap) from
+         the cell's ridge: no strip is left at the centre
     V.   each contour (OpenCV findContours of d_c > i·ω, holes included) becomes poses
          ``pose_spacing``·r_c apart, its corners kept; a cell's contours are driven from
          the outermost inwards, each from the point nearest the robot, and cells follow
@@ -40,6 +42,7 @@ import time
 
 import cv2
 import numpy as np
+from scipy import ndimage
 
 from coverage_nav.planners import common, walks
 from coverage_nav.planners.base import CoveragePlan, CoverageProblem
@@ -125,13 +128,27 @@ def resample_loop(contour: np.ndarray, spacing: float, mask: np.ndarray) -> np.n
     return pts[keep].astype(int)
 
 
-def contour_loops(cell_dist: np.ndarray, labels: np.ndarray, omega: float,
-                  spacing: float, mask: np.ndarray) -> dict:
-    """{cell: [(level, poses (K, 2)), ...]} the contour loops of every cell, level by level."""
+def cell_levels(cell_dist: np.ndarray, labels: np.ndarray, n_cells: int, omega: float,
+                reach: float) -> np.ndarray:
+    """Contour spacing per cell (index = cell label, (n_cells + 1,)): at most ``omega``,
+    spread so that the innermost contour lies ``reach`` (the half-width a contour covers)
+    from the cell's ridge, which leaves no strip uncovered at the centre."""
+    depth = np.zeros(n_cells + 1)
+    depth[1:] = ndimage.maximum(cell_dist, labels, np.arange(1, n_cells + 1))
+    n = np.maximum(np.ceil((depth - reach) / omega), 1.0)
+    return np.maximum((depth - reach) / n, 1.0) if omega > 0 else depth
+
+
+def contour_loops(cell_dist: np.ndarray, labels: np.ndarray, omega, spacing: float,
+                  mask: np.ndarray) -> dict:
+    """{cell: [(level, poses (K, 2)), ...]} the contour loops of every cell, level by
+    level: level i is the outline of cell_dist > i·omega (omega: a number, or one per
+    cell label)."""
+    omega_px = np.asarray(omega, float)[labels] if np.ndim(omega) else float(omega)
     loops = {}
     level = 0
     while True:
-        inside = (cell_dist > level * omega).astype(np.uint8)
+        inside = (cell_dist > level * omega_px).astype(np.uint8)
         if not inside.any():
             return loops
         contours, _ = cv2.findContours(inside, cv2.RETR_LIST, cv2.CHAIN_APPROX_NONE)
@@ -215,7 +232,8 @@ def plan(problem: CoverageProblem) -> CoveragePlan:
     doors = critical_points(labels, dist)
     # distance to the cell's own border: walls, and the Voronoi borders to other cells
     cell_dist = walks.clearance(prep.reachable & ~cell_borders(labels))
-    loops = contour_loops(cell_dist, labels, omega, spacing, prep.reachable)
+    omega_cell = cell_levels(cell_dist, labels, n_cells, omega, rc * (1.0 - overlap))
+    loops = contour_loops(cell_dist, labels, omega_cell, spacing, prep.reachable)
 
     start_cell = int(labels[prep.start_rc])
     first = start_cell if start_cell in loops else min(loops)
@@ -236,5 +254,6 @@ def plan(problem: CoverageProblem) -> CoveragePlan:
                                           dist, inner=True)
     diag = {"cells": n_cells, "doors": len(doors), "contour_poses": n_contour,
             "levels": int(max((lv for ls in loops.values() for lv, _ in ls), default=-1) + 1),
-            "extra_poses": extra, "omega_m": omega * prep.resolution}
+            "extra_poses": extra,
+            "omega_m": [round(float(w) * prep.resolution, 3) for w in omega_cell[1:]]}
     return common.finish_plan(prep, seq, NAME, t0, diag)

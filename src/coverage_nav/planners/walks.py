@@ -20,6 +20,7 @@ import math
 import cv2
 import numpy as np
 from scipy.sparse import coo_matrix
+from scipy.spatial import cKDTree
 from scipy.sparse.csgraph import dijkstra
 
 from coverage_nav.planners import common
@@ -219,12 +220,6 @@ def add_covering_poses(prep: common.PreparedArea, seq, goal: float, clear=None,
     missing = int(left.sum())
     if missing <= allowed:
         return seq, 0
-    cand = [wall_candidates(prep)]
-    if inner:
-        s = max(1, int(0.25 * prep.rc_px))
-        rr, cc = np.nonzero((left & prep.reachable)[::s, ::s])
-        cand.append(np.c_[rr * s, cc * s])
-    cand = np.unique(np.vstack(cand), axis=0)
     ker = common.disc_kernel(prep.rc_px).astype(bool)
     k = ker.shape[0] // 2
 
@@ -232,24 +227,49 @@ def add_covering_poses(prep: common.PreparedArea, seq, goal: float, clear=None,
         win, kw = _window(left.shape, p, k)
         return int(np.count_nonzero(left[win] & ker[kw]))
 
-    heap = [(-g, i) for i, g in enumerate(map(gain, cand)) if g >= min_gain]
-    heapq.heapify(heap)
+    # round 1: sparse wall (and inner) candidates; round 2: every outline pixel near what
+    # is left (a few wall pixels are coverable from one or two outline pixels only)
     added = []
-    while heap and missing > allowed:
-        _, i = heapq.heappop(heap)
-        g = gain(cand[i])               # gains only shrink: re-check the top one
-        if g < min_gain:
-            continue
-        if heap and g < -heap[0][0]:
-            heapq.heappush(heap, (-g, i))
-            continue
-        win, kw = _window(left.shape, cand[i], k)
-        left[win] &= ~ker[kw]
-        missing -= g
-        added.append(cand[i])
+    for round_ in (1, 2):
+        if missing <= allowed:
+            break
+        cand = _candidates(prep, left, inner) if round_ == 1 else _outline_near(prep, left)
+        heap = [(-g, i) for i, g in enumerate(map(gain, cand)) if g >= min_gain]
+        heapq.heapify(heap)
+        while heap and missing > allowed:
+            _, i = heapq.heappop(heap)
+            g = gain(cand[i])               # gains only shrink: re-check the top one
+            if g < min_gain:
+                continue
+            if heap and g < -heap[0][0]:
+                heapq.heappush(heap, (-g, i))
+                continue
+            win, kw = _window(left.shape, cand[i], k)
+            left[win] &= ~ker[kw]
+            missing -= g
+            added.append(cand[i])
     for p in added:
         seq = np.insert(seq, insert_position(prep, seq, p, clear), p, axis=0)
     return seq, len(added)
+
+
+def _candidates(prep, left, inner: bool) -> np.ndarray:
+    cand = [wall_candidates(prep)]
+    if inner:
+        s = max(1, int(0.25 * prep.rc_px))
+        rr, cc = np.nonzero((left & prep.reachable)[::s, ::s])
+        cand.append(np.c_[rr * s, cc * s])
+    return np.unique(np.vstack(cand), axis=0)
+
+
+def _outline_near(prep, left) -> np.ndarray:
+    """Outline pixels of the reachable space within r_c + 1 px of an uncovered pixel."""
+    outline = np.vstack(common.boundary_poses(prep, 1.0))
+    todo = np.argwhere(left)
+    if len(todo) == 0:
+        return outline[:0]
+    near, _ = cKDTree(todo).query(outline, distance_upper_bound=prep.rc_px + 1.0)
+    return outline[np.isfinite(near)]
 
 
 def wall_candidates(prep: common.PreparedArea) -> np.ndarray:
