@@ -1,0 +1,289 @@
+#include "coverage_nav/navigation/dwa.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <limits>
+
+#include "coverage_nav/navigation/footprint.hpp"
+
+namespace coverage_nav {
+namespace nav {
+namespace {
+
+constexpr float kUnreached = std::numeric_limits<float>::infinity();
+constexpr double kSmoothGoalDistance = 1.0;  // m, see goalDistance()
+
+int sign(double v, double eps) { return v > eps ? 1 : (v < -eps ? -1 : 0); }
+
+/** Evenly spaced samples over [lo, hi] (both ends included; one sample when lo == hi). */
+std::vector<double> samples(double lo, double hi, int n) {
+  std::vector<double> out;
+  if (hi - lo < 1e-9 || n <= 1) return {0.5 * (lo + hi)};
+  for (int i = 0; i < n; ++i) out.push_back(lo + (hi - lo) * i / (n - 1));
+  return out;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------- oscillation guard
+
+void OscillationGuard::update(const Pose2D& pose, double reset_dist, double reset_angle) {
+  if (!forbid_v_ && !forbid_w_) return;
+  if (distance(pose.x, pose.y, anchor_.x, anchor_.y) > reset_dist ||
+      std::abs(wrapAngle(pose.yaw - anchor_.yaw)) > reset_angle)
+    reset();
+}
+
+void OscillationGuard::record(const Pose2D& pose, const Twist2D& cmd) {
+  const int sv = sign(cmd.v, 1e-3), lv = sign(last_.v, 1e-3);
+  if (sv != 0 && lv == -sv) forbid_v_ = -sv, anchor_ = pose;
+  // Left-right flips only matter while turning in place.
+  const int sw = sign(cmd.w, 1e-3), lw = sign(last_.w, 1e-3);
+  if (sv == 0 && sw != 0 && lw == -sw) forbid_w_ = -sw, anchor_ = pose;
+  last_ = cmd;
+}
+
+bool OscillationGuard::allowed(const Twist2D& cmd) const {
+  if (forbid_v_ && sign(cmd.v, 1e-3) == forbid_v_) return false;
+  if (forbid_w_ && sign(cmd.v, 1e-3) == 0 && sign(cmd.w, 1e-3) == forbid_w_) return false;
+  return true;
+}
+
+// ---------------------------------------------------------------- grid distance
+
+void gridDistanceField(const Costmap2D& cm, const std::vector<int>& seeds, std::vector<float>& out) {
+  const int nx = cm.sizeX(), ny = cm.sizeY();
+  out.assign(static_cast<size_t>(nx) * ny, kUnreached);
+  std::deque<int> q;
+  for (int s : seeds)
+    if (out[s] == kUnreached) out[s] = 0.0f, q.push_back(s);
+  const float step = static_cast<float>(cm.resolution());
+  const auto& d = cm.data();
+  while (!q.empty()) {
+    const int i = q.front();
+    q.pop_front();
+    const int x = i % nx, y = i / nx;
+    const int nbr[4] = {x > 0 ? i - 1 : -1, x < nx - 1 ? i + 1 : -1, y > 0 ? i - nx : -1,
+                        y < ny - 1 ? i + nx : -1};
+    for (int n : nbr) {
+      if (n < 0 || out[n] != kUnreached || d[n] >= kInscribed) continue;
+      out[n] = out[i] + step;
+      q.push_back(n);
+    }
+  }
+}
+
+// ---------------------------------------------------------------- planner
+
+void DwaPlanner::setFootprint(const Polygon& footprint, uint8_t check_cost) {
+  footprint_ = footprint;
+  check_cost_ = check_cost;
+}
+
+void DwaPlanner::setPlan(const Path2D& plan) {
+  plan_ = plan;
+  xy_latched_ = false;
+  osc_.reset();
+}
+
+bool DwaPlanner::collides(const Costmap2D& cm, const Pose2D& pose) const {
+  const uint8_t centre = cm.worldCost(pose.x, pose.y);
+  if (centre >= kInscribed) return true;  // an obstacle within the inscribed circle
+  if (centre < check_cost_) return false;
+  return cm.polygonOutlineCost(placeFootprint(footprint_, pose)) >= kLethal;
+}
+
+void DwaPlanner::prepareGrids(const Costmap2D& cm, const Pose2D& pose) {
+  // The plan from its point nearest the robot, as far as it stays inside the window.
+  size_t nearest = 0;
+  double best = 1e18;
+  for (size_t i = 0; i < plan_.size(); ++i) {
+    const double d = distance(plan_[i].x, plan_[i].y, pose.x, pose.y);
+    if (d < best) best = d, nearest = i;
+  }
+  std::vector<int> path_cells;
+  local_goal_ = plan_[nearest];
+  for (size_t i = nearest; i < plan_.size(); ++i) {
+    int mx, my;
+    if (!cm.worldToMap(plan_[i].x, plan_[i].y, mx, my)) break;
+    local_goal_ = plan_[i];
+    // Plan cells inside a new obstacle are no target: the path around it is.
+    if (cm.cost(mx, my) < kInscribed) path_cells.push_back(cm.index(mx, my));
+  }
+  gridDistanceField(cm, path_cells, path_dist_);
+  int gx, gy;
+  cm.worldToMap(local_goal_.x, local_goal_.y, gx, gy);
+  std::vector<int> goal_cells;
+  if (cm.cost(gx, gy) < kInscribed) {
+    goal_cells.push_back(cm.index(gx, gy));
+  } else {
+    // Goal cell blocked: aim at the reachable path cell closest to it.
+    double bd = 1e18;
+    int bi = -1;
+    for (int c : path_cells) {
+      double wx, wy;
+      cm.mapToWorld(c % cm.sizeX(), c / cm.sizeX(), wx, wy);
+      const double d = distance(wx, wy, local_goal_.x, local_goal_.y);
+      if (d < bd) bd = d, bi = c;
+    }
+    if (bi >= 0) goal_cells.push_back(bi);
+  }
+  gridDistanceField(cm, goal_cells, goal_dist_);
+  const Pose2D& g = plan_.back();
+  near_goal_ = distance(pose.x, pose.y, g.x, g.y) < params_.forward_point_distance;
+}
+
+double DwaPlanner::gridDistance(const std::vector<float>& grid, const Costmap2D& cm, double x,
+                                double y) const {
+  int mx, my;
+  if (!cm.worldToMap(x, y, mx, my)) return kUnreached;
+  return grid[cm.index(mx, my)];
+}
+
+double DwaPlanner::goalDistance(const Costmap2D& cm, double x, double y) const {
+  const double d = gridDistance(goal_dist_, cm, x, y);
+  // Close to the goal the 4-connected cell distance is too coarse to steer by (the robot
+  // stalls on a plateau short of it): use the straight-line distance there.
+  if (d < kSmoothGoalDistance) return std::min(d, distance(x, y, local_goal_.x, local_goal_.y));
+  return d;
+}
+
+void DwaPlanner::scoreTrajectory(const Costmap2D& cm, const Pose2D& pose, Trajectory& t) const {
+  const DwaParams& p = params_;
+  const double dt_lin = std::abs(t.cmd.v) > 1e-6 ? p.sim_granularity / std::abs(t.cmd.v) : 1e9;
+  const double dt_ang = std::abs(t.cmd.w) > 1e-6 ? p.angular_sim_granularity / std::abs(t.cmd.w) : 1e9;
+  const int steps = std::max(1, static_cast<int>(std::ceil(p.sim_time / std::min(dt_lin, dt_ang))));
+  const double dt = p.sim_time / steps;
+  t.poses.clear();
+  Pose2D s = pose;
+  const Pose2D& goal = plan_.back();
+  double reach_time = -1.0;
+  uint8_t worst = 0;
+  for (int k = 0; k < steps; ++k) {
+    s.x += t.cmd.v * std::cos(s.yaw) * dt;
+    s.y += t.cmd.v * std::sin(s.yaw) * dt;
+    s.yaw = wrapAngle(s.yaw + t.cmd.w * dt);
+    if (collides(cm, s)) {
+      t.cost = -1.0;
+      return;
+    }
+    worst = std::max(worst, cm.worldCost(s.x, s.y));
+    t.poses.push_back(s);
+    // A rollout that reaches the goal ends there: otherwise only speeds that just get
+    // there at the horizon score well, and the approach slows down endlessly.
+    if (distance(s.x, s.y, goal.x, goal.y) < 0.5 * p.xy_goal_tolerance) {
+      reach_time = (k + 1) * dt;
+      break;
+    }
+  }
+  const double path_d = gridDistance(path_dist_, cm, s.x, s.y);
+  const double goal_d = goalDistance(cm, s.x, s.y);
+  if (path_d == kUnreached || goal_d == kUnreached) {
+    t.cost = -1.0;
+    return;
+  }
+  if (reach_time >= 0.0) {
+    // Arrived: the point ahead no longer matters; sooner is better.
+    t.cost = p.path_distance_bias * path_d + p.goal_distance_bias * (goal_d + 0.1 * reach_time) +
+             p.occdist_scale * worst + p.reverse_penalty * std::max(0.0, -t.cmd.v);
+    return;
+  }
+  // A point ahead of the end pose rewards facing along the path and towards the goal.
+  // It never looks past the goal, else stopping short of the goal would score as well as
+  // reaching it.
+  const double ahead = std::min(p.forward_point_distance, distance(s.x, s.y, goal.x, goal.y));
+  const double fx = s.x + ahead * std::cos(s.yaw);
+  const double fy = s.y + ahead * std::sin(s.yaw);
+  const double far = cm.sizeXWorld() + cm.sizeYWorld();
+  double align_d = gridDistance(path_dist_, cm, fx, fy);
+  double front_d = goalDistance(cm, fx, fy);
+  if (align_d == kUnreached) align_d = far;
+  if (front_d == kUnreached) front_d = far;
+  const double align_scale = near_goal_ ? 0.0 : p.path_distance_bias;
+  t.cost = p.path_distance_bias * path_d + p.goal_distance_bias * goal_d +
+           align_scale * align_d + p.goal_distance_bias * front_d + p.occdist_scale * worst +
+           p.reverse_penalty * std::max(0.0, -t.cmd.v);
+}
+
+bool DwaPlanner::search(const Costmap2D& cm, const Pose2D& pose, const Twist2D& vel, double v_cap,
+                        Twist2D& cmd) {
+  const DwaParams& p = params_;
+  const double v_lo = std::max(p.min_vel_x, vel.v - p.acc_lim_x * p.sim_period);
+  const double v_hi = std::max(v_lo, std::min(v_cap, vel.v + p.acc_lim_x * p.sim_period));
+  const double w_lo = std::max(-p.max_vel_theta, vel.w - p.acc_lim_theta * p.sim_period);
+  const double w_hi = std::min(p.max_vel_theta, vel.w + p.acc_lim_theta * p.sim_period);
+  std::vector<double> vs = samples(v_lo, v_hi, p.vx_samples);
+  if (v_lo < 0.0 && v_hi > 0.0) vs.push_back(0.0);  // rotation in place is always a candidate
+  const std::vector<double> ws = samples(w_lo, w_hi, p.vth_samples);
+  best_.cost = -1.0;
+  evaluated_ = 0;
+  for (bool guarded : {true, false}) {
+    for (double v : vs) {
+      for (double w : ws) {
+        scratch_.cmd = {v, w};
+        if (guarded && !osc_.allowed(scratch_.cmd)) continue;
+        scoreTrajectory(cm, pose, scratch_);
+        ++evaluated_;
+        if (scratch_.cost >= 0.0 && (best_.cost < 0.0 || scratch_.cost < best_.cost))
+          std::swap(best_, scratch_);
+      }
+    }
+    // The guard must never leave the robot standing: then it gives way.
+    const bool standing = std::abs(best_.cmd.v) < 1e-3 && std::abs(best_.cmd.w) < 1e-3;
+    if (best_.cost >= 0.0 && !standing) break;
+    if (guarded) osc_.reset();
+  }
+  if (best_.cost < 0.0) return false;
+  cmd = best_.cmd;
+  return true;
+}
+
+DwaPlanner::Status DwaPlanner::rotateToGoal(const Costmap2D& cm, const Pose2D& pose,
+                                            const Twist2D& vel, Twist2D& cmd) {
+  const DwaParams& p = params_;
+  const double err = wrapAngle(plan_.back().yaw - pose.yaw);
+  const bool stopped = std::abs(vel.v) <= p.trans_stopped_vel && std::abs(vel.w) <= p.rot_stopped_vel;
+  if (std::abs(err) <= p.yaw_goal_tolerance) {
+    cmd = {};
+    return stopped ? Status::GoalReached : Status::Ok;
+  }
+  if (std::abs(vel.v) > p.trans_stopped_vel) {  // brake first, then turn
+    cmd = {vel.v > 0 ? std::max(0.0, vel.v - p.acc_lim_x * p.sim_period)
+                     : std::min(0.0, vel.v + p.acc_lim_x * p.sim_period), 0.0};
+    return Status::Ok;
+  }
+  // Fastest rate that can still stop at the goal yaw, within the acceleration window.
+  double w = std::min(p.max_vel_theta, std::sqrt(2.0 * p.acc_lim_theta * std::abs(err)));
+  w = std::max(w, p.min_in_place_vel_theta) * (err > 0 ? 1.0 : -1.0);
+  w = std::clamp(w, vel.w - p.acc_lim_theta * p.sim_period, vel.w + p.acc_lim_theta * p.sim_period);
+  for (double t = p.sim_period; t <= 3.0 * p.sim_period + 1e-9; t += p.sim_period) {
+    if (collides(cm, {pose.x, pose.y, pose.yaw + w * t})) {
+      cmd = {};
+      return Status::NoValidCommand;
+    }
+  }
+  cmd = {0.0, w};
+  return Status::Ok;
+}
+
+DwaPlanner::Status DwaPlanner::computeVelocity(const Costmap2D& cm, const Pose2D& pose,
+                                               const Twist2D& vel, Twist2D& cmd) {
+  cmd = {};
+  if (plan_.empty()) return Status::NoPlan;
+  const Pose2D& goal = plan_.back();
+  const double goal_dist = distance(pose.x, pose.y, goal.x, goal.y);
+  if (goal_dist <= params_.xy_goal_tolerance && params_.latch_xy_goal_tolerance) xy_latched_ = true;
+  if (xy_latched_ || goal_dist <= params_.xy_goal_tolerance)
+    return rotateToGoal(cm, pose, vel, cmd);
+  osc_.update(pose, params_.oscillation_reset_dist, params_.oscillation_reset_angle);
+  prepareGrids(cm, pose);
+  // Never faster than a stop at the goal allows: no overshoot, no swing back (#147).
+  const double v_cap = std::min(params_.max_vel_x, std::sqrt(params_.acc_lim_x * goal_dist));
+  if (!search(cm, pose, vel, v_cap, cmd)) return Status::NoValidCommand;
+  osc_.record(pose, cmd);
+  return Status::Ok;
+}
+
+}  // namespace nav
+}  // namespace coverage_nav

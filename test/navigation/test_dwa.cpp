@@ -1,0 +1,174 @@
+// DWA local planner in crafted scenes: free space, an obstacle ahead, a tight spot,
+// rotation to the goal yaw, and a closed loop that must reach the goal without
+// touching anything and without swinging back and forth near it.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <memory>
+
+#include "coverage_nav/navigation/dwa.hpp"
+#include "coverage_nav/navigation/footprint.hpp"
+#include "coverage_nav/navigation/layers.hpp"
+
+using namespace coverage_nav::nav;
+
+namespace {
+
+const Polygon kFootprint{{0.40, 0.42}, {-0.40, 0.42}, {-0.40, -0.42}, {0.40, -0.42}};
+
+// An inflated 10 x 10 m costmap with the given lethal boxes [x0, y0, x1, y1] (m).
+Costmap2D scene(const std::vector<std::array<double, 4>>& boxes) {
+  auto stat = std::make_shared<StaticLayer>(StaticLayerParams{});
+  InflationParams ip;
+  ip.inflation_radius = 1.0;
+  ip.cost_scaling_factor = 3.0;
+  ip.inscribed_radius = inscribedRadius(kFootprint);
+  auto infl = std::make_shared<InflationLayer>(ip);
+  LayeredCostmap lc(false, false);
+  lc.addLayer(stat);
+  lc.addLayer(infl);
+  lc.resize(200, 200, 0.05, 0.0, 0.0);
+  std::vector<int8_t> occ(200 * 200, 0);
+  for (const auto& b : boxes)
+    for (int y = int(b[1] / 0.05); y < int(b[3] / 0.05); ++y)
+      for (int x = int(b[0] / 0.05); x < int(b[2] / 0.05); ++x) occ[y * 200 + x] = 100;
+  stat->setMap(200, 200, 0.05, 0, 0, occ);
+  lc.update(0, 0);
+  return lc.costmap();
+}
+
+DwaPlanner makePlanner() {
+  DwaPlanner dwa;
+  InflationParams ip;
+  ip.inflation_radius = 1.0;
+  ip.cost_scaling_factor = 3.0;
+  ip.inscribed_radius = 0.40;
+  InflationLayer infl(ip);
+  dwa.setFootprint(kFootprint, infl.costAt(circumscribedRadius(kFootprint)));
+  return dwa;
+}
+
+Path2D line(double x0, double y0, double x1, double y1, double yaw_end) {
+  Path2D p;
+  const int n = static_cast<int>(std::hypot(x1 - x0, y1 - y0) / 0.025) + 1;
+  const double yaw = std::atan2(y1 - y0, x1 - x0);
+  for (int i = 0; i <= n; ++i) p.push_back({x0 + (x1 - x0) * i / n, y0 + (y1 - y0) * i / n, yaw});
+  p.back().yaw = yaw_end;
+  return p;
+}
+
+bool trajectoryClear(const DwaPlanner& dwa, const Costmap2D& cm) {
+  for (const auto& q : dwa.best().poses)
+    if (dwa.collides(cm, q)) return false;
+  return true;
+}
+
+}  // namespace
+
+TEST(Dwa, DrivesForwardAlongAFreePath) {
+  const Costmap2D cm = scene({});
+  DwaPlanner dwa = makePlanner();
+  dwa.setPlan(line(2, 5, 8, 5, 0));
+  Twist2D cmd;
+  ASSERT_EQ(dwa.computeVelocity(cm, {2, 5, 0}, {0.5, 0}, cmd), DwaPlanner::Status::Ok);
+  EXPECT_NEAR(cmd.v, 0.6, 1e-6) << "full acceleration within the window";
+  EXPECT_LT(std::abs(cmd.w), 0.05);
+}
+
+TEST(Dwa, TurnsAwayFromAnObstacleAheadWithoutCollision) {
+  // Box right ahead; the plan bends round it to the left.
+  const Costmap2D cm = scene({{{4.0, 4.4, 4.6, 5.6}}});
+  DwaPlanner dwa = makePlanner();
+  Path2D plan = line(2.0, 5.0, 3.2, 6.8, 0.0);
+  const Path2D rest = line(3.2, 6.8, 8.0, 6.8, 0.0);
+  plan.insert(plan.end(), rest.begin(), rest.end());
+  dwa.setPlan(plan);
+  Twist2D cmd;
+  ASSERT_EQ(dwa.computeVelocity(cm, {2.0, 5.0, 0.0}, {0.8, 0.0}, cmd), DwaPlanner::Status::Ok);
+  EXPECT_GT(cmd.w, 0.1) << "turns left towards the detour";
+  EXPECT_TRUE(trajectoryClear(dwa, cm));
+}
+
+TEST(Dwa, BacksOrTurnsOutOfATightSpot) {
+  // Nose 0.15 m from a wall; the plan leads back and round.
+  const Costmap2D cm = scene({{{5.55, 0.0, 6.0, 10.0}}});
+  DwaPlanner dwa = makePlanner();
+  dwa.setPlan(line(5.0, 5.0, 2.0, 5.0, M_PI));
+  Twist2D cmd;
+  ASSERT_EQ(dwa.computeVelocity(cm, {5.0, 5.0, 0.0}, {0.0, 0.0}, cmd), DwaPlanner::Status::Ok);
+  EXPECT_LE(cmd.v, 1e-9) << "never drives into the wall";
+  EXPECT_TRUE(trajectoryClear(dwa, cm));
+  ASSERT_FALSE(dwa.best().poses.empty());
+  EXPECT_LT(dwa.best().poses.back().x, 5.0 + 1e-6);
+}
+
+TEST(Dwa, FailsWhenBoxedIn) {
+  const Costmap2D cm = scene({{{4.2, 4.0, 4.3, 6.0}}, {{5.7, 4.0, 5.8, 6.0}}, {{4.2, 4.0, 5.8, 4.1}},
+                              {{4.2, 5.9, 5.8, 6.0}}});
+  DwaPlanner dwa = makePlanner();
+  dwa.setPlan(line(5.0, 5.0, 8.0, 5.0, 0.0));
+  Twist2D cmd{1, 1};
+  EXPECT_EQ(dwa.computeVelocity(cm, {5.0, 5.0, 0.0}, {0.0, 0.0}, cmd), DwaPlanner::Status::NoValidCommand);
+  EXPECT_EQ(cmd.v, 0.0);
+  EXPECT_EQ(cmd.w, 0.0);
+}
+
+TEST(Dwa, RotatesInPlaceToTheGoalYawThenReportsReached) {
+  const Costmap2D cm = scene({});
+  DwaPlanner dwa = makePlanner();
+  dwa.setPlan(line(3, 5, 5, 5, M_PI / 2));
+  Twist2D cmd;
+  ASSERT_EQ(dwa.computeVelocity(cm, {5.0, 5.02, 0.0}, {0.0, 0.0}, cmd), DwaPlanner::Status::Ok);
+  EXPECT_EQ(cmd.v, 0.0);
+  EXPECT_GT(cmd.w, 0.0);
+  // Drifting out of the xy tolerance while turning keeps the latch: still only rotation.
+  ASSERT_EQ(dwa.computeVelocity(cm, {5.2, 5.0, 1.0}, {0.0, 0.2}, cmd), DwaPlanner::Status::Ok);
+  EXPECT_EQ(cmd.v, 0.0);
+  EXPECT_EQ(dwa.computeVelocity(cm, {5.0, 5.0, M_PI / 2 - 0.05}, {0.0, 0.05}, cmd),
+            DwaPlanner::Status::GoalReached);
+}
+
+TEST(Dwa, OscillationGuardBlocksDirectionFlipsUntilTheRobotMoves) {
+  OscillationGuard g;
+  g.record({0, 0, 0}, {0.2, 0.0});
+  g.record({0, 0, 0}, {-0.2, 0.0});
+  EXPECT_FALSE(g.allowed({0.2, 0.0}));
+  EXPECT_TRUE(g.allowed({-0.1, 0.3}));
+  g.update({0.02, 0, 0}, 0.05, 0.2);
+  EXPECT_FALSE(g.allowed({0.2, 0.0}));
+  g.update({0.1, 0, 0}, 0.05, 0.2);
+  EXPECT_TRUE(g.allowed({0.2, 0.0}));
+}
+
+TEST(Dwa, ClosedLoopReachesGoalRoundABoxWithoutSwingingBack) {
+  const Costmap2D cm = scene({{{4.5, 3.5, 5.5, 5.5}}});
+  DwaPlanner dwa = makePlanner();
+  // A plan that passes the box on its upper side.
+  Path2D plan = line(1.5, 4.5, 3.5, 6.6, 0);
+  for (const Path2D& seg : {line(3.5, 6.6, 6.5, 6.6, 0), line(6.5, 6.6, 8.5, 4.5, -M_PI / 2)})
+    plan.insert(plan.end(), seg.begin(), seg.end());
+  dwa.setPlan(plan);
+  Pose2D pose{1.5, 4.5, 0.0};
+  Twist2D vel;
+  int reverse_flips = 0;
+  double t = 0.0;
+  DwaPlanner::Status s = DwaPlanner::Status::Ok;
+  for (; t < 60.0 && s != DwaPlanner::Status::GoalReached; t += 0.1) {
+    Twist2D cmd;
+    s = dwa.computeVelocity(cm, pose, vel, cmd);
+    ASSERT_NE(s, DwaPlanner::Status::NoValidCommand) << "stuck at " << pose.x << "," << pose.y;
+    if (cmd.v * vel.v < -1e-6) ++reverse_flips;
+    vel = cmd;
+    pose.x += vel.v * std::cos(pose.yaw) * 0.1;
+    pose.y += vel.v * std::sin(pose.yaw) * 0.1;
+    pose.yaw = wrapAngle(pose.yaw + vel.w * 0.1);
+    ASSERT_FALSE(dwa.collides(cm, pose)) << "collision at t=" << t;
+  }
+  EXPECT_EQ(s, DwaPlanner::Status::GoalReached);
+  EXPECT_LT(distance(pose.x, pose.y, 8.5, 4.5), 0.2);
+  EXPECT_LT(std::abs(wrapAngle(pose.yaw + M_PI / 2)), 0.1);
+  EXPECT_EQ(reverse_flips, 0);
+  // About 9.5 m of path at <= 1 m/s plus a 0.5 rad turn: ideal 10 s.
+  EXPECT_LT(t, 13.0);
+}
