@@ -39,32 +39,60 @@ def loop(area, margin: float, laps: int = 1) -> np.ndarray:
 
 
 class PurePursuit:
-    """Follow waypoints with (v, w) commands; rotate in place beyond ``turn_in_place``."""
+    """Follow waypoints with (v, w) commands.
+
+    The carrot runs ahead along straight stretches up to ``lookahead`` but stops at corners
+    (heading change > ``corner``), where the robot slows down and, beyond
+    ``turn_in_place``, turns on the spot. Waypoints passed within ``lookahead`` on a
+    straight stretch count as reached.
+    """
 
     def __init__(self, waypoints, max_v: float = 1.0, max_w: float = 1.0,
                  lookahead: float = 0.6, tolerance: float = 0.15,
-                 turn_in_place: float = math.radians(45)):
+                 turn_in_place: float = math.radians(45), corner: float = math.radians(30)):
         self.waypoints = np.asarray(waypoints, float).reshape(-1, 2)
         self.max_v, self.max_w = max_v, max_w
         self.lookahead, self.tolerance, self.turn_in_place = lookahead, tolerance, turn_in_place
         self.index = 0
+        self.corners = self._corners(corner)
+
+    def _corners(self, corner: float) -> np.ndarray:
+        """Bool per waypoint: the path turns there by more than ``corner`` (ends included)."""
+        wp = self.waypoints
+        flags = np.ones(len(wp), bool)
+        if len(wp) > 2:
+            d = np.diff(wp, axis=0)
+            heading = np.arctan2(d[:, 1], d[:, 0])
+            turn = np.abs(np.angle(np.exp(1j * np.diff(heading))))
+            flags[1:-1] = turn > corner
+        return flags
 
     @property
     def done(self) -> bool:
         return self.index >= len(self.waypoints)
 
-    def command(self, x: float, y: float, yaw: float) -> tuple:
-        """(v, w) towards the current waypoint; advances past reached ones."""
-        while not self.done and math.hypot(*(self.waypoints[self.index] - (x, y))) < self.tolerance:
+    def _dist(self, i: int, x: float, y: float) -> float:
+        return math.hypot(self.waypoints[i, 0] - x, self.waypoints[i, 1] - y)
+
+    def _advance(self, x: float, y: float) -> None:
+        while not self.done and (self._dist(self.index, x, y) < self.tolerance or (
+                not self.corners[self.index] and self._dist(self.index, x, y) < self.lookahead)):
             self.index += 1
+
+    def command(self, x: float, y: float, yaw: float) -> tuple:
+        """(v, w) towards the carrot; advances past reached waypoints."""
+        self._advance(x, y)
         if self.done:
             return 0.0, 0.0
+        stop = self.index
+        while not self.corners[stop]:
+            stop += 1                       # the next corner bounds the carrot and the speed
         gx, gy = self.waypoints[self.index]
         err = math.atan2(gy - y, gx - x) - yaw
         err = math.atan2(math.sin(err), math.cos(err))
         w = float(np.clip(2.0 * err, -self.max_w, self.max_w))
         if abs(err) > self.turn_in_place:
             return 0.0, w
-        dist = math.hypot(gx - x, gy - y)
-        v = self.max_v * math.cos(err) * min(1.0, dist / self.lookahead + 0.3)
+        to_corner = self._dist(stop, x, y)
+        v = self.max_v * math.cos(err) * min(1.0, 0.3 + to_corner / (2.0 * self.lookahead))
         return float(min(v, self.max_v)), w

@@ -15,6 +15,14 @@ import time
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
 
 
+def _node_path() -> str:
+    """PATH for nodes: the project's venv (Debian's Python plus what pip added), then
+    /usr/bin, before anything else (another python3 may come first otherwise)."""
+    venv = os.path.join(ROOT, ".venv", "bin")
+    head = ([venv] if os.path.isdir(venv) else []) + ["/usr/bin", "/bin"]
+    return ":".join(head + [os.environ.get("PATH", "")])
+
+
 def free_port() -> int:
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
@@ -36,7 +44,7 @@ class RosProcesses:
         self.env = dict(os.environ)
         self.env.update(ROS_MASTER_URI=f"http://127.0.0.1:{self.port}", ROS_HOME=self.home,
                         ROS_IP="127.0.0.1", PYTHONUNBUFFERED="1",
-                        PATH="/usr/bin:/bin:" + os.environ.get("PATH", ""))
+                        PATH=_node_path())
         self.env.pop("ROS_HOSTNAME", None)
         self.procs = []
         self.core = self.spawn(["roscore", "-p", str(self.port)], "roscore")
