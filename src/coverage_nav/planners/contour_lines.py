@@ -238,13 +238,19 @@ def plan(problem: CoverageProblem) -> CoveragePlan:
     start_cell = int(labels[prep.start_rc])
     first = start_cell if start_cell in loops else min(loops)
     seq, path_prev = [], None
+    door_pts = np.asarray(list(doors.values()), int).reshape(-1, 2)
+    router = None                                # built on the first link that needs it
     for cell, path in cell_order(doors, first, loops):
         here = seq[-1] if seq else np.asarray(prep.start_rc)
         vias = via_doors(doors, path_prev, path) if path_prev else []
-        route = cell_route(loops[cell], vias[-1] if vias else here)
-        if vias and not walks.segments_free(prep.reachable, [here], [route[0][0]], dist)[0]:
-            seq.extend(np.asarray(vias))         # through the doors (critical points)
-        for loop in route:
+        for loop in cell_route(loops[cell], vias[-1] if vias else here):
+            if seq:
+                # doors (critical points) as via poses wherever the straight link is cut
+                links = walks.via_points(prep, seq[-1], loop[0], door_pts, dist)
+                if links is None:
+                    router = router or walks.CoarseRouter(prep, dist)
+                    links = router.route(seq[-1], loop[0])
+                seq.extend(links or [])
             seq.extend(loop)
         path_prev = path
     seq = np.asarray(seq, int).reshape(-1, 2)

@@ -21,6 +21,7 @@ import cv2
 import numpy as np
 from scipy.sparse import coo_matrix
 from scipy.spatial import cKDTree
+from skimage.graph import MCP_Geometric
 from scipy.sparse.csgraph import dijkstra
 
 from coverage_nav.planners import common
@@ -278,3 +279,75 @@ def wall_candidates(prep: common.PreparedArea) -> np.ndarray:
     spacing = max(1.0, prep.param("wall_spacing", WALL_SPACING) * prep.rc_px)
     return np.vstack(common.boundary_poses(prep, spacing))
 
+
+
+def via_points(prep: common.PreparedArea, a, b, vias, clear=None) -> list | None:
+    """The shortest detour a -> [v1 [, v2]] -> b through at most two of ``vias`` (doors,
+    say) whose every leg is a straight collision-free segment: [] when a -> b is free
+    already, None when no such detour exists (common.connect then plans one)."""
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    mask = prep.reachable
+    if segments_free(mask, [a], [b], clear)[0]:
+        return []
+    v = np.reshape(np.asarray(vias, float), (-1, 2))
+    if len(v) == 0:
+        return None
+    n = len(v)
+    from_a = segments_free(mask, np.repeat(a[None], n, 0), v, clear)
+    to_b = segments_free(mask, v, np.repeat(b[None], n, 0), clear)
+    da, db = np.hypot(*(v - a).T), np.hypot(*(v - b).T)
+    one = np.where(from_a & to_b, da + db, np.inf)
+    i, j = np.nonzero(from_a[:, None] & to_b[None, :] & ~np.eye(n, dtype=bool))
+    two = np.full(len(i), np.inf)
+    if len(i):
+        mid = segments_free(mask, v[i], v[j], clear)
+        two = np.where(mid, da[i] + np.hypot(*(v[i] - v[j]).T) + db[j], np.inf)
+    best_one = float(one.min())
+    best_two = float(two.min()) if len(two) else np.inf
+    if not np.isfinite(min(best_one, best_two)):
+        return None
+    if best_one <= best_two:
+        return [v[int(np.argmin(one))].astype(int)]
+    k = int(np.argmin(two))
+    return [v[i[k]].astype(int), v[j[k]].astype(int)]
+
+
+class CoarseRouter:
+    """Collision-free links on a coarse copy of the reachable space, cheaper than an MCP
+    over the full-resolution map: blocks of ``f`` px (~r_c/4) count as free only when all
+    their pixels are reachable, so straight steps between neighbouring free blocks' centres
+    stay free; the coarse path is then shortened to the poses that see each other."""
+
+    def __init__(self, prep: common.PreparedArea, clear=None):
+        self.prep, self.clear = prep, clear
+        self.f = f = max(1, int(round(prep.rc_px / 4)))
+        h, w = prep.reachable.shape
+        blocks = np.zeros((-(-h // f) * f, -(-w // f) * f), bool)
+        blocks[:h, :w] = prep.reachable
+        self.free = blocks.reshape(-(-h // f), f, -(-w // f), f).all(axis=(1, 3))
+        self.centres = np.argwhere(self.free) * f + (f - 1) // 2
+        self._mcp = MCP_Geometric(np.where(self.free, 1.0, np.inf), fully_connected=True)
+
+    def _entry(self, p):
+        """A free block whose centre sees pixel p (the nearest of a few)."""
+        if len(self.centres) == 0:
+            return None
+        d = np.hypot(*(self.centres - np.asarray(p)).T)
+        near = np.argsort(d)[:16]
+        seen = segments_free(self.prep.reachable, np.repeat(np.asarray(p)[None], len(near), 0),
+                             self.centres[near], self.clear)
+        return tuple(self.centres[near[np.argmax(seen)]] // self.f) if seen.any() else None
+
+    def route(self, a, b) -> list | None:
+        """Via pixels for a -> b ([] when the straight segment is free; None if not found)."""
+        if segments_free(self.prep.reachable, [a], [b], self.clear)[0]:
+            return []
+        ea, eb = self._entry(a), self._entry(b)
+        if ea is None or eb is None:
+            return None
+        cost, _ = self._mcp.find_costs([ea], [eb], find_all_ends=True)
+        if not np.isfinite(cost[eb]):
+            return None
+        path = np.asarray(self._mcp.traceback(eb)) * self.f + (self.f - 1) // 2
+        pts = np.vstack([np.asarray(a)[None], path, np.asarray(b)[None]]).astype(int)
+        return list(common.simplify_path(self.prep.reachable, pts)[1:-1])
