@@ -17,7 +17,8 @@ Steps:
     IV.  visit order of the cells: TSP over their geodesic distances - tsp.solve_path;
          each cell is entered at the corner nearest the robot.
     V.   zig-zag lanes in each cell, spaced d ≤ 2·r_c, from the cell's first row to its
-         last (so they reach the cell borders); along a lane poses every s with
+         last (so they reach the cell borders), and on every row where a wall runs along
+         the sweep line inside the cell (a segment end jumps); along a lane poses every s with
          (d/2)² + (s/2)² ≤ r², r the drawn disc radius less one pixel; between two lanes the
          robot follows the cell's side border (edge pass), so slanted walls are covered;
          on the border lanes and passes poses are closer, so the scallops between discs
@@ -74,10 +75,29 @@ def decompose(mask: np.ndarray) -> list:
     return cells
 
 
-def lane_rows(r0: int, r1: int, spacing: float) -> np.ndarray:
-    """Lane rows from r0 to r1 inclusive, evenly spaced at most ``spacing`` apart."""
-    n = int(math.ceil((r1 - r0) / spacing)) + 1 if r1 > r0 else 1
-    return np.unique(np.round(np.linspace(r0, r1, n)).astype(int))
+def wall_rows(cell: list, jump: float) -> list:
+    """Rows of a cell that must carry a lane because a wall runs along them: where a
+    segment end jumps by more than ``jump`` from one row to the next (the cell widens
+    past a wall below, or narrows under a wall above), no critical point splits the cell,
+    and evenly spaced lanes would miss the wall."""
+    rows = []
+    for (r0, s0, e0), (r1, s1, e1) in zip(cell[:-1], cell[1:]):
+        if s0 - s1 > jump or e1 - e0 > jump:     # widens: a wall below row r1
+            rows.append(r1)
+        if s1 - s0 > jump or e0 - e1 > jump:     # narrows: a wall above row r0
+            rows.append(r0)
+    return rows
+
+
+def lane_rows(r0: int, r1: int, spacing: float, required=()) -> np.ndarray:
+    """Lane rows from r0 to r1 inclusive through the ``required`` rows, with gaps of at
+    most ``spacing`` between them (evenly spaced within each gap)."""
+    fixed = sorted({r0, r1, *required})
+    rows = [fixed[0]]
+    for a, b in zip(fixed[:-1], fixed[1:]):
+        n = int(math.ceil((b - a) / spacing)) + 1 if b > a else 1
+        rows.extend(np.round(np.linspace(a, b, n)).astype(int)[1:])
+    return np.unique(rows)
 
 
 def along(a: float, b: float, step: float) -> np.ndarray:
@@ -91,7 +111,7 @@ def cell_path(cell: list, spacing: float, step: float, wall_step: float, from_to
     """Zig-zag through one cell in the rotated frame: (row, col) float points. The first
     and last lanes and the side passes run along walls, with poses ``wall_step`` apart."""
     slices = {r: (s, e) for r, s, e in cell}
-    rows = lane_rows(cell[0][0], cell[-1][0], spacing)
+    rows = lane_rows(cell[0][0], cell[-1][0], spacing, wall_rows(cell, wall_step))
     rows = rows[::-1] if from_top else rows
     pts, right = [], from_right
     for k, r in enumerate(rows):

@@ -65,6 +65,7 @@ KEEP_INSIDE_AREA = True   # poses and transits stay inside the polygon (virtual 
 FILL_GAPS = True          # add poses for coverable pixels the algorithm missed
 CONNECT = True            # insert via points so straight segments avoid obstacles
 FILL_GOAL = 0.99          # fraction of coverable pixels fill_gaps aims at
+FILL_MIN_GAIN = 0.01      # a gap pose must cover this fraction of a disc's cells
 MAX_GAP_POSES = 2000      # safety bound on fill_gaps iterations
 
 
@@ -99,6 +100,7 @@ class PreparedArea:
     robot_px: float
     warnings: list = field(default_factory=list)
     _nearest: object = field(default=None, repr=False)
+    _mcp: object = field(default=None, repr=False)
 
     @property
     def resolution(self) -> float:
@@ -348,8 +350,10 @@ def segment_free(prep: PreparedArea, a, b) -> bool:
 
 
 def _mcp(prep: PreparedArea) -> MCP_Geometric:
-    cost = np.where(prep.reachable, 1.0, np.inf)
-    return MCP_Geometric(cost, fully_connected=True)
+    """The MCP graph of ``reachable``, built once per prepared area (find_costs resets it)."""
+    if prep._mcp is None:
+        prep._mcp = MCP_Geometric(np.where(prep.reachable, 1.0, np.inf), fully_connected=True)
+    return prep._mcp
 
 
 def geodesic_distance(prep: PreparedArea, sources) -> np.ndarray:
@@ -491,7 +495,8 @@ def fill_gaps(prep: PreparedArea, rc_seq, goal: float | None = None) -> tuple:
     """Add poses until ``goal`` (fraction, param ``fill_goal``) of the coverable pixels is
     covered. Uncovered pieces are visited largest first; in each, the new pose is the
     reachable pixel within r_c of its first uncovered pixel that covers the most
-    uncovered pixels, inserted where the path grows least. Returns (sequence, added)."""
+    uncovered pixels, inserted where the path grows least; a pose that would cover less
+    than ``fill_min_gain`` of a disc is not added. Returns (sequence, added)."""
     goal = prep.param("fill_goal", FILL_GOAL) if goal is None else goal
     seq = [tuple(int(v) for v in p) for p in np.reshape(rc_seq, (-1, 2))]
     left = uncovered_mask(prep, seq).astype(np.uint8)
@@ -499,17 +504,20 @@ def fill_gaps(prep: PreparedArea, rc_seq, goal: float | None = None) -> tuple:
     ker = disc_kernel(prep.rc_px)
     fkernel, ckernel = ker.astype(np.float32), ker[::-1, ::-1].copy()
     k = ker.shape[0] // 2
+    min_gain = math.floor(prep.param("fill_min_gain", FILL_MIN_GAIN) * ker.sum())
     h, w = left.shape
-    labels, n = ndimage.label(left, structure=np.ones((3, 3)))
+    labels, _ = ndimage.label(left, structure=np.ones((3, 3)))
+    pieces = ndimage.find_objects(labels)
     sizes = np.bincount(labels.ravel())[1:]
     missing, added = int(left.sum()), 0
     for lab in np.argsort(-sizes, kind="stable") + 1:
-        piece = labels == lab
-        while missing > allowed and added < MAX_GAP_POSES:
-            todo = np.nonzero(piece & left.astype(bool))
-            if len(todo[0]) == 0:
-                break
-            r, c = int(todo[0][0]), int(todo[1][0])
+        if missing <= allowed or added >= MAX_GAP_POSES:
+            break
+        sl = pieces[lab - 1]
+        rr, cc = np.nonzero(labels[sl] == lab)
+        for r, c in zip(rr + sl[0].start, cc + sl[1].start):
+            if not left[r, c]:
+                continue                # covered by an earlier gap pose
             box = (max(r - 2 * k, 0), min(r + 2 * k + 1, h), max(c - 2 * k, 0), min(c + 2 * k + 1, w))
             r0, r1, c0, c1 = box
             # gain[p] = uncovered pixels a disc at p covers (stamp offsets, correlation)
@@ -522,13 +530,15 @@ def fill_gaps(prep: PreparedArea, rc_seq, goal: float | None = None) -> tuple:
                 continue
             best = np.unravel_index(int(np.argmax(np.where(cand, gain, -1))), gain.shape)
             pose = (int(best[0] + r0), int(best[1] + c0))
-            seq.insert(_cheapest_insert(seq, pose), pose)
             before = int(left[r0:r1, c0:c1].sum())
             left[r0:r1, c0:c1][_stamp_local(prep, pose, box) > 0] = 0
+            if gain[best] < min_gain:
+                continue    # a sliver not worth a pose: counted as handled, left uncovered
+            seq.insert(_cheapest_insert(seq, pose), pose)
             missing -= before - int(left[r0:r1, c0:c1].sum())
             added += 1
-        if missing <= allowed:
-            break
+            if missing <= allowed or added >= MAX_GAP_POSES:
+                break
     return seq, added
 
 
