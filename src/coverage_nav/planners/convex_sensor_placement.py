@@ -17,13 +17,14 @@ Steps:
          (A[i, j] = 1 when candidate j covers block i): exactly by HiGHS
          (scipy.optimize.milp) for small problems (re-planning leftovers); for whole rooms,
          where branch and bound takes minutes, the LP relaxation (HiGHS interior point)
-         rounded by an LP-weighted greedy; never worse than the plain greedy cover
+         rounded by an LP-weighted greedy; the plain greedy cover beyond 3000 candidates,
+         and never worse than it
     V.   visit order: TSP path from the start over geodesic distances - tsp.solve_path
     VI.  gap filling, via points around obstacles, yaw - common.finish_plan
 
 Parameters (problem.params): ``block_size`` (× r_c, default 0.25), ``candidate_spacing``
-(× r_c, default 0.5), ``milp_max_candidates`` (default 300), ``milp_time_limit`` and ``lp_time_limit``
-(s, default 1.5).
+(× r_c, default 0.5), ``milp_max_candidates`` (default 300), ``lp_max_candidates`` (default 3000),
+``milp_time_limit`` and ``lp_time_limit`` (s, default 1.5).
 """
 from __future__ import annotations
 
@@ -42,6 +43,7 @@ CANDIDATE_SPACING = 0.5     # × r_c, lattice spacing of the candidate poses
 MILP_MAX_CANDIDATES = 300   # larger problems use the LP relaxation
 MILP_TIME_LIMIT = 1.5       # s
 LP_TIME_LIMIT = 1.5         # s
+LP_MAX_CANDIDATES = 3000    # beyond this HiGHS' LP rarely finishes in LP_TIME_LIMIT
 LP_WEIGHT_FLOOR = 0.1       # candidates with LP value 0 still get this weight
 
 
@@ -163,6 +165,8 @@ def set_cover(a: csr_matrix, prep: common.PreparedArea) -> tuple:
         if res.x is not None and (res.x > 0.5).sum() <= len(best):
             return np.nonzero(res.x > 0.5)[0], f"milp: {res.message.strip()}"
         return best, how
+    if n > prep.param("lp_max_candidates", LP_MAX_CANDIDATES):
+        return best, how + " (too large for the LP in time)"
     lp = linprog(np.ones(n), A_ub=-a, b_ub=-np.ones(a.shape[0]), bounds=(0.0, 1.0),
                  method="highs-ipm", options={"time_limit": prep.param("lp_time_limit", LP_TIME_LIMIT)})
     if lp.status == 0:
