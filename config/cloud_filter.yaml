@@ -49,9 +49,9 @@ cloud_filter:
   voxel_size: 0.05               # m, VoxelGrid cube edge (nearest point kept) and 2-D grid of /points_2d
 
   # /scan geometry (pointcloud_to_laserscan names)
-  angle_min: -3.14159265         # rad, first bin's angle
-  angle_max: 3.14159265          # rad, last angle covered
-  angle_increment: 0.0174532925  # rad, bin width (1 deg, not finer than the lidar's 512 columns)
+  angle_min: -3.141592653589793       # rad, first bin's angle (-pi: full digits, or the seam loses points)
+  angle_max: 3.141592653589793        # rad, last angle covered (pi)
+  angle_increment: 0.017453292519943295  # rad, bin width (1 deg, not finer than the lidar's 512 columns)
   range_min: 0.3                 # m, nearer points are ignored
   range_max: 35.0                # m, farther points are ignored
   use_inf: true                  # empty bins read +inf (false: range_max + inf_epsilon)

@@ -26,7 +26,9 @@ struct ScanParams {
   float emptyRange() const;
 };
 
-/// Bins the points' (x, y) around the origin; z is ignored.
+/// Bins the points' (x, y) around the origin; z is ignored. A point whose bearing lies in
+/// [angle_min, angle_max] and whose range in [range_min, range_max] goes to bin
+/// min(floor((bearing - angle_min) / angle_increment), size() - 1).
 /// @param ranges  out: size() ranges in m
 void binScan(const pcl::PointCloud<pcl::PointXYZ>& points, const ScanParams& params, std::vector<float>& ranges);
 

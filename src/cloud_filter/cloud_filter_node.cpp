@@ -75,7 +75,7 @@ void printDefaults() {
   ScanParams sc;
   NodeParams n;
   for (const auto& p : paramTable(f, sc, n)) {
-    if (p.d) std::printf("%s: %.9g\n", p.name, *p.d);
+    if (p.d) std::printf("%s: %.17g\n", p.name, *p.d);
     if (p.i) std::printf("%s: %d\n", p.name, *p.i);
     if (p.b) std::printf("%s: %s\n", p.name, *p.b ? "true" : "false");
     if (p.s) std::printf("%s: %s\n", p.name, p.s->c_str());

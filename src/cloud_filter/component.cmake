@@ -21,8 +21,8 @@ target_link_libraries(cloud_filter coverage_nav_cloud_filter ${catkin_LIBRARIES}
 add_dependencies(cloud_filter ${catkin_EXPORTED_TARGETS})
 
 if(CATKIN_ENABLE_TESTING)
-  catkin_add_gtest(test_cloud_filter test/cpp/test_cloud_filter.cpp)
-  if(TARGET test_cloud_filter)
-    target_link_libraries(test_cloud_filter coverage_nav_cloud_filter)
+  catkin_add_gtest(test_cloud_filter_core test/cpp/test_cloud_filter.cpp)
+  if(TARGET test_cloud_filter_core)
+    target_link_libraries(test_cloud_filter_core coverage_nav_cloud_filter gtest_main)
   endif()
 endif()

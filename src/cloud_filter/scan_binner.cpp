@@ -1,5 +1,6 @@
 #include "coverage_nav/scan_binner.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -7,7 +8,9 @@ namespace coverage_nav {
 
 int ScanParams::size() const {
   if (!(angle_increment > 0.0) || !(angle_max > angle_min)) return 0;
-  return static_cast<int>(std::ceil((angle_max - angle_min) / angle_increment));
+  // The 1e-9 keeps a full circle written as +-pi with increment pi/180 at 360 bins (the
+  // division may land a hair above 360, and a 361st bin would never be filled).
+  return static_cast<int>(std::ceil((angle_max - angle_min) / angle_increment - 1e-9));
 }
 
 float ScanParams::emptyRange() const {
@@ -24,8 +27,9 @@ void binScan(const pcl::PointCloud<pcl::PointXYZ>& points, const ScanParams& par
     if (!(r2 >= r0 && r2 <= r1)) continue;  // also drops NaN
     const double angle = std::atan2(double(p.y), double(p.x));
     if (angle < params.angle_min || angle > params.angle_max) continue;
-    const int bin = static_cast<int>((angle - params.angle_min) / params.angle_increment);
-    if (bin < 0 || bin >= n) continue;
+    // The last bin is closed on the right: a point at exactly angle_max belongs to it.
+    const int bin = std::min(n - 1, static_cast<int>((angle - params.angle_min) / params.angle_increment));
+    if (bin < 0) continue;
     const float r = static_cast<float>(std::sqrt(r2));
     if (r < ranges[bin]) ranges[bin] = r;
   }

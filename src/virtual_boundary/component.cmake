@@ -17,6 +17,6 @@ target_link_libraries(bench_cloud_filter_bin coverage_nav_virtual_boundary cover
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_virtual_boundary test/cpp/test_virtual_boundary.cpp)
   if(TARGET test_virtual_boundary)
-    target_link_libraries(test_virtual_boundary coverage_nav_virtual_boundary)
+    target_link_libraries(test_virtual_boundary coverage_nav_virtual_boundary gtest_main)
   endif()
 endif()

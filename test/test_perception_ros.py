@@ -1,0 +1,341 @@
+"""Integration: cloud_filter and virtual_boundary (launch/perception.launch) on clouds of the
+simulator's lidar, published from the test, scored against the simulator's labels.
+
+Figures asserted (issue 5): obstacle and wall returns kept >= 99 %; ground, self and
+spurious points in /points_2d <= 0.5 % of its points, also with the clouds tilted 10 deg
+about x and y; /scan equals a reference binning of /points_2d within 1 cm; virtual walls of
+a square area at a known pose give the analytic ranges within 1 cm; bad input and missing
+TF give no crash and nothing on the bounded topics. Until test/bags/*.bag exist, the clouds
+come from coverage_nav.sim's Lidar (the same code the sim node publishes with).
+"""
+import functools
+import math
+import os
+import subprocess
+import threading
+import time
+
+import numpy as np
+import pytest
+import yaml
+
+rospy = pytest.importorskip("rospy")
+import tf2_ros  # noqa: E402
+from geometry_msgs.msg import Point32, PolygonStamped  # noqa: E402
+from sensor_msgs.msg import LaserScan, PointCloud2  # noqa: E402
+
+from coverage_nav.ros.conversions import array_to_pointcloud2, make_transform, pointcloud2_to_array  # noqa: E402
+from coverage_nav.sim import cloud as C  # noqa: E402
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+CONFIG = yaml.safe_load(open(os.path.join(ROOT, "config", "cloud_filter.yaml")))
+CF = CONFIG["cloud_filter"]
+MOUNT_Z = 0.5                      # m, os_sensor above base_link (config/robot.yaml)
+KEEP_LABELS = (C.STATIC, C.OBSTACLE, C.ACTOR)
+LEAK_LABELS = (C.GROUND, C.SELF, C.OUTLIER)
+_static_tf = None
+
+
+def wait_for(predicate, timeout=10.0):
+    deadline = time.time() + timeout
+    while time.time() < deadline:
+        if predicate():
+            return True
+        time.sleep(0.05)
+    return False
+
+
+def set_static_tf(*transforms):
+    """Replaces the latched /tf_static of the test process by exactly these transforms."""
+    global _static_tf
+    if _static_tf is None:
+        _static_tf = tf2_ros.StaticTransformBroadcaster()
+    _static_tf.sendTransform(list(transforms))
+
+
+class Inbox:
+    """Messages of one topic, by header stamp."""
+
+    def __init__(self, topic, cls):
+        self.by_stamp, self.lock = {}, threading.Lock()
+        self.sub = rospy.Subscriber(topic, cls, self._cb, queue_size=20)
+
+    def _cb(self, msg):
+        with self.lock:
+            self.by_stamp[msg.header.stamp.to_nsec()] = msg
+
+    def get(self, stamp):
+        with self.lock:
+            return self.by_stamp.get(stamp.to_nsec())
+
+    def count(self):
+        with self.lock:
+            return len(self.by_stamp)
+
+    def close(self):
+        self.sub.unregister()
+
+
+@functools.lru_cache(maxsize=1)
+def sim_clouds():
+    """(records, true height above ground) of a few scans in the 'dynamic' and 'obstacle'
+    worlds (boxes, walls, a walking person, dust, self-hits), with the project's configs."""
+    from coverage_nav.robot_config import load_robot_config
+    from coverage_nav.sim.simulator import Simulator
+    from coverage_nav.world import load_world
+    robot = load_robot_config()
+    out = []
+    for name, poses in (("dynamic", [(1.0, 1.0, 0.0), (5.0, 4.0, 1.2), (8.5, 8.0, -2.5)]),
+                        ("obstacle", [(2.0, 2.0, 0.6), (7.5, 3.0, 2.0), (3.0, 8.0, -0.8)])):
+        world = load_world(os.path.join(ROOT, "maps", f"{name}.world.yaml"), robot.footprint)
+        sim = Simulator(world, robot, seed=3)
+        for k, pose in enumerate(poses):
+            t = 4.0 + k  # the person walks from t = 2 s
+            cloud = sim.lidar.scan(pose, t, sim.actor_states(t))
+            out.append((cloud.to_records(with_label=True), cloud.xyz[..., 2] + MOUNT_Z))
+    return out
+
+
+def tilt(records, deg_x, deg_y):
+    """The cloud rotated about the sensor origin (the robot on a slope)."""
+    ax, ay = math.radians(deg_x), math.radians(deg_y)
+    rx = np.array([[1, 0, 0], [0, math.cos(ax), -math.sin(ax)], [0, math.sin(ax), math.cos(ax)]])
+    ry = np.array([[math.cos(ay), 0, math.sin(ay)], [0, 1, 0], [-math.sin(ay), 0, math.cos(ay)]])
+    rec = records.copy()
+    xyz = np.stack([rec["x"], rec["y"], rec["z"]], -1) @ (ry @ rx).T
+    rec["x"], rec["y"], rec["z"] = xyz[..., 0], xyz[..., 1], xyz[..., 2]
+    return rec
+
+
+def xyz_of(msg):
+    a = pointcloud2_to_array(msg).reshape(-1)
+    return np.stack([a["x"], a["y"], a["z"]], -1).astype(float)
+
+
+def score(records, height, obstacles, flat):
+    """kept (fraction of obstacle/wall returns in the height band represented in /points_2d)
+    and leak (fraction of /points_2d points that came from ground/self/outlier returns)."""
+    from scipy.spatial import cKDTree
+    rec = records.reshape(-1)
+    valid = rec["range"] > 0
+    base = np.stack([rec["x"], rec["y"], rec["z"] + MOUNT_Z], -1)[valid].astype(float)
+    label, h = rec["label"][valid], height.reshape(-1)[valid]
+    # Output points are real input points: find each one's label by position.
+    d, idx = cKDTree(base).query(obstacles)
+    assert d.max() < 1e-3, "an output point matches no input point"
+    d2, j = cKDTree(obstacles[:, :2]).query(flat[:, :2])
+    assert d2.max() < 1e-4, "a /points_2d point matches no /points_obstacles point"
+    leak = np.isin(label[idx[j]], LEAK_LABELS).mean()
+    pad = CF["footprint_padding"]
+    in_body = (np.abs(base[:, 0]) <= CF["body_max_x"] + pad) & (np.abs(base[:, 1]) <= CF["body_max_y"] + pad)
+    wanted = np.isin(label, KEEP_LABELS) & ~in_body & (h >= CF["min_obstacle_height"] + 0.05) & \
+        (h <= CF["max_obstacle_height"] - 0.05)
+    reach = CF["voxel_size"] * math.sqrt(2) + 1e-3
+    dk, _ = cKDTree(flat[:, :2]).query(base[wanted, :2])
+    return float((dk <= reach).mean()), float(leak), int(wanted.sum())
+
+
+def reference_scan(flat, n):
+    """pointcloud_to_laserscan's binning of /points_2d, computed here with the configured
+    geometry (the message's float32 angles would shift bin edges by 1e-7 rad)."""
+    a0, a1, inc = CF["angle_min"], CF["angle_max"], CF["angle_increment"]
+    ref = np.full(n, np.inf)
+    r = np.hypot(flat[:, 0], flat[:, 1])
+    a = np.arctan2(flat[:, 1], flat[:, 0])
+    b = np.minimum(np.floor((a - a0) / inc).astype(int), n - 1)
+    ok = (r >= CF["range_min"]) & (r <= CF["range_max"]) & (a >= a0) & (a <= a1)
+    np.minimum.at(ref, b[ok], r[ok])
+    return ref
+
+
+def launch_perception(ros, name, **args):
+    cmd = ["roslaunch", "coverage_nav", "perception.launch"] + [f"{k}:={v}" for k, v in args.items()]
+    return ros.spawn(cmd, name, extra_env={"ROSCONSOLE_STDOUT_LINE_BUFFERED": "1"})
+
+
+def publish_until(pub, msg, inbox, timeout=15.0):
+    """Publishes msg, re-stamped now each time (re-sending while the nodes connect), until
+    inbox has an answer of that stamp, which stays in msg.header.stamp."""
+    deadline = time.time() + timeout
+    while time.time() < deadline:
+        msg.header.stamp = rospy.Time.now()
+        pub.publish(msg)
+        if wait_for(lambda: inbox.get(msg.header.stamp) is not None, 0.5):
+            return inbox.get(msg.header.stamp)
+    return None
+
+
+@pytest.mark.parametrize("tilt_deg", [0.0, 10.0])
+def test_cloud_filter_keeps_obstacles_and_drops_ground_self_and_dust(ros, tilt_deg):
+    set_static_tf(make_transform(rospy.Time(0), "base_link", "os_sensor", 0.0, 0.0, 0.0, MOUNT_Z))
+    inboxes = {t: Inbox(t, c) for t, c in (("/points_obstacles", PointCloud2), ("/points_2d", PointCloud2),
+                                            ("/scan", LaserScan))}
+    pub = rospy.Publisher("/ouster/points", PointCloud2, queue_size=5)
+    proc = launch_perception(ros, f"perception_filter_{int(tilt_deg)}", virtual_boundary="false")
+    try:
+        kept, leak, n_flat = [], [], 0
+        for records, height in sim_clouds():
+            rec = tilt(records, tilt_deg, tilt_deg) if tilt_deg else records
+            msg = array_to_pointcloud2(rec, rospy.Time.now(), "os_sensor")
+            assert publish_until(pub, msg, inboxes["/points_obstacles"]), ros.log(proc.cn_name)
+            assert wait_for(lambda: inboxes["/scan"].get(msg.header.stamp) and
+                            inboxes["/points_2d"].get(msg.header.stamp))
+            obstacles = xyz_of(inboxes["/points_obstacles"].get(msg.header.stamp))
+            flat = xyz_of(inboxes["/points_2d"].get(msg.header.stamp))
+            scan = inboxes["/scan"].get(msg.header.stamp)
+            assert scan.header.frame_id == "base_link" and np.all(flat[:, 2] == 0.0)
+            k, lk, _ = score(rec, height, obstacles, flat)
+            kept.append(k)
+            leak.append(lk * len(flat))
+            n_flat += len(flat)
+            ranges = np.asarray(scan.ranges)
+            assert len(ranges) == 360
+            ref = reference_scan(flat, len(ranges))
+            assert np.array_equal(np.isinf(ranges), np.isinf(ref))
+            fin = np.isfinite(ref)
+            assert fin.sum() > 100 and np.abs(ranges[fin] - ref[fin]).max() <= 0.01
+        print(f"tilt {tilt_deg} deg: kept min {min(kept):.4f} mean {np.mean(kept):.4f}, "
+              f"leak {sum(leak) / n_flat:.5f} of {n_flat} points")
+        assert min(kept) >= 0.99, kept
+        assert sum(leak) / n_flat <= 0.005, (sum(leak), n_flat)
+    finally:
+        for box in inboxes.values():
+            box.close()
+        pub.unregister()
+
+
+def test_cloud_filter_survives_bad_input(ros):
+    set_static_tf(make_transform(rospy.Time(0), "base_link", "os_sensor", 0.0, 0.0, 0.0, MOUNT_Z))
+    out = Inbox("/points_2d", PointCloud2)
+    pub = rospy.Publisher("/ouster/points", PointCloud2, queue_size=10)
+    proc = launch_perception(ros, "perception_bad", virtual_boundary="false")
+    try:
+        records, _ = sim_clouds()[0]
+        good = lambda: array_to_pointcloud2(records, rospy.Time.now(), "os_sensor")  # noqa: E731
+        assert publish_until(pub, good(), out), ros.log(proc.cn_name)
+        nan = records.copy()
+        nan["x"][::3] = np.nan
+        no_z = np.zeros(10, dtype=[("x", "<f4"), ("y", "<f4")])
+        bad = [array_to_pointcloud2(nan, rospy.Time.now(), "os_sensor"),            # NaNs: filtered
+               array_to_pointcloud2(records[:0], rospy.Time.now(), "os_sensor"),    # empty
+               array_to_pointcloud2(no_z, rospy.Time.now(), "os_sensor"),           # missing field
+               array_to_pointcloud2(records, rospy.Time.now(), "nowhere"),          # unknown frame
+               array_to_pointcloud2(records, rospy.Time.now() - rospy.Duration(30), "os_sensor")]  # old
+        for msg in bad:
+            pub.publish(msg)
+            time.sleep(0.3)   # the node's queue is short, as a lidar's should be
+        time.sleep(1.0)
+        assert proc.poll() is None, ros.log(proc.cn_name)
+        assert out.get(bad[2].header.stamp) is None and out.get(bad[3].header.stamp) is None
+        assert out.get(bad[4].header.stamp) is None
+        log = ros.log(proc.cn_name)
+        assert "lacks FLOAT32 fields" in log and "nowhere" in log and "old" in log
+        assert publish_until(pub, good(), out), log   # still working
+    finally:
+        out.close()
+        pub.unregister()
+
+
+def spawn_boundary(ros, name):
+    # Line-buffered stdout: the test reads the node's ROS_INFO lines while it runs.
+    return ros.spawn(["rosrun", "coverage_nav", "virtual_boundary", "__name:=virtual_boundary"], name,
+                     extra_env={"ROSCONSOLE_STDOUT_LINE_BUFFERED": "1"})
+
+
+def square_area(h, frame="map"):
+    msg = PolygonStamped()
+    msg.header.frame_id = frame
+    msg.polygon.points = [Point32(x=x, y=y) for x, y in ((-h, -h), (h, -h), (h, h), (-h, h))]
+    return msg
+
+
+def inside_distance(h, x, y, phi):
+    c, s = math.cos(phi), math.sin(phi)
+    t = [((h if c > 0 else -h) - x) / c] if abs(c) > 1e-12 else []
+    t += [((h if s > 0 else -h) - y) / s] if abs(s) > 1e-12 else []
+    return min(t)
+
+
+def make_scan(stamp, n=360):
+    msg = LaserScan()
+    msg.header.stamp, msg.header.frame_id = stamp, "base_link"
+    msg.angle_min, msg.angle_increment = -math.pi, 2 * math.pi / n
+    msg.angle_max = msg.angle_min + (n - 1) * msg.angle_increment
+    msg.range_min, msg.range_max = 0.3, 35.0
+    msg.ranges = [math.inf] * n
+    return msg
+
+
+def test_virtual_boundary_walls_of_a_square_area(ros):
+    pose = (1.0, 2.0, 0.3)
+    set_static_tf(make_transform(rospy.Time(0), "map", "base_link", *pose))
+    bounded = Inbox("/scan_bounded", LaserScan)
+    cloud_out = Inbox("/points_2d_bounded", PointCloud2)
+    scan_pub = rospy.Publisher("/scan", LaserScan, queue_size=5)
+    cloud_pub = rospy.Publisher("/points_2d", PointCloud2, queue_size=5)
+    area_pub = rospy.Publisher("/coverage_area", PolygonStamped, queue_size=1, latch=True)
+    proc = spawn_boundary(ros, "vb_square")
+    try:
+        first = make_scan(rospy.Time.now())
+        got = publish_until(scan_pub, first, bounded)   # no area yet: passes through
+        assert got is not None and all(math.isinf(r) for r in got.ranges), ros.log("vb_square")
+        area_pub.publish(square_area(5.0))
+        assert wait_for(lambda: "4 vertices" in ros.log("vb_square")), ros.log("vb_square")
+        bow = PolygonStamped()
+        bow.header.frame_id = "map"
+        bow.polygon.points = [Point32(x=x, y=y) for x, y in ((0, 0), (4, 3), (4, 0), (0, 1))]
+        area_pub.publish(bow)   # refused: the square stays
+        assert wait_for(lambda: "refused" in ros.log("vb_square")), ros.log("vb_square")
+        scan = make_scan(rospy.Time.now())
+        got = publish_until(scan_pub, scan, bounded)
+        assert got is not None
+        phis = pose[2] + scan.angle_min + np.arange(len(scan.ranges)) * scan.angle_increment
+        expect = np.array([inside_distance(5.0, pose[0], pose[1], p) for p in phis])
+        assert np.abs(np.asarray(got.ranges) - expect).max() <= 0.01
+        flat = array_to_pointcloud2(np.zeros(1, dtype=[("x", "<f4"), ("y", "<f4"), ("z", "<f4")]),
+                                    rospy.Time.now(), "base_link")
+        msg = publish_until(cloud_pub, flat, cloud_out)
+        pts = xyz_of(msg)
+        c, s = math.cos(pose[2]), math.sin(pose[2])
+        mx, my = pose[0] + c * pts[:, 0] - s * pts[:, 1], pose[1] + s * pts[:, 0] + c * pts[:, 1]
+        on_edge = np.abs(np.maximum(np.abs(mx), np.abs(my)) - 5.0) <= 0.01
+        assert on_edge.sum() >= 700 and (~on_edge).sum() <= 1   # plus the one measured point
+        assert proc.poll() is None
+    finally:
+        for x in (bounded, cloud_out):
+            x.close()
+        for p in (scan_pub, cloud_pub, area_pub):
+            p.unregister()
+
+
+def test_virtual_boundary_publishes_nothing_without_tf(ros):
+    set_static_tf(make_transform(rospy.Time(0), "base_link", "os_sensor", 0.0, 0.0, 0.0, MOUNT_Z))
+    bounded = Inbox("/scan_bounded", LaserScan)
+    scan_pub = rospy.Publisher("/scan", LaserScan, queue_size=5)
+    area_pub = rospy.Publisher("/coverage_area", PolygonStamped, queue_size=1, latch=True)
+    area_pub.publish(square_area(5.0))
+    proc = spawn_boundary(ros, "vb_notf")
+    try:
+        assert wait_for(lambda: "4 vertices" in ros.log("vb_notf")), ros.log("vb_notf")
+        assert wait_for(lambda: scan_pub.get_num_connections() > 0)
+        for _ in range(10):
+            scan_pub.publish(make_scan(rospy.Time.now()))
+            time.sleep(0.1)
+        time.sleep(0.5)
+        assert bounded.count() == 0
+        assert proc.poll() is None and "no TF" in ros.log("vb_notf")
+    finally:
+        bounded.close()
+        scan_pub.unregister()
+        area_pub.unregister()
+
+
+@pytest.mark.parametrize("node", ["cloud_filter", "virtual_boundary"])
+def test_config_yaml_equals_the_compiled_defaults(node):
+    out = subprocess.run(["rosrun", "coverage_nav", node, "--print-defaults"], capture_output=True,
+                         text=True, timeout=30)
+    assert out.returncode == 0, out.stderr
+    compiled = yaml.safe_load(out.stdout)
+    assert set(compiled) == set(CONFIG[node])
+    for key, value in compiled.items():
+        assert CONFIG[node][key] == pytest.approx(value, rel=1e-6), key
