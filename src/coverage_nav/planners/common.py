@@ -509,10 +509,12 @@ def fill_gaps(prep: PreparedArea, rc_seq, goal: float | None = None) -> tuple:
     labels, _ = ndimage.label(left, structure=np.ones((3, 3)))
     pieces = ndimage.find_objects(labels)
     sizes = np.bincount(labels.ravel())[1:]
+    # gains only fall as poses are added: the first gain map bounds them all from above
+    bound = cv2.filter2D(left.astype(np.float32), -1, fkernel, borderType=cv2.BORDER_CONSTANT)
     missing, added = int(left.sum()), 0
     for lab in np.argsort(-sizes, kind="stable") + 1:
-        if missing <= allowed or added >= MAX_GAP_POSES:
-            break
+        if missing <= allowed or added >= MAX_GAP_POSES or sizes[lab - 1] < max(min_gain, 1):
+            break               # sorted by size: every piece left is a sliver
         sl = pieces[lab - 1]
         rr, cc = np.nonzero(labels[sl] == lab)
         for r, c in zip(rr + sl[0].start, cc + sl[1].start):
@@ -520,14 +522,15 @@ def fill_gaps(prep: PreparedArea, rc_seq, goal: float | None = None) -> tuple:
                 continue                # covered by an earlier gap pose
             box = (max(r - 2 * k, 0), min(r + 2 * k + 1, h), max(c - 2 * k, 0), min(c + 2 * k + 1, w))
             r0, r1, c0, c1 = box
+            # candidates: reachable p whose disc holds q = (r, c), i.e. q - p in the kernel
+            cand = _window(ckernel, (r - r0, c - c0), (r1 - r0, c1 - c0)) & prep.reachable[r0:r1, c0:c1]
+            if not cand.any() or bound[r0:r1, c0:c1][cand].max() < min_gain:
+                left[r, c] = 0      # no pose here can be worth it (or none exists)
+                continue
             # gain[p] = uncovered pixels a disc at p covers (stamp offsets, correlation)
             gain = cv2.filter2D(left[r0:r1, c0:c1].astype(np.float32), -1, fkernel,
                                 borderType=cv2.BORDER_CONSTANT)
-            # candidates: reachable p whose disc holds q = (r, c), i.e. q - p in the kernel
-            cand = _window(ckernel, (r - r0, c - c0), gain.shape) & prep.reachable[r0:r1, c0:c1]
-            if not cand.any():      # cannot happen for coverable pixels; be safe
-                left[r, c] = 0
-                continue
+            _tighten(bound, gain, box, k, left.shape)
             best = np.unravel_index(int(np.argmax(np.where(cand, gain, -1))), gain.shape)
             pose = (int(best[0] + r0), int(best[1] + c0))
             before = int(left[r0:r1, c0:c1].sum())
@@ -540,6 +543,18 @@ def fill_gaps(prep: PreparedArea, rc_seq, goal: float | None = None) -> tuple:
             if missing <= allowed or added >= MAX_GAP_POSES:
                 break
     return seq, added
+
+
+def _tighten(bound, gain, box, k, shape) -> None:
+    """Copy the exact gains of a box into the bound map where the filter saw the whole
+    disc (k from the box's inner edges; the map's own edges are exact)."""
+    r0, r1, c0, c1 = box
+    a0 = r0 if r0 == 0 else r0 + k
+    a1 = r1 if r1 == shape[0] else r1 - k
+    b0 = c0 if c0 == 0 else c0 + k
+    b1 = c1 if c1 == shape[1] else c1 - k
+    if a1 > a0 and b1 > b0:
+        bound[a0:a1, b0:b1] = gain[a0 - r0:a1 - r0, b0 - c0:b1 - c0]
 
 
 def _window(ker: np.ndarray, centre, shape) -> np.ndarray:
