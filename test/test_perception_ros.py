@@ -9,6 +9,7 @@ TF give no crash and nothing on the bounded topics. Until test/bags/*.bag exist,
 come from coverage_nav.sim's Lidar (the same code the sim node publishes with).
 """
 import functools
+import json
 import math
 import os
 import subprocess
@@ -96,6 +97,27 @@ def sim_clouds():
     return out
 
 
+def bag_clouds(name, limit=6):
+    """(records, true height) of up to `limit` labelled clouds of test/bags/<name>.bag (flat
+    worlds: the true height is z in os_sensor + the mount height)."""
+    import rosbag
+    path = os.path.join(ROOT, "test", "bags", f"{name}.bag")
+    if not os.path.exists(path):
+        pytest.skip(f"{path} not recorded yet (scripts/record_bag)")
+    out = []
+    with rosbag.Bag(path) as bag:
+        msgs = [m for _, m, _ in bag.read_messages(topics=["/sim/points_labeled"])]
+    for msg in msgs[:: max(1, len(msgs) // limit)][:limit]:
+        rec = pointcloud2_to_array(msg)
+        out.append((rec, rec["z"].astype(float) + MOUNT_Z))
+    assert out, f"{path} holds no /sim/points_labeled"
+    return out
+
+
+def clouds(source):
+    return sim_clouds() if source == "sim" else bag_clouds(source)
+
+
 def tilt(records, deg_x, deg_y):
     """The cloud rotated about the sensor origin (the robot on a slope)."""
     ax, ay = math.radians(deg_x), math.radians(deg_y)
@@ -165,8 +187,10 @@ def publish_until(pub, msg, inbox, timeout=15.0):
     return None
 
 
+@pytest.mark.parametrize("source", ["sim", "simple", "circuit"])
 @pytest.mark.parametrize("tilt_deg", [0.0, 10.0])
-def test_cloud_filter_keeps_obstacles_and_drops_ground_self_and_dust(ros, tilt_deg):
+def test_cloud_filter_keeps_obstacles_and_drops_ground_self_and_dust(ros, tilt_deg, source):
+    clouds_ = clouds(source)
     set_static_tf(make_transform(rospy.Time(0), "base_link", "os_sensor", 0.0, 0.0, 0.0, MOUNT_Z))
     inboxes = {t: Inbox(t, c) for t, c in (("/points_obstacles", PointCloud2), ("/points_2d", PointCloud2),
                                             ("/scan", LaserScan))}
@@ -174,7 +198,7 @@ def test_cloud_filter_keeps_obstacles_and_drops_ground_self_and_dust(ros, tilt_d
     proc = launch_perception(ros, f"perception_filter_{int(tilt_deg)}", virtual_boundary="false")
     try:
         kept, leak, n_flat = [], [], 0
-        for records, height in sim_clouds():
+        for records, height in clouds_:
             rec = tilt(records, tilt_deg, tilt_deg) if tilt_deg else records
             msg = array_to_pointcloud2(rec, rospy.Time.now(), "os_sensor")
             assert publish_until(pub, msg, inboxes["/points_obstacles"]), ros.log(proc.cn_name)
@@ -194,7 +218,7 @@ def test_cloud_filter_keeps_obstacles_and_drops_ground_self_and_dust(ros, tilt_d
             assert np.array_equal(np.isinf(ranges), np.isinf(ref))
             fin = np.isfinite(ref)
             assert fin.sum() > 100 and np.abs(ranges[fin] - ref[fin]).max() <= 0.01
-        print(f"tilt {tilt_deg} deg: kept min {min(kept):.4f} mean {np.mean(kept):.4f}, "
+        print(f"{source}, tilt {tilt_deg} deg: kept min {min(kept):.4f} mean {np.mean(kept):.4f}, "
               f"leak {sum(leak) / n_flat:.5f} of {n_flat} points")
         assert min(kept) >= 0.99, kept
         assert sum(leak) / n_flat <= 0.005, (sum(leak), n_flat)
@@ -339,3 +363,13 @@ def test_config_yaml_equals_the_compiled_defaults(node):
     assert set(compiled) == set(CONFIG[node])
     for key, value in compiled.items():
         assert CONFIG[node][key] == pytest.approx(value, rel=1e-6), key
+
+
+def test_bench_cloud_filter_prints_its_figures_within_reach_of_the_targets():
+    out = subprocess.run([os.path.join(ROOT, "scripts", "bench_cloud_filter"), "--json", "--iterations", "20"],
+                         capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    figures = json.loads(out.stdout.strip().splitlines()[-1])
+    # Targets 3 / 10 / 0.5 ms; 3x headroom here, as test machines are shared and loaded.
+    for key, target in (("filter_ms_32x512", 3.0), ("filter_ms_64x1024", 10.0), ("boundary_ms", 0.5)):
+        assert 0.0 < figures[key] <= 3 * target, figures

@@ -71,6 +71,8 @@ struct FilterCounts {
 /// Drops invalid points: non-finite, zero, outside [min_range, max_range]. Keeps the layout.
 /// @return a mask, 1 where the point is valid.
 std::vector<uint8_t> validMask(const Cloud& cloud, double min_range, double max_range);
+/// The same into a reused buffer.
+void validMask(const Cloud& cloud, double min_range, double max_range, std::vector<uint8_t>& mask);
 
 /// Clears (sets to 0) the mask of isolated returns. Organized clouds (height > 1) compare
 /// each return with its 8 neighbour pixels (columns wrap around 360 degrees); unorganized
@@ -100,7 +102,7 @@ class CloudFilter {
  private:
   void transformAndCrop(const Cloud& in, const Eigen::Isometry3f& sensor_to_target, const std::vector<uint8_t>& mask,
                         FilterStages* stages);
-  std::vector<uint8_t> verticalMask(const Cloud& in, const std::vector<uint8_t>& mask) const;
+  const std::vector<uint8_t>& verticalMask(const Cloud& in, const std::vector<uint8_t>& mask);
 
   CloudFilterParams params_;
   GroundEstimator ground_;
@@ -110,6 +112,8 @@ class CloudFilter {
   Cloud cropped_;                     // target frame, body removed
   std::vector<uint8_t> candidates_;   // per cropped_ point: may be ground
   std::vector<Eigen::Vector3f> base_;  // per input point: target-frame position
+  std::vector<uint8_t> mask_, vertical_;  // per input point: valid, on a vertical structure
+  Cloud band_;                            // in the height band, before the VoxelGrid
 };
 
 }  // namespace coverage_nav

@@ -15,10 +15,12 @@ inline bool similarRange(float r, float rn, const CloudFilterParams& p) {
 // Organized cloud: rows are beams (rings), columns azimuths that wrap around.
 void removeIsolatedOrganized(const Cloud& cloud, const CloudFilterParams& p, std::vector<uint8_t>& mask) {
   const int h = static_cast<int>(cloud.height), w = static_cast<int>(cloud.width);
-  std::vector<float> range(cloud.size(), 0.f);
-  for (std::size_t i = 0; i < cloud.size(); ++i)
-    if (mask[i]) range[i] = norm3(cloud.points[i]);
-  std::vector<uint8_t> keep(mask);
+  // Reused between clouds: fresh large buffers cost page faults on every cloud.
+  static thread_local std::vector<float> range;
+  static thread_local std::vector<uint8_t> keep;
+  range.resize(cloud.size());
+  for (std::size_t i = 0; i < cloud.size(); ++i) range[i] = mask[i] ? norm3(cloud.points[i]) : 0.f;
+  keep = mask;
   for (int r = 0; r < h; ++r) {
     for (int c = 0; c < w; ++c) {
       const int idx = r * w + c;
@@ -45,7 +47,7 @@ void removeIsolatedOrganized(const Cloud& cloud, const CloudFilterParams& p, std
 // every real far return: those points are kept untested.
 void removeIsolatedUnorganized(const Cloud& cloud, const CloudFilterParams& p, std::vector<uint8_t>& mask) {
   const float inv = static_cast<float>(1.0 / p.outlier_radius);
-  VoxelHash hash;
+  static thread_local VoxelHash hash;  // reused between clouds
   hash.reset(cloud.size());
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     if (!mask[i]) continue;
@@ -96,14 +98,19 @@ void voxelNearest(const Cloud& in, float size, bool flat, VoxelHash& hash, Cloud
 }  // namespace
 
 std::vector<uint8_t> validMask(const Cloud& cloud, double min_range, double max_range) {
-  std::vector<uint8_t> mask(cloud.size(), 0);
+  std::vector<uint8_t> mask;
+  validMask(cloud, min_range, max_range, mask);
+  return mask;
+}
+
+void validMask(const Cloud& cloud, double min_range, double max_range, std::vector<uint8_t>& mask) {
+  mask.resize(cloud.size());
   const float r0 = static_cast<float>(min_range * min_range), r1 = static_cast<float>(max_range * max_range);
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const auto& q = cloud.points[i];
     const float r2 = q.x * q.x + q.y * q.y + q.z * q.z;  // NaN fails both comparisons
     mask[i] = r2 >= r0 && r2 <= r1 && r2 > 0.f;
   }
-  return mask;
 }
 
 void removeIsolated(const Cloud& cloud, const CloudFilterParams& p, std::vector<uint8_t>& mask) {
@@ -133,7 +140,7 @@ void CloudFilter::transformAndCrop(const Cloud& in, const Eigen::Isometry3f& sen
     const auto& q = in.points[i];
     base_[i] = rot * Eigen::Vector3f(q.x, q.y, q.z) + t;
   }
-  const std::vector<uint8_t> vertical = verticalMask(in, mask);
+  const std::vector<uint8_t>& vertical = verticalMask(in, mask);
   cropped_.clear();
   candidates_.clear();
   cropped_.reserve(in.size());
@@ -154,8 +161,9 @@ void CloudFilter::transformAndCrop(const Cloud& in, const Eigen::Isometry3f& sen
 // Organized clouds: a return whose neighbour pixel in the same column (the beam above or
 // below) sits at nearly the same horizontal distance but clearly higher or lower belongs to
 // a vertical structure. Empty when the cloud is unorganized.
-std::vector<uint8_t> CloudFilter::verticalMask(const Cloud& in, const std::vector<uint8_t>& mask) const {
-  std::vector<uint8_t> vertical;
+const std::vector<uint8_t>& CloudFilter::verticalMask(const Cloud& in, const std::vector<uint8_t>& mask) {
+  std::vector<uint8_t>& vertical = vertical_;
+  vertical.clear();
   const std::size_t w = in.width, h = in.height;
   if (h < 2 || w * h != in.size()) return vertical;
   vertical.assign(in.size(), 0);
@@ -177,12 +185,14 @@ void CloudFilter::filter(const Cloud& sensor_cloud, const Eigen::Isometry3f& sen
                          Cloud& flat, FilterStages* stages) {
   counts_ = FilterCounts();
   counts_.input = sensor_cloud.size();
-  std::vector<uint8_t> mask = validMask(sensor_cloud, params_.min_range, params_.max_range);
+  std::vector<uint8_t>& mask = mask_;
+  validMask(sensor_cloud, params_.min_range, params_.max_range, mask);
   if (params_.outlier_removal) removeIsolated(sensor_cloud, params_, mask);
 
   transformAndCrop(sensor_cloud, sensor_to_target, mask, stages);
   ground_.estimate(cropped_, &candidates_);
-  Cloud band;
+  Cloud& band = band_;
+  band.clear();
   band.reserve(cropped_.size());
   const float h0 = static_cast<float>(params_.min_obstacle_height), h1 = static_cast<float>(params_.max_obstacle_height);
   for (const auto& q : cropped_.points) {

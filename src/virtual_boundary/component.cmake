@@ -11,8 +11,8 @@ target_link_libraries(virtual_boundary coverage_nav_virtual_boundary coverage_na
 add_dependencies(virtual_boundary ${catkin_EXPORTED_TARGETS})
 
 # The benchmark times both nodes' work, so it is declared here, where both libraries exist.
-add_executable(bench_cloud_filter_bin src/cloud_filter/bench_cloud_filter.cpp)
-target_link_libraries(bench_cloud_filter_bin coverage_nav_virtual_boundary coverage_nav_cloud_filter)
+add_executable(cloud_filter_bench src/cloud_filter/bench_cloud_filter.cpp)
+target_link_libraries(cloud_filter_bench coverage_nav_virtual_boundary coverage_nav_cloud_filter)
 
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_virtual_boundary test/cpp/test_virtual_boundary.cpp)
