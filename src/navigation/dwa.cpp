@@ -82,9 +82,15 @@ void DwaPlanner::setFootprint(const Polygon& footprint, uint8_t check_cost) {
 }
 
 void DwaPlanner::setPlan(const Path2D& plan) {
+  // A re-plan to the same goal keeps the latch (no driving off again while turning there).
+  const bool same_goal = !plan_.empty() && !plan.empty() &&
+                         distance(plan_.back().x, plan_.back().y, plan.back().x, plan.back().y) < 1e-3 &&
+                         std::abs(wrapAngle(plan_.back().yaw - plan.back().yaw)) < 1e-3;
   plan_ = plan;
-  xy_latched_ = false;
-  osc_.reset();
+  if (!same_goal) {
+    xy_latched_ = false;
+    osc_.reset();
+  }
 }
 
 bool DwaPlanner::collides(const Costmap2D& cm, const Pose2D& pose) const {

@@ -81,6 +81,8 @@ class DwaPlanner {
 
   /** New global plan, already in the costmap's frame; resets the goal latch. */
   void setPlan(const Path2D& plan);
+  /** Same plan, moved (frame correction): keeps the goal latch and oscillation state. */
+  void updatePlan(const Path2D& plan) { plan_ = plan; }
   /**
    * One control cycle.
    * @param cm local costmap (its frame: the plan's and the pose's)

@@ -1,0 +1,23 @@
+# Shared by the global and the local costmap (loaded into both namespaces), costmap_2d names.
+footprint: [[0.40, 0.42], [-0.40, 0.42], [-0.40, -0.42], [0.40, -0.42]]  # m, Panther 0.80 x 0.84 (config/robot.yaml)
+footprint_padding: 0.02      # m, added around the footprint
+robot_base_frame: base_link
+transform_tolerance: 0.5     # s, older robot poses count as stale
+
+obstacle_layer:
+  observation_sources: scan
+  track_unknown_space: false
+  scan:
+    topic: /scan_bounded     # cloud_filter + virtual_boundary (LaserScan in base_link)
+    data_type: LaserScan
+    marking: true
+    clearing: true
+    obstacle_range: 5.0      # m, returns farther away are not marked
+    raytrace_range: 6.0      # m, free space cleared up to this distance
+    inf_is_valid: true       # no return: the ray is free up to raytrace_range
+    expected_update_rate: 0.3  # s, an older scan makes the costmap stale: the robot stops
+
+inflation_layer:
+  inflation_radius: 1.0      # m
+  cost_scaling_factor: 3.0   # 1/m, cost = 252 exp(-k (d - r_inscribed))
+  inflate_unknown: false

@@ -1,0 +1,25 @@
+# Local planner (dwa_local_planner names; reverse_penalty is ours). Panther limits (DESIGN §4).
+DWAPlannerROS:
+  max_vel_x: 1.0             # m/s
+  min_vel_x: -0.3            # m/s, reverse allowed down to this speed (backs out of tight spots)
+  max_vel_theta: 1.0         # rad/s
+  min_in_place_vel_theta: 0.2  # rad/s
+  acc_lim_x: 1.0             # m/s^2
+  acc_lim_theta: 2.0         # rad/s^2
+  sim_time: 1.7              # s
+  sim_granularity: 0.025     # m
+  angular_sim_granularity: 0.1  # rad
+  vx_samples: 6
+  vth_samples: 20
+  path_distance_bias: 32.0
+  goal_distance_bias: 24.0
+  occdist_scale: 0.01
+  forward_point_distance: 0.325  # m
+  reverse_penalty: 20.0      # cost per m/s of reverse speed
+  oscillation_reset_dist: 0.05   # m
+  oscillation_reset_angle: 0.2   # rad
+  xy_goal_tolerance: 0.15    # m
+  yaw_goal_tolerance: 0.1    # rad
+  latch_xy_goal_tolerance: true  # once in position, only turn (no swinging near the goal)
+  trans_stopped_vel: 0.1     # m/s
+  rot_stopped_vel: 0.1       # rad/s

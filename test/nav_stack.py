@@ -1,0 +1,163 @@
+"""Helpers for the navigation integration tests: the sim + perception + move_base stack
+on the test session's roscore, goals through the MoveBase action, figures from topics."""
+from __future__ import annotations
+
+import math
+import os
+import time
+
+import numpy as np
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+RTF = 4.0  # the sim runs this much faster than real time (keeps the file within minutes)
+
+
+def start_stack(ros, world, name, rtf=RTF):
+    """Sim (fake_localization) + map_server, perception, move_base; returns the processes."""
+    import rospy
+    from move_base_msgs.msg import MoveBaseAction
+    import actionlib
+    procs = [ros.spawn(["roslaunch", "coverage_nav", "sim.launch", f"world:={world}", f"rtf:={rtf}",
+                        "fake_localization:=true"], f"{name}_sim"),
+             ros.spawn(["roslaunch", "coverage_nav", "perception.launch"], f"{name}_perception"),
+             ros.spawn(["roslaunch", "coverage_nav", "navigation.launch"], f"{name}_nav")]
+    client = actionlib.SimpleActionClient("move_base", MoveBaseAction)
+    assert client.wait_for_server(rospy.Duration(60)), ros.log(f"{name}_nav")
+    # Wait until scans flow (the costmaps are current) before the first goal.
+    from sensor_msgs.msg import LaserScan
+    rospy.wait_for_message("/scan_bounded", LaserScan, timeout=60)
+    return procs, client
+
+
+def make_goal(x, y, yaw, frame="map"):
+    from move_base_msgs.msg import MoveBaseGoal
+    g = MoveBaseGoal()
+    g.target_pose.header.frame_id = frame
+    g.target_pose.pose.position.x = x
+    g.target_pose.pose.position.y = y
+    g.target_pose.pose.orientation.z = math.sin(yaw / 2)
+    g.target_pose.pose.orientation.w = math.cos(yaw / 2)
+    return g
+
+
+def drive(client, x, y, yaw, timeout_sim=120.0):
+    """Sends a goal and waits; returns (state, text, sim seconds)."""
+    import rospy
+    t0 = rospy.Time.now()
+    client.send_goal(make_goal(x, y, yaw))
+    deadline = time.time() + timeout_sim / 2.0 + 30.0
+    while not client.wait_for_result(rospy.Duration(0.5)):
+        if (rospy.Time.now() - t0).to_sec() > timeout_sim or time.time() > deadline:
+            client.cancel_goal()
+            client.wait_for_result(rospy.Duration(5))
+            break
+    return client.get_state(), client.get_goal_status_text(), (rospy.Time.now() - t0).to_sec()
+
+
+class Watch:
+    """Keeps the latest ground truth, collisions and every /cmd_vel with its sim time."""
+
+    def __init__(self):
+        import rospy
+        from geometry_msgs.msg import Twist
+        from nav_msgs.msg import Odometry
+        from sensor_msgs.msg import LaserScan
+        from std_msgs.msg import UInt32
+        self.collisions = 0
+        self.truth = None
+        self.cmds = []
+        self.last_scan = None
+        self.subs = [rospy.Subscriber("/sim/collisions", UInt32, self._col),
+                     rospy.Subscriber("/ground_truth/odom", Odometry, self._truth),
+                     rospy.Subscriber("/cmd_vel", Twist, self._cmd),
+                     rospy.Subscriber("/scan_bounded", LaserScan, self._scan)]
+
+    def _col(self, m):
+        self.collisions = m.data
+
+    def _truth(self, m):
+        p = m.pose.pose
+        self.truth = (p.position.x, p.position.y, 2 * math.atan2(p.orientation.z, p.orientation.w),
+                      m.twist.twist.linear.x, m.twist.twist.angular.z)
+
+    def _cmd(self, m):
+        import rospy
+        self.cmds.append((rospy.Time.now().to_sec(), m.linear.x, m.angular.z))
+
+    def _scan(self, m):
+        self.last_scan = m.header.stamp.to_sec()
+
+    def first_zero_after(self, t):
+        for ts, v, w in self.cmds:
+            if ts >= t - 1e-6 and abs(v) < 1e-9 and abs(w) < 1e-9:
+                return ts
+        return None
+
+    def close(self):
+        for s in self.subs:
+            s.unregister()
+
+
+def reachable_goals(world, n, seed, clearance=0.8, min_dist=3.0):
+    """Random goals in free space reachable from the world's start, at least `clearance`
+    from walls (the footprint's circumscribed radius plus a margin)."""
+    import yaml
+    from PIL import Image
+    from scipy import ndimage
+    wpath = os.path.join(ROOT, "maps", f"{world}.world.yaml")
+    with open(wpath) as f:
+        w = yaml.safe_load(f)
+    with open(os.path.join(ROOT, "maps", w["map"])) as f:
+        m = yaml.safe_load(f)
+    img = np.array(Image.open(os.path.join(ROOT, "maps", m["image"])))[::-1]
+    free = img > 250
+    res, (ox, oy) = m["resolution"], m["origin"][:2]
+    dist = ndimage.distance_transform_edt(free) * res
+    ok = dist >= clearance
+    labels, _ = ndimage.label(ok)
+    sx, sy = w["robot"]["start"][:2]
+    start_label = labels[int((sy - oy) / res), int((sx - ox) / res)]
+    cells = np.argwhere(labels == start_label)
+    rng = np.random.default_rng(seed)
+    goals, prev = [], (sx, sy)
+    while len(goals) < n:
+        r, c = cells[rng.integers(len(cells))]
+        x, y = ox + (c + 0.5) * res, oy + (r + 0.5) * res
+        if math.hypot(x - prev[0], y - prev[1]) < min_dist:
+            continue
+        goals.append((x, y, float(rng.uniform(-math.pi, math.pi))))
+        prev = (x, y)
+    return goals
+
+
+def geodesic_length(world, a, b):
+    """Shortest free-space distance between two points (8-connected, on the map)."""
+    import heapq
+    import yaml
+    from PIL import Image
+    with open(os.path.join(ROOT, "maps", f"{world}.world.yaml")) as f:
+        w = yaml.safe_load(f)
+    with open(os.path.join(ROOT, "maps", w["map"])) as f:
+        m = yaml.safe_load(f)
+    free = np.array(Image.open(os.path.join(ROOT, "maps", m["image"])))[::-1] > 250
+    res, (ox, oy) = m["resolution"], m["origin"][:2]
+    h, wd = free.shape
+    s = (int((a[1] - oy) / res), int((a[0] - ox) / res))
+    g = (int((b[1] - oy) / res), int((b[0] - ox) / res))
+    dist = {s: 0.0}
+    q = [(0.0, s)]
+    while q:
+        d, (r, c) = heapq.heappop(q)
+        if (r, c) == g:
+            return d * res
+        if d > dist.get((r, c), 1e18):
+            continue
+        for dr in (-1, 0, 1):
+            for dc in (-1, 0, 1):
+                rr, cc = r + dr, c + dc
+                if (dr or dc) and 0 <= rr < h and 0 <= cc < wd and free[rr, cc]:
+                    nd = d + (1.4142 if dr and dc else 1.0)
+                    if nd < dist.get((rr, cc), 1e18):
+                        dist[(rr, cc)] = nd
+                        heapq.heappush(q, (nd, (rr, cc)))
+    return math.hypot(b[0] - a[0], b[1] - a[1])
