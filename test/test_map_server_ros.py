@@ -1,20 +1,10 @@
 """map_server serves the file's grid on /map and /static_map; map_saver writes it back."""
-import time
-
 import numpy as np
 import pytest
+from rosutil import wait_for
 
 from coverage_nav.gridmap import GridMap
 from coverage_nav.mapio import load_map, save_map
-
-
-def wait_for(predicate, timeout=20.0):
-    deadline = time.time() + timeout
-    while time.time() < deadline:
-        if predicate():
-            return True
-        time.sleep(0.1)
-    return False
 
 
 def test_map_server_and_saver_round_trip(ros, tmp_path):
@@ -31,7 +21,7 @@ def test_map_server_and_saver_round_trip(ros, tmp_path):
     got = []
     sub = rospy.Subscriber("/map", OccupancyGrid, got.append)
     try:
-        assert wait_for(lambda: got), ros.log("map_server")
+        assert wait_for(lambda: got, 20.0), ros.log("map_server")
         grid = msg_to_gridmap(got[0])
         assert np.array_equal(grid.data, data)
         assert grid.origin[:2] == pytest.approx((1.0, -2.0))
