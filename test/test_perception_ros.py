@@ -24,6 +24,7 @@ rospy = pytest.importorskip("rospy")
 import tf2_ros  # noqa: E402
 from geometry_msgs.msg import Point32, PolygonStamped  # noqa: E402
 from sensor_msgs.msg import LaserScan, PointCloud2  # noqa: E402
+from tf2_msgs.msg import TFMessage  # noqa: E402
 
 from coverage_nav.ros.conversions import array_to_pointcloud2, make_transform, pointcloud2_to_array  # noqa: E402
 from coverage_nav.sim import cloud as C  # noqa: E402
@@ -194,8 +195,10 @@ def test_cloud_filter_keeps_obstacles_and_drops_ground_self_and_dust(ros, tilt_d
     set_static_tf(make_transform(rospy.Time(0), "base_link", "os_sensor", 0.0, 0.0, 0.0, MOUNT_Z))
     inboxes = {t: Inbox(t, c) for t, c in (("/points_obstacles", PointCloud2), ("/points_2d", PointCloud2),
                                             ("/scan", LaserScan))}
+    stage = Inbox("/cloud_filter/debug/obstacles", PointCloud2)   # debug: each stage's cloud
     pub = rospy.Publisher("/ouster/points", PointCloud2, queue_size=5)
-    proc = launch_perception(ros, f"perception_filter_{int(tilt_deg)}", virtual_boundary="false")
+    proc = launch_perception(ros, f"perception_filter_{source}_{int(tilt_deg)}", virtual_boundary="false",
+                             debug="true")
     try:
         kept, leak, n_flat = [], [], 0
         for records, height in clouds_:
@@ -222,8 +225,9 @@ def test_cloud_filter_keeps_obstacles_and_drops_ground_self_and_dust(ros, tilt_d
               f"leak {sum(leak) / n_flat:.5f} of {n_flat} points")
         assert min(kept) >= 0.99, kept
         assert sum(leak) / n_flat <= 0.005, (sum(leak), n_flat)
+        assert stage.count() > 0
     finally:
-        for box in inboxes.values():
+        for box in list(inboxes.values()) + [stage]:
             box.close()
         pub.unregister()
 
@@ -332,7 +336,7 @@ def test_virtual_boundary_walls_of_a_square_area(ros):
             p.unregister()
 
 
-def test_virtual_boundary_publishes_nothing_without_tf(ros):
+def test_virtual_boundary_publishes_nothing_without_tf_or_with_a_stale_one(ros):
     set_static_tf(make_transform(rospy.Time(0), "base_link", "os_sensor", 0.0, 0.0, 0.0, MOUNT_Z))
     bounded = Inbox("/scan_bounded", LaserScan)
     scan_pub = rospy.Publisher("/scan", LaserScan, queue_size=5)
@@ -348,6 +352,19 @@ def test_virtual_boundary_publishes_nothing_without_tf(ros):
         time.sleep(0.5)
         assert bounded.count() == 0
         assert proc.poll() is None and "no TF" in ros.log("vb_notf")
+        # A stale TF (5 s older than the scans) is no better than none.
+        tf_pub = rospy.Publisher("/tf", TFMessage, queue_size=5)
+        assert wait_for(lambda: tf_pub.get_num_connections() > 0)
+        old = rospy.Time.now() - rospy.Duration(5.0)
+        tf_pub.publish(TFMessage([make_transform(old, "map", "base_link", 1.0, 2.0, 0.3)]))
+        time.sleep(0.3)
+        for _ in range(10):
+            scan_pub.publish(make_scan(rospy.Time.now()))
+            time.sleep(0.1)
+        time.sleep(0.5)
+        assert bounded.count() == 0
+        assert proc.poll() is None and "off the input's stamp" in ros.log("vb_notf"), ros.log("vb_notf")
+        tf_pub.unregister()
     finally:
         bounded.close()
         scan_pub.unregister()
