@@ -262,4 +262,4 @@ def plan(problem: CoverageProblem) -> CoveragePlan:
             "levels": int(max((lv for ls in loops.values() for lv, _ in ls), default=-1) + 1),
             "extra_poses": extra,
             "omega_m": [round(float(w) * prep.resolution, 3) for w in omega_cell[1:]]}
-    return common.finish_plan(prep, seq, NAME, t0, diag)
+    return common.finish_plan(prep, walks.link_all(prep, seq, dist), NAME, t0, diag)

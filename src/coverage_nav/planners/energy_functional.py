@@ -128,4 +128,4 @@ def plan(problem: CoverageProblem) -> CoveragePlan:
                                          prep.param("fill_goal", common.FILL_GOAL), graph.clear)
     diag = {"cells": int(len(grid.cells)), "cell_px": grid.cell_px,
             "revisits": int(len(order) - len(set(order))), "wall_poses": wall}
-    return common.finish_plan(prep, seq, NAME, t0, diag)
+    return common.finish_plan(prep, walks.link_all(prep, seq, graph.clear), NAME, t0, diag)

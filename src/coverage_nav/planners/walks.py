@@ -19,6 +19,7 @@ import math
 
 import cv2
 import numpy as np
+from scipy import ndimage
 from scipy.sparse import coo_matrix
 from scipy.spatial import cKDTree
 from skimage.graph import MCP_Geometric
@@ -107,6 +108,7 @@ class CellGraph:
         self.clear = clearance(prep.reachable)
         self.neighbours = self._neighbours()
         self._graph = self._csr()
+        self.router = None
 
     def lattice_neighbours(self, i: int) -> np.ndarray:
         """The cells at the 8 lattice positions around cell i (connected or not)."""
@@ -152,11 +154,17 @@ class CellGraph:
         cost = np.where(todo, dist, np.inf)
         j = int(np.argmin(cost))
         if not np.isfinite(cost[j]):
-            # cut graph: the poses still share the reachable space, and finish_plan's
-            # connect() turns the jump into collision-free via points
-            geo = common.geodesic_distance(self.prep, [self.grid.poses[i]])
+            # cut graph: the poses still share the reachable space; jump to the todo cell
+            # nearest on the coarse router (link_all() adds the via points)
+            self.router = self.router or CoarseRouter(self.prep, self.clear)
             poses = self.grid.poses
-            return [int(np.argmin(np.where(todo, geo[poses[:, 0], poses[:, 1]], np.inf)))]
+            geo = np.where(todo, self.router.distances(poses[i], poses), np.inf)
+            if not np.isfinite(geo).any():      # the coarse copy closed a narrow passage
+                exact = common.geodesic_distance(self.prep, [poses[i]])
+                geo = np.where(todo, exact[poses[:, 0], poses[:, 1]], np.inf)
+            if not np.isfinite(geo).any():
+                raise common.PlanningError("a working-grid cell is cut off from the start")
+            return [int(np.argmin(geo))]
         path = [j]
         while pred[path[-1]] != i:
             path.append(int(pred[path[-1]]))
@@ -338,6 +346,17 @@ class CoarseRouter:
                              self.centres[near], self.clear)
         return tuple(self.centres[near[np.argmax(seen)]] // self.f) if seen.any() else None
 
+    def distances(self, a, pts) -> np.ndarray:
+        """Coarse geodesic distance (px) from pixel a to each of ``pts`` (inf if cut off);
+        a point in a block that is not free takes its best free neighbour block's."""
+        ea = self._entry(a)
+        if ea is None:
+            return np.full(len(pts), np.inf)
+        cost, _ = self._mcp.find_costs([ea])
+        cost = ndimage.minimum_filter(np.where(self.free, cost, np.inf), size=3, mode="nearest")
+        blk = np.asarray(pts) // self.f
+        return cost[blk[:, 0], blk[:, 1]] * self.f
+
     def route(self, a, b) -> list | None:
         """Via pixels for a -> b ([] when the straight segment is free; None if not found)."""
         if segments_free(self.prep.reachable, [a], [b], self.clear)[0]:
@@ -351,3 +370,22 @@ class CoarseRouter:
         path = np.asarray(self._mcp.traceback(eb)) * self.f + (self.f - 1) // 2
         pts = np.vstack([np.asarray(a)[None], path, np.asarray(b)[None]]).astype(int)
         return list(common.simplify_path(self.prep.reachable, pts)[1:-1])
+
+
+def link_all(prep: common.PreparedArea, seq, clear=None) -> np.ndarray:
+    """``seq`` with via points (CoarseRouter) wherever the straight segment between two
+    consecutive poses is cut; what the router cannot link is left to common.connect."""
+    seq = np.reshape(np.asarray(seq, int), (-1, 2))
+    if len(seq) < 2:
+        return seq
+    bad = np.nonzero(~segments_free(prep.reachable, seq[:-1], seq[1:], clear))[0]
+    if len(bad) == 0:
+        return seq
+    router = CoarseRouter(prep, clear)
+    out, last = [], 0
+    for i in bad:
+        out.extend(seq[last:i + 1])
+        out.extend(router.route(seq[i], seq[i + 1]) or [])
+        last = i + 1
+    out.extend(seq[last:])
+    return np.asarray(out, int).reshape(-1, 2)
