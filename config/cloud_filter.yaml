@@ -21,7 +21,8 @@ cloud_filter:
   outlier_radius: 0.3            # m, unorganized clouds: neighbourhood voxel edge
   outlier_max_range: 10.0        # m, unorganized clouds: farther points are kept untested
 
-  # robot body, removed as a box in target_frame (footprint bounds of config/robot.yaml)
+  # robot body, removed as a box in target_frame: the footprint bounds of config/robot.yaml
+  # (a test checks they agree)
   body_min_x: -0.4               # m
   body_max_x: 0.4                # m
   body_min_y: -0.42              # m

@@ -390,3 +390,13 @@ def test_bench_cloud_filter_prints_its_figures_within_reach_of_the_targets():
     # Targets 3 / 10 / 0.5 ms; 3x headroom here, as test machines are shared and loaded.
     for key, target in (("filter_ms_32x512", 3.0), ("filter_ms_64x1024", 10.0), ("boundary_ms", 0.5)):
         assert 0.0 < figures[key] <= 3 * target, figures
+
+
+def test_body_box_matches_the_robot_config():
+    from coverage_nav.robot_config import load_robot_config
+    robot = load_robot_config()
+    fp = np.asarray(robot.footprint)
+    assert (CF["body_min_x"], CF["body_max_x"]) == pytest.approx((fp[:, 0].min(), fp[:, 0].max()))
+    assert (CF["body_min_y"], CF["body_max_y"]) == pytest.approx((fp[:, 1].min(), fp[:, 1].max()))
+    assert CF["body_max_z"] > robot.lidar.mount[2] > robot.body_height and CF["body_min_z"] < 0.0
+    assert CF["range_max"] <= robot.lidar.max_range and CF["min_range"] >= robot.lidar.min_range

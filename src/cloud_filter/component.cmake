@@ -10,11 +10,14 @@ target_include_directories(coverage_nav_scan SYSTEM PUBLIC ${PCL_INCLUDE_DIRS} $
 add_library(coverage_nav_cloud_filter
   src/cloud_filter/cloud_filter.cpp
   src/cloud_filter/ground_estimator.cpp
-  src/cloud_filter/cloud_io.cpp
-  src/cloud_filter/synthetic_lidar.cpp)
+  src/cloud_filter/cloud_io.cpp)
 target_include_directories(coverage_nav_cloud_filter SYSTEM PUBLIC ${PCL_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
 target_link_libraries(coverage_nav_cloud_filter coverage_nav_scan ${PCL_COMMON_LIBRARIES} ${catkin_LIBRARIES})
 add_dependencies(coverage_nav_cloud_filter ${catkin_EXPORTED_TARGETS})
+
+# A raycast test scene for the gtests and the benchmark only (the simulator is Python).
+add_library(coverage_nav_synthetic_lidar src/cloud_filter/synthetic_lidar.cpp)
+target_include_directories(coverage_nav_synthetic_lidar SYSTEM PUBLIC ${PCL_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
 
 add_executable(cloud_filter src/cloud_filter/cloud_filter_node.cpp)
 target_link_libraries(cloud_filter coverage_nav_cloud_filter ${catkin_LIBRARIES})
@@ -23,6 +26,6 @@ add_dependencies(cloud_filter ${catkin_EXPORTED_TARGETS})
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_cloud_filter_core test/cpp/test_cloud_filter.cpp)
   if(TARGET test_cloud_filter_core)
-    target_link_libraries(test_cloud_filter_core coverage_nav_cloud_filter gtest_main)
+    target_link_libraries(test_cloud_filter_core coverage_nav_cloud_filter coverage_nav_synthetic_lidar gtest_main)
   endif()
 endif()

@@ -12,7 +12,7 @@ add_dependencies(virtual_boundary ${catkin_EXPORTED_TARGETS})
 
 # The benchmark times both nodes' work, so it is declared here, where both libraries exist.
 add_executable(cloud_filter_bench src/cloud_filter/bench_cloud_filter.cpp)
-target_link_libraries(cloud_filter_bench coverage_nav_virtual_boundary coverage_nav_cloud_filter)
+target_link_libraries(cloud_filter_bench coverage_nav_virtual_boundary coverage_nav_cloud_filter coverage_nav_synthetic_lidar)
 
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_virtual_boundary test/cpp/test_virtual_boundary.cpp)
