@@ -180,26 +180,31 @@ def _window(shape, p, k):
     return (slice(r0, r1), slice(c0, c1)), (slice(r0 - r + k, r1 - r + k), slice(c0 - c + k, c1 - c + k))
 
 
-def insert_position(prep, seq: np.ndarray, p, clear=None) -> int:
-    """Where inserting p into the open path ``seq`` adds the least length while both new
-    segments stay collision-free (the least length at all when no such place exists)."""
-    if len(seq) == 0:
-        return 0
-    p = np.asarray(p, float)
-    to_p = np.hypot(*(seq - p).T)
+def insert_all(prep, seq: np.ndarray, added, clear=None, tries: int = 4) -> np.ndarray:
+    """``seq`` with each pose of ``added`` inserted where it lengthens the open path least
+    (cheapest insertion against the original path, all poses at once), among the ``tries``
+    cheapest places the first whose two new segments are collision-free; poses that share
+    a place go in the order of their distance from the place's start."""
+    seq = np.reshape(np.asarray(seq, int), (-1, 2))
+    added = np.reshape(np.asarray(added, int), (-1, 2))
+    if len(added) == 0 or len(seq) == 0:
+        return np.vstack([seq, added])
+    n = len(seq)
+    to = np.hypot(*(added[:, None, :] - seq[None, :, :]).transpose(2, 0, 1)).astype(float)
     step = np.hypot(*np.diff(seq, axis=0).T)
-    # position k: between seq[k-1] and seq[k]; 0 = before the first, len = after the last
-    extra = np.r_[to_p[0], to_p[:-1] + to_p[1:] - step, to_p[-1]]
-    order = np.argsort(extra, kind="stable")
-    # the cheapest few places first: long segments are costly to test and rarely win
-    for batch in (order[:8], order[8:64]):
-        ends = np.unique(np.r_[batch - 1, batch].clip(0, len(seq) - 1))
-        seen = dict(zip(ends, segments_free(prep.reachable, np.repeat(p[None], len(ends), 0),
-                                            seq[ends], clear)))
-        for k in batch:
-            if seen[max(k - 1, 0)] and seen[min(k, len(seq) - 1)]:
-                return int(k)
-    return int(order[0])
+    # place k: between seq[k-1] and seq[k]; 0 = before the first, n = after the last
+    extra = np.c_[to[:, :1], to[:, :-1] + to[:, 1:] - step[None, :], to[:, -1:]]
+    top = np.argsort(extra, axis=1, kind="stable")[:, :tries]              # (A, T)
+    a_idx = np.repeat(np.arange(len(added)), top.shape[1])
+    prev, nxt = np.clip(top.ravel() - 1, 0, n - 1), np.clip(top.ravel(), 0, n - 1)
+    ok = (segments_free(prep.reachable, added[a_idx], seq[prev], clear)
+          & segments_free(prep.reachable, added[a_idx], seq[nxt], clear)).reshape(top.shape)
+    first_ok = np.where(ok.any(axis=1), ok.argmax(axis=1), 0)
+    place = top[np.arange(len(added)), first_ok]
+    start = seq[np.clip(place - 1, 0, n - 1)]
+    along = np.hypot(*(added - start).T)
+    order = np.lexsort((along, place))
+    return np.insert(seq, place[order], added[order], axis=0)
 
 
 def covered(prep: common.PreparedArea, seq) -> np.ndarray:
@@ -257,9 +262,7 @@ def add_covering_poses(prep: common.PreparedArea, seq, goal: float, clear=None,
             left[win] &= ~ker[kw]
             missing -= g
             added.append(cand[i])
-    for p in added:
-        seq = np.insert(seq, insert_position(prep, seq, p, clear), p, axis=0)
-    return seq, len(added)
+    return insert_all(prep, seq, added, clear), len(added)
 
 
 def _candidates(prep, left, inner: bool) -> np.ndarray:
