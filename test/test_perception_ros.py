@@ -400,3 +400,13 @@ def test_body_box_matches_the_robot_config():
     assert (CF["body_min_y"], CF["body_max_y"]) == pytest.approx((fp[:, 1].min(), fp[:, 1].max()))
     assert CF["body_max_z"] > robot.lidar.mount[2] > robot.body_height and CF["body_min_z"] < 0.0
     assert CF["range_max"] <= robot.lidar.max_range and CF["min_range"] >= robot.lidar.min_range
+
+
+@pytest.mark.parametrize("node,param", [("cloud_filter", "_voxel_size:=-1.0"), ("cloud_filter", "_angle_increment:=0.0"),
+                                        ("virtual_boundary", "_virtual_point_spacing:=0.0")])
+def test_nodes_refuse_unusable_parameters_with_a_message(ros, node, param):
+    key = param.split(":=")[0].lstrip("_")
+    name = f"{node}_bad_{key}"   # private parameters outlive the node on the master: one name each
+    proc = ros.spawn(["rosrun", "coverage_nav", node, f"__name:={name}", param], name)
+    assert proc.wait(20) == 1
+    assert key in ros.log(name), ros.log(name)
