@@ -1,11 +1,14 @@
 """Pieces shared by the walk-based planners (``neural_network``, ``energy_functional``,
-``contour_lines``): 8-neighbour walks over the coarse WorkingGrid, and greedy extra poses
-taken from a candidate set (wall passes, skeleton points) for what a walk leaves.
+``contour_lines``): 8-neighbour walks over the coarse WorkingGrid, greedy extra poses for
+what a walk leaves (wall passes, inner points), and cheap collision-free links.
 
     graph = CellGraph(prep, WorkingGrid(prep))
     graph.neighbours[i]        -> (8,) cell indices or -1, in DIRECTIONS order
     graph.escape(i, todo)      -> cells to drive through to the nearest todo cell
-    seq, n = add_covering_poses(prep, seq, candidates, goal)
+    seq, n = add_covering_poses(prep, seq, goal, clear, inner=False)
+    vias = via_points(prep, a, b, doors)       -> up to two doors that link a to b
+    seq = link_all(prep, seq)                  -> via points (CoarseRouter) on cut segments
+    segments_free(mask, a, b, clear)           -> vectorised common.line_of_sight
 
 Why the extra poses: one pose per cell leaves scallops along walls (a disc whose centre
 is r_c from a wall touches it in one point) and at convex corners; the coverable pixels
@@ -176,8 +179,10 @@ class CellGraph:
 def _window(shape, p, k):
     """Slices of the (2k+1)^2 window around p clipped to ``shape``, and the kernel's."""
     r, c = int(p[0]), int(p[1])
-    r0, r1, c0, c1 = max(r - k, 0), min(r + k + 1, shape[0]), max(c - k, 0), min(c + k + 1, shape[1])
-    return (slice(r0, r1), slice(c0, c1)), (slice(r0 - r + k, r1 - r + k), slice(c0 - c + k, c1 - c + k))
+    r0, r1 = max(r - k, 0), min(r + k + 1, shape[0])
+    c0, c1 = max(c - k, 0), min(c + k + 1, shape[1])
+    return ((slice(r0, r1), slice(c0, c1)),
+            (slice(r0 - r + k, r1 - r + k), slice(c0 - c + k, c1 - c + k)))
 
 
 def insert_all(prep, seq: np.ndarray, added, clear=None, tries: int = 4) -> np.ndarray:
