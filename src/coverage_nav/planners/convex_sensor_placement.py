@@ -24,7 +24,7 @@ Steps:
 
 Parameters (problem.params): ``block_size`` (× r_c, default 0.25), ``candidate_spacing``
 (× r_c, default 0.5), ``milp_max_candidates`` (default 300), ``lp_max_candidates`` (default 3000),
-``milp_time_limit`` and ``lp_time_limit`` (s, default 1.5).
+``milp_node_limit`` (branch-and-bound nodes, default 200).
 """
 from __future__ import annotations
 
@@ -41,9 +41,9 @@ NAME = "convex_sensor_placement"
 BLOCK_SIZE = 0.25           # × r_c, side of a target block (at least 2 px)
 CANDIDATE_SPACING = 0.5     # × r_c, lattice spacing of the candidate poses
 MILP_MAX_CANDIDATES = 300   # larger problems use the LP relaxation
-MILP_TIME_LIMIT = 1.5       # s
-LP_TIME_LIMIT = 1.5         # s
-LP_MAX_CANDIDATES = 3000    # beyond this HiGHS' LP rarely finishes in LP_TIME_LIMIT
+MILP_NODE_LIMIT = 200       # branch-and-bound nodes (a count, not seconds: plans must not
+                            # depend on the machine's load)
+LP_MAX_CANDIDATES = 3000    # beyond this the LP costs more than the greedy cover saves
 LP_WEIGHT_FLOOR = 0.1       # candidates with LP value 0 still get this weight
 
 
@@ -154,21 +154,21 @@ def set_cover(a: csr_matrix, prep: common.PreparedArea) -> tuple:
 
     Small problems: the integer programme itself (scipy.optimize.milp, HiGHS branch and
     bound). Larger ones, where HiGHS needs minutes: its LP relaxation (HiGHS interior
-    point) rounded by an LP-weighted greedy; the plain greedy cover when the LP does not
-    finish in time. The smallest cover found is kept. Returns (chosen, how)."""
+    point) rounded by an LP-weighted greedy; the plain greedy cover beyond
+    ``lp_max_candidates``. The smallest cover found is kept. Returns (chosen, how)."""
     n = a.shape[1]
     best, how = greedy_cover(a), "greedy"
     if n <= prep.param("milp_max_candidates", MILP_MAX_CANDIDATES):
         res = milp(c=np.ones(n), constraints=LinearConstraint(a, lb=1.0, ub=np.inf),
                    integrality=np.ones(n), bounds=Bounds(0.0, 1.0),
-                   options={"time_limit": prep.param("milp_time_limit", MILP_TIME_LIMIT)})
+                   options={"node_limit": prep.param("milp_node_limit", MILP_NODE_LIMIT)})
         if res.x is not None and (res.x > 0.5).sum() <= len(best):
             return np.nonzero(res.x > 0.5)[0], f"milp: {res.message.strip()}"
         return best, how
     if n > prep.param("lp_max_candidates", LP_MAX_CANDIDATES):
-        return best, how + " (too large for the LP in time)"
+        return best, how + " (too many candidates for the LP)"
     lp = linprog(np.ones(n), A_ub=-a, b_ub=-np.ones(a.shape[0]), bounds=(0.0, 1.0),
-                 method="highs-ipm", options={"time_limit": prep.param("lp_time_limit", LP_TIME_LIMIT)})
+                 method="highs-ipm")
     if lp.status == 0:
         rounded = lp_rounding(a, lp.x)
         if len(rounded) < len(best):

@@ -9,12 +9,14 @@ salesman problem: a case study in local optimization" (1997). Distances are a de
 """
 from __future__ import annotations
 
+import math
 import time
 
 import numpy as np
 
 NEIGHBOURS = 10         # candidate list size for 2-opt / Or-opt moves
-TIME_LIMIT = 1.0        # s, improvement stops after this much wall time
+MAX_PASSES = 20         # improvement passes at most (it converges in 5-8 on 1200 nodes)
+TIME_LIMIT = None       # s of wall time, or None: a wall-clock cap makes plans load-dependent
 EPS = 1e-9
 
 
@@ -123,10 +125,12 @@ def _or_opt_pass(dist, order, neigh) -> tuple:
     return order, improved
 
 
-def solve_path(dist: np.ndarray, start: int = 0, time_limit: float = TIME_LIMIT,
-               neighbours: int = NEIGHBOURS) -> tuple:
+def solve_path(dist: np.ndarray, start: int = 0, time_limit: float | None = TIME_LIMIT,
+               neighbours: int = NEIGHBOURS, max_passes: int = MAX_PASSES) -> tuple:
     """Short open path through every node, starting at ``start``.
 
+    Improves until no 2-opt / Or-opt move helps or ``max_passes`` passes, so the result
+    does not depend on the machine's load; ``time_limit`` (s) is an optional extra cap.
     Returns (order, info) with info = {"nn_length", "length", "passes"}: the nearest-
     neighbour construction's length and the improved one (same units as ``dist``).
     """
@@ -139,9 +143,9 @@ def solve_path(dist: np.ndarray, start: int = 0, time_limit: float = TIME_LIMIT,
     order = nearest_neighbour(dist, start)
     info = {"nn_length": path_length(dist, order)}
     neigh = _neighbour_lists(dist, neighbours)
-    t_end = time.perf_counter() + time_limit
+    t_end = math.inf if time_limit is None else time.perf_counter() + time_limit
     passes, improved = 0, True
-    while improved and time.perf_counter() < t_end:
+    while improved and passes < max_passes and time.perf_counter() < t_end:
         pos = np.empty(n, int)
         pos[order] = np.arange(n)
         improved = _two_opt_pass(dist, order, pos, neigh)
