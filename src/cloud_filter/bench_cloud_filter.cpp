@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <string>
 #include <vector>
 
@@ -53,13 +54,21 @@ sensor_msgs::PointCloud2 ousterMessage(const Cloud& cloud) {
   return msg;
 }
 
+// CPU time of this thread (ms): unlike wall time, not inflated when a loaded machine
+// preempts the benchmark.
+double threadCpuMs() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+}
+
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v.empty() ? 0.0 : v[v.size() / 2];
 }
 
 struct FilterResult {
-  double ms = 0.0;
+  double ms = 0.0, cpu_ms = 0.0;
   std::vector<float> ranges;
   ScanParams scan;
 };
@@ -74,8 +83,9 @@ FilterResult benchFilter(int channels, int columns, int iterations) {
   Cloud cloud, obstacles, flat;
   sensor_msgs::PointCloud2 out2d, out3d;
   std::string why;
-  std::vector<double> times;
+  std::vector<double> times, cpu;
   for (int it = 0; it < iterations + 5; ++it) {  // 5 warm-up runs fill the reused buffers
+    const double c0 = threadCpuMs();
     const auto t0 = Clock::now();
     readCloud(msg, cloud, why);
     filter.filter(cloud, mount, obstacles, flat);
@@ -83,9 +93,13 @@ FilterResult benchFilter(int channels, int columns, int iterations) {
     writeCloud(flat, msg.header, out2d);
     writeCloud(obstacles, msg.header, out3d);
     const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-    if (it >= 5) times.push_back(ms);
+    if (it >= 5) {
+      times.push_back(ms);
+      cpu.push_back(threadCpuMs() - c0);
+    }
   }
   res.ms = median(times);
+  res.cpu_ms = median(cpu);
   return res;
 }
 
@@ -124,11 +138,13 @@ int main(int argc, char** argv) {
   const FilterResult small = benchFilter(32, 512, iterations);
   const FilterResult large = benchFilter(64, 1024, std::max(1, iterations / 2));
   const double boundary = benchBoundary(small, iterations);
-  std::printf("cloud_filter 32x512:  %.3f ms median (%d clouds)\n", small.ms, iterations);
-  std::printf("cloud_filter 64x1024: %.3f ms median (%d clouds)\n", large.ms, std::max(1, iterations / 2));
+  std::printf("cloud_filter 32x512:  %.3f ms median wall, %.3f ms CPU (%d clouds)\n", small.ms, small.cpu_ms, iterations);
+  std::printf("cloud_filter 64x1024: %.3f ms median wall, %.3f ms CPU (%d clouds)\n", large.ms, large.cpu_ms,
+              std::max(1, iterations / 2));
   std::printf("virtual_boundary:     %.3f ms median per %d-bin scan\n", boundary, small.scan.size());
   if (json)
-    std::printf("{\"filter_ms_32x512\": %.4f, \"filter_ms_64x1024\": %.4f, \"boundary_ms\": %.4f}\n", small.ms, large.ms,
-                boundary);
+    std::printf("{\"filter_ms_32x512\": %.4f, \"filter_ms_64x1024\": %.4f, \"boundary_ms\": %.4f, "
+                "\"filter_cpu_ms_32x512\": %.4f, \"filter_cpu_ms_64x1024\": %.4f}\n",
+                small.ms, large.ms, boundary, small.cpu_ms, large.cpu_ms);
   return 0;
 }
