@@ -6,6 +6,11 @@
 namespace coverage_nav {
 namespace localizer {
 
+namespace {
+// Share of the weight in the best cluster above which the belief counts as unimodal.
+constexpr double kConvergedClusterWeight = 0.9;
+}  // namespace
+
 Localizer::Localizer(const LocalizerParams& params)
     : params_(params),
       filter_(params.filter, params.seed),
@@ -24,6 +29,7 @@ void Localizer::setMap(const GridGeometry& geometry, const std::vector<int8_t>& 
 
 void Localizer::setPose(const Pose2D& mean, const Eigen::Matrix3d& covariance) {
   filter_.initGaussian(mean, covariance);
+  spread_start_ = false;
   force_update_ = true;
   have_odom_ = false;
   has_estimate_ = false;
@@ -35,6 +41,7 @@ bool Localizer::globalLocalization() {
   force_update_ = true;
   have_odom_ = false;
   has_estimate_ = false;
+  spread_start_ = true;
   return true;
 }
 
@@ -87,6 +94,13 @@ bool Localizer::processScan(const Pose2D& odom, const RangeScan& scan) {
   const PoseEstimate e = filter_.estimate();
   force_update_ = false;
   if (!e.mean.isFinite() || !e.covariance.allFinite()) return false;  // never report NaN
+  // Recovery compares the recent fit with the long-term one; after a uniform start the
+  // long-term average would hold the poor fit of the spread and never trigger, even if
+  // the belief settled on a wrong mode of a near-symmetric map. Restart it on convergence.
+  if (spread_start_ && e.weight > kConvergedClusterWeight) {
+    filter_.resetRecoveryAverages();
+    spread_start_ = false;
+  }
   estimate_ = e;
   odom_at_estimate_ = odom;
   has_estimate_ = true;

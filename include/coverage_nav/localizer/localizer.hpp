@@ -76,6 +76,7 @@ class Localizer {
   bool have_odom_ = false;
   bool force_update_ = false;
   bool has_estimate_ = false;
+  bool spread_start_ = false;   // averages began on a uniform spread (see processScan)
   int updates_ = 0;
 };
 

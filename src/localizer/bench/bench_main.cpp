@@ -1,7 +1,7 @@
 // localizer_bench: time per filter update and accuracy of the localizer core on a
 // synthetic drive (ray-cast 512-beam scans, drifting skid-steer odometry).
 //   localizer_bench [--map FILE --waypoints "x,y;x,y;..."] [--particles 500] [--beams 60]
-//                   [--laps 2] [--seed 1] [--json]
+//                   [--laps 2] [--seed 1] [--global [--max-particles 5000]] [--json]
 // FILE: "width height resolution origin_x origin_y\n" then width*height int8 cells
 // (scripts/bench_localizer writes it from a map_server YAML). Without --map: a 12 x 10 m room.
 #include <algorithm>
@@ -28,6 +28,9 @@ struct Options {
   int laps = 2;
   int seed = 1;
   bool json = false;
+  bool global = false;       // start from a uniform spread (adaptive count up to max_particles)
+  int max_particles = 5000;
+  double min_ess = -1.0;     // < 0: the default min_effective_fraction
 };
 
 bool parse(int argc, char** argv, Options& o) {
@@ -35,6 +38,9 @@ bool parse(int argc, char** argv, Options& o) {
     const std::string a = argv[i];
     const bool has_value = i + 1 < argc;
     if (a == "--json") o.json = true;
+    else if (a == "--global") o.global = true;
+    else if (a == "--max-particles" && has_value) o.max_particles = std::atoi(argv[++i]);
+    else if (a == "--min-ess" && has_value) o.min_ess = std::atof(argv[++i]);
     else if (a == "--map" && has_value) o.map_file = argv[++i];
     else if (a == "--waypoints" && has_value) o.waypoints = argv[++i];
     else if (a == "--particles" && has_value) o.particles = std::atoi(argv[++i]);
@@ -96,16 +102,26 @@ int main(int argc, char** argv) {
   for (int lap = 0; lap < opt.laps; ++lap) route.insert(route.end(), loop.begin(), loop.end());
   Drive drive;
   drive.truth = driveWaypoints(route, 1.0, 1.0, drive.dt);
-  // A fixed particle count, so the timing is for exactly that many.
   LocalizerParams params;
-  params.filter.min_particles = params.filter.max_particles = opt.particles;
+  if (opt.global) {
+    params.filter.max_particles = opt.max_particles;
+  } else {  // a fixed particle count, so the timing is for exactly that many
+    params.filter.min_particles = params.filter.max_particles = opt.particles;
+  }
+  if (opt.min_ess >= 0.0) params.filter.min_effective_fraction = opt.min_ess;
   params.laser.max_beams = opt.beams;
   params.seed = opt.seed;
   Localizer loc(params);
   loc.setMap(map.geometry, map.occupancy);
-  loc.setPose(drive.truth.front(), Eigen::Vector3d(0.01, 0.01, 0.003).asDiagonal());
+  if (opt.global) loc.globalLocalization();
+  else loc.setPose(drive.truth.front(), Eigen::Vector3d(0.01, 0.01, 0.003).asDiagonal());
   const DriveLog log = replayDrive(loc, map, drive, SensorSetup{}, opt.seed);
 
+  double settled = NAN;  // s after which the error stays within 0.25 m / 0.25 rad
+  for (size_t i = log.t.size(); i-- > 0;) {
+    if (!(log.pos_error[i] <= 0.25 && log.yaw_error[i] <= 0.25)) break;
+    settled = log.t[i];
+  }
   double sum_pos = 0, sum_yaw = 0, max_pos = 0;
   for (size_t i = 0; i < log.t.size(); ++i) {
     sum_pos += log.pos_error[i];
@@ -113,6 +129,7 @@ int main(int argc, char** argv) {
     max_pos = std::max(max_pos, log.pos_error[i]);
   }
   const double n = static_cast<double>(log.t.size());
+  if (opt.global) std::printf("global localization: settled after %.1f s\n", settled);
   std::printf("drive: %.0f s, %zu scans, %zu filter updates, %d particles, %d beams\n",
               log.t.back(), log.t.size(), log.update_ms.size(), opt.particles, opt.beams);
   std::printf("update: %.3f ms median\n", median(log.update_ms));
@@ -121,8 +138,8 @@ int main(int argc, char** argv) {
   if (opt.json)
     std::printf("{\"update_ms\": %.4f, \"mean_error_m\": %.4f, \"mean_yaw_error_deg\": %.4f, "
                 "\"max_error_m\": %.4f, \"final_odom_error_m\": %.4f, \"particles\": %d, "
-                "\"beams\": %d, \"updates\": %zu}\n",
+                "\"beams\": %d, \"updates\": %zu, \"settled_s\": %.2f}\n",
                 median(log.update_ms), sum_pos / n, sum_yaw / n * 180.0 / M_PI, max_pos,
-                log.odom_error.back(), opt.particles, opt.beams, log.update_ms.size());
+                log.odom_error.back(), opt.particles, opt.beams, log.update_ms.size(), settled);
   return 0;
 }

@@ -81,6 +81,9 @@ class ParticleFilter {
   /// max(0, 1 - w_fast / w_slow): the share of random particles the next resample injects.
   double recoveryProbability() const;
 
+  /// Restarts the recovery averages from the next update's likelihood.
+  void resetRecoveryAverages() { w_slow_ = w_fast_ = 0.0; }
+
   /// Effective sample size 1 / sum(w²).
   double effectiveSampleSize() const;
 
