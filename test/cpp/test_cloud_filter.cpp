@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <unordered_map>
 
 #include <Eigen/Geometry>
 
@@ -48,14 +49,28 @@ Figures score(const syn::Scan& scan, const Eigen::Isometry3f& mount, const Cloud
   }
   Figures f;
   f.outputs = obstacles.size();
+  // Input points hashed on a 1 cm grid: each output point finds its source among the
+  // points of its own and the 26 neighbouring cells.
+  std::unordered_map<uint64_t, std::vector<std::size_t>> grid;
+  for (std::size_t i = 0; i < base.size(); ++i)
+    if (base[i].allFinite()) grid[VoxelHash::key(base[i].x(), base[i].y(), base[i].z(), 100.f)].push_back(i);
   std::size_t leaked = 0;
   for (const auto& o : obstacles.points) {
+    const Eigen::Vector3f q(o.x, o.y, o.z);
     std::size_t best = 0;
     float bd = std::numeric_limits<float>::max();
-    for (std::size_t i = 0; i < base.size(); ++i) {
-      const float d = (base[i] - Eigen::Vector3f(o.x, o.y, o.z)).squaredNorm();
-      if (d < bd) { bd = d; best = i; }
-    }
+    const int ix = int(std::floor(o.x * 100.f)), iy = int(std::floor(o.y * 100.f)), iz = int(std::floor(o.z * 100.f));
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          auto it = grid.find(VoxelHash::key(ix + dx, iy + dy, iz + dz));
+          if (it == grid.end()) continue;
+          for (std::size_t i : it->second) {
+            const float d = (base[i] - q).squaredNorm();
+            if (d < bd) { bd = d; best = i; }
+          }
+        }
+    EXPECT_LT(bd, 1e-6f) << "an output point matches no input point";
     const uint8_t l = scan.label[best];
     leaked += l == syn::kGround || l == syn::kSelf || l == syn::kOutlier;
   }
@@ -77,13 +92,12 @@ Figures score(const syn::Scan& scan, const Eigen::Isometry3f& mount, const Cloud
   return f;
 }
 
-Figures runScene(const Eigen::Matrix3f& rotation, CloudFilter* filter_out = nullptr) {
-  syn::Scan scan = syn::render(syn::defaultScene(32, 512));
+Figures runScene(const Eigen::Matrix3f& rotation, int channels = 32, int columns = 512) {
+  syn::Scan scan = syn::render(syn::defaultScene(channels, columns));
   syn::rotate(scan, rotation);
   CloudFilter filter;
   Cloud obstacles, flat;
   filter.filter(scan.cloud, sensorMount(), obstacles, flat);
-  if (filter_out) *filter_out = filter;
   return score(scan, sensorMount(), filter.params(), obstacles, flat);
 }
 
@@ -161,6 +175,15 @@ TEST(CloudFilter, KeepsObstaclesAndDropsGroundSelfAndDustOnFlatGround) {
 TEST(CloudFilter, KeepsObstaclesAndDropsGroundWhenTilted10DegAboutXAndY) {
   for (const auto& r : {tilt(10.f, 10.f), tilt(-10.f, 10.f), tilt(10.f, -10.f)}) {
     const Figures f = runScene(r);
+    EXPECT_GE(f.kept, 0.99);
+    EXPECT_LE(f.leak, 0.005);
+  }
+}
+
+TEST(CloudFilter, HoldsTheFiguresAt64x1024FlatAndTilted) {
+  for (const auto& r : {Eigen::Matrix3f(Eigen::Matrix3f::Identity()), tilt(10.f, 10.f), tilt(-10.f, -10.f)}) {
+    const Figures f = runScene(r, 64, 1024);
+    EXPECT_GT(f.outputs, 2000u);
     EXPECT_GE(f.kept, 0.99);
     EXPECT_LE(f.leak, 0.005);
   }
