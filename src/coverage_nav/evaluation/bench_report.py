@@ -1,0 +1,169 @@
+"""The benchmark's summary: report.json and report.md (DESIGN §8).
+
+report.json = {"summary": {algorithm: {figure: {"mean", "std", "n"}}},
+               "failures": {algorithm: count}, "status": {algorithm: {status: count}},
+               "failed_maps": {algorithm: [[map_id, status, reason], ...]},
+               "below_target": {algorithm: [map_id, ...]}, "paper": {...},
+               "parameters", "dataset", "machine", "commit", "wall_time_s", ...}
+
+Means and stds are over the rows with status ``ok`` (population std, as numpy's);
+every other status counts as a failure. report.md puts each algorithm's row next to the
+paper's published one (its Table tab:benchmark, HouseExpo maps, ipa's 0.3 m radii).
+"""
+from __future__ import annotations
+
+import datetime
+import json
+import os
+import platform
+import subprocess
+
+import numpy as np
+
+from coverage_nav.evaluation.metrics import FIGURES
+
+COVERAGE_TARGET = 98.0        # % of free pixels, the issue's target for every planner
+MAX_LISTED = 100              # map ids listed per algorithm in report.json
+
+# The paper's Table tab:benchmark: (mean, std) per figure.
+PAPER = {
+    "grid_tsp": {"coverage_free": (98.93, 1.29), "planning_time": (3.47, 3.82),
+                 "path_length": (56.05, 35.47), "rotation": (68.01, 31.01),
+                 "pose_separation": (1.30, 0.10)},
+    "boustrophedon": {"coverage_free": (86.56, 5.57), "planning_time": (1.34, 0.73),
+                      "path_length": (54.25, 35.24), "rotation": (29.89, 12.21),
+                      "pose_separation": (0.19, 0.02)},
+    "neural_network": {"coverage_free": (96.04, 2.65), "planning_time": (0.03, 0.03),
+                       "path_length": (205.12, 174.65), "rotation": (57.94, 52.51),
+                       "pose_separation": (1.46, 0.09)},
+    "convex_sensor_placement": {"coverage_free": (98.93, 0.01), "planning_time": (3.37, 3.75),
+                                "path_length": (61.80, 33.82), "rotation": (67.39, 30.82),
+                                "pose_separation": (1.30, 0.07)},
+    "energy_functional": {"coverage_free": (96.27, 2.54), "planning_time": (0.008, 0.004),
+                          "path_length": (75.88, 49.12), "rotation": (38.51, 14.69),
+                          "pose_separation": (1.45, 0.10)},
+    "contour_lines": {"coverage_free": (62.72, 11.16), "planning_time": (0.06, 0.02),
+                      "path_length": (69.35, 36.55), "rotation": (52.01, 19.12),
+                      "pose_separation": (2.22, 0.85)},
+}
+TABLE = (("coverage_free", "C% free", 2), ("coverage_coverable", "C% coverable", 2),
+         ("planning_time", "T_c [s]", 3), ("path_length", "P_len [m]", 2),
+         ("rotation", "θ_T [rad]", 2), ("pose_separation", "λ_path", 2), ("n_poses", "poses", 0))
+
+
+def _number(v):
+    try:
+        return float(v)
+    except (TypeError, ValueError):
+        return None
+
+
+def summarize(rows: list, algorithms: list) -> dict:
+    """summary, failures, status counts, failed and below-target maps per algorithm."""
+    names = list(algorithms) + sorted({r["algorithm"] for r in rows} - set(algorithms))
+    out = {"summary": {}, "failures": {}, "status": {}, "failed_maps": {}, "below_target": {}}
+    for name in names:
+        mine = [r for r in rows if r["algorithm"] == name]
+        ok = [r for r in mine if r["status"] == "ok"]
+        out["summary"][name] = {}
+        for fig in FIGURES:
+            vals = np.array([v for v in (_number(r[fig]) for r in ok) if v is not None])
+            out["summary"][name][fig] = ({"mean": float(vals.mean()), "std": float(vals.std()),
+                                          "n": int(len(vals))} if len(vals) else
+                                         {"mean": None, "std": None, "n": 0})
+        statuses = [r["status"] for r in mine]
+        out["status"][name] = {s: statuses.count(s) for s in sorted(set(statuses))}
+        failed = [r for r in mine if r["status"] != "ok"]
+        out["failures"][name] = len(failed)
+        out["failed_maps"][name] = [[r["map_id"], r["status"], r["reason"]] for r in failed][:MAX_LISTED]
+        low = [r["map_id"] for r in ok if (_number(r["coverage_free"]) or 0.0) < COVERAGE_TARGET]
+        out["below_target"][name] = {"count": len(low), "maps": low[:MAX_LISTED]}
+    return out
+
+
+def git_commit(cwd: str) -> dict:
+    def git(*args):
+        try:
+            return subprocess.run(["git", *args], cwd=cwd, capture_output=True, text=True,
+                                  timeout=5).stdout.strip()
+        except (OSError, subprocess.SubprocessError):
+            return ""
+    status = git("status", "--porcelain", "--untracked-files=no", "src/coverage_nav")
+    return {"commit": git("rev-parse", "HEAD") or None, "dirty": bool(status)}
+
+
+def machine() -> dict:
+    info = {"host": platform.node(), "cpus": os.cpu_count(), "python": platform.python_version(),
+            "platform": platform.platform()}
+    try:
+        with open("/proc/cpuinfo", encoding="utf-8") as f:
+            names = [ln.split(":", 1)[1].strip() for ln in f if ln.startswith("model name")]
+        info["cpu"] = names[0] if names else platform.processor()
+    except OSError:
+        info["cpu"] = platform.processor()
+    info["load_avg"] = list(os.getloadavg())
+    return info
+
+
+def build_report(rows, algorithms, run: dict, dataset_spec: str, extra: dict) -> dict:
+    report = summarize(rows, algorithms)
+    report.update(paper=PAPER, dataset=dataset_spec, n_maps=len({r["map_id"] for r in rows}),
+                  n_rows=len(rows), parameters=run["settings"], wall_time_s=run["wall_time_s"],
+                  jobs_run=run["jobs"], machine=machine(),
+                  created=datetime.datetime.now().isoformat(timespec="seconds"), **extra)
+    return report
+
+
+def _cell(stat, digits):
+    if stat is None or stat.get("mean") is None:
+        return "–"
+    return f"{stat['mean']:.{digits}f} ± {stat['std']:.{digits}f}"
+
+
+def _paper_cell(name, fig, digits):
+    v = PAPER.get(name, {}).get(fig)
+    return "" if v is None else _cell({"mean": v[0], "std": v[1]}, digits)
+
+
+def markdown(report: dict, figures: list) -> str:
+    """report.md: the table in the paper's layout, failures, setup, figures."""
+    head = "| algorithm | | " + " | ".join(t for _, t, _ in TABLE) + " | failures |"
+    lines = [f"# Coverage planner benchmark: {report['dataset']}", "",
+             f"{report['n_maps']} maps, {report['n_rows']} plans, wall time "
+             f"{report['wall_time_s']:.0f} s; mean ± std over successful plans; "
+             "the paper's row (HouseExpo, Table tab:benchmark) below each.", "",
+             head, "|" + "---|" * (len(TABLE) + 3)]
+    for name, figs in report["summary"].items():
+        cells = [_cell(figs.get(f), d) for f, _, d in TABLE]
+        lines.append(f"| {name} | ours | " + " | ".join(cells) + f" | {report['failures'][name]} |")
+        if name in PAPER:
+            paper = [_paper_cell(name, f, d) for f, _, d in TABLE]
+            lines.append("| | paper | " + " | ".join(paper) + " | |")
+    lines += ["", f"## Failures and maps below {COVERAGE_TARGET:g} % (free)", ""]
+    for name in report["summary"]:
+        st = ", ".join(f"{k}: {v}" for k, v in report["status"][name].items())
+        low = report["below_target"][name]
+        lines.append(f"- **{name}**: {st}; {low['count']} plans below target"
+                     + (f" (e.g. {', '.join(low['maps'][:5])})" if low["maps"] else ""))
+        for m, status, reason in report["failed_maps"][name][:5]:
+            lines.append(f"  - {m}: {status}: {reason}")
+    p, mach, git = report["parameters"], report["machine"], report.get("git", {})
+    lines += ["", "## Setup", "",
+              f"- robot_radius {p['robot_radius']} m, coverage_radius {p['coverage_radius']} m, "
+              f"timeout {p['timeout']} s per plan, whole free space, start: reachable cell "
+              "nearest the free-space centroid",
+              f"- executor: {report.get('executor')}, workers: {report.get('workers')}",
+              f"- machine: {mach['host']}, {mach['cpus']} CPUs ({mach['cpu']}), "
+              f"load average at the end {', '.join(f'{v:.1f}' for v in mach['load_avg'])}",
+              f"- commit: {git.get('commit')}{' (with local changes)' if git.get('dirty') else ''}",
+              ""]
+    if figures:
+        lines += ["## Figures", ""] + [f"![{os.path.basename(f)}]({f})" for f in figures] + [""]
+    return "\n".join(lines)
+
+
+def write_report(out_dir: str, report: dict, figures: list):
+    with open(os.path.join(out_dir, "report.json"), "w", encoding="utf-8") as f:
+        json.dump(report, f, indent=1)
+    with open(os.path.join(out_dir, "report.md"), "w", encoding="utf-8") as f:
+        f.write(markdown(report, figures))
