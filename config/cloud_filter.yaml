@@ -43,7 +43,8 @@ cloud_filter:
   ground_origin_tolerance: 0.3   # m, |plane height under the robot| accepted (the wheels touch the ground)
   ground_fit_threshold: 0.1      # m, RANSAC inlier distance (vertical)
   ground_ransac_iterations: 40   # 1, RANSAC draws
-  ground_local_tolerance: 0.25   # m, largest residual to the plane still taken as ground
+  ground_local_tolerance: 0.25   # m, largest residual to the plane still taken as ground (so a lone far
+                                 #    return this low, with no beam above it, reads as ground: small far rocks)
   ground_max_step: 0.1           # m, organized clouds: two beams of a column more than this apart in z ...
   ground_max_step_angle: 60.0    # deg, ... and steeper than this are a vertical structure, not ground
 
