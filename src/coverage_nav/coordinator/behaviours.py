@@ -1,0 +1,276 @@
+"""Leaves of the coverage-mission tree (the tree itself: ``coordinator.tree``).
+
+Behaviours do no work themselves: they read and write the shared ``MissionState`` and hand
+work to three collaborators, injected so that tests can script them:
+
+``planner.request(target, start, obstacles) -> concurrent.futures.Future[PlanAnswer]``
+    a /plan_coverage call running elsewhere;
+``nav``: ``available() -> bool``, ``send(pose)``, ``status() -> NAV_*``, ``text() -> str``,
+    ``cancel()``: a MoveBase action client;
+``world``: ``robot_pose() -> (x, y, yaw) | None``, ``covered() -> bool grid | None``
+    (what the coverage monitor believes), ``obstacles() -> bool grid | None`` (what the
+    sensors saw that the map lacks).
+
+Action-like leaves follow the py_trees pattern: ``initialise()`` sends, ``update()`` polls
+and maps the answer to RUNNING/SUCCESS/FAILURE, ``terminate()`` cancels what still runs.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+import py_trees
+from py_trees.common import Status
+
+from coverage_nav.coordinator import gaps
+from coverage_nav.coordinator.mission import MissionError, MissionState, check_goal
+
+NAV_ACTIVE, NAV_SUCCEEDED, NAV_FAILED, NAV_LOST = "active", "succeeded", "failed", "lost"
+
+
+@dataclass
+class PlanAnswer:
+    success: bool
+    poses: np.ndarray
+    message: str = ""
+    planning_time: float = 0.0
+    expected_coverage: float = 0.0
+
+
+class MissionBehaviour(py_trees.behaviour.Behaviour):
+    """A leaf that sees the mission state and the collaborators."""
+
+    def __init__(self, name: str, mission: MissionState, planner=None, nav=None, world=None):
+        super().__init__(name)
+        self.mission, self.planner, self.nav, self.world = mission, planner, nav, world
+
+
+class CheckGoal(MissionBehaviour):
+    """Refuses a goal that cannot run (bad area, unknown algorithm, no navigation server);
+    SUCCESS: the area mask is set and the mission clock starts."""
+
+    def update(self) -> Status:
+        m = self.mission
+        m.state = "checking"
+        try:
+            m.area_mask = check_goal(m.goal, m.grid, m.config)
+        except MissionError as exc:
+            m.abort(str(exc))
+            return Status.FAILURE
+        if not self.nav.available():
+            m.abort(f"no navigation action server for '{m.goal.navigation}'")
+            return Status.FAILURE
+        m.started_at = m.now()
+        return Status.SUCCESS
+
+
+class SplitArea(MissionBehaviour):
+    """Cuts the area into sub-areas, the snake starting near the robot."""
+
+    def update(self) -> Status:
+        pose = self.world.robot_pose()
+        self.mission.split(start=None if pose is None else pose[:2])
+        self.mission.log(f"{self.mission.subarea_count} sub-areas")
+        return Status.SUCCESS
+
+
+class AllSubAreasDone(MissionBehaviour):
+    def update(self) -> Status:
+        done = self.mission.subarea_index >= self.mission.subarea_count
+        if done:
+            self.mission.state = "done"
+        return Status.SUCCESS if done else Status.FAILURE
+
+
+class ReplansLeft(MissionBehaviour):
+    """FAILURE once the sub-area had its first plan and ``max_replans`` re-plans."""
+
+    def update(self) -> Status:
+        m = self.mission
+        return Status.SUCCESS if m.replans_here <= m.config.max_replans else Status.FAILURE
+
+
+class ComputeTarget(MissionBehaviour):
+    """What of this sub-area is still uncovered, thin gaps grown; FAILURE: nothing left."""
+
+    def update(self) -> Status:
+        m, c = self.mission, self.mission.config
+        region = m.subarea_masks[m.subarea_index]
+        covered = self.world.covered()
+        covered = np.zeros_like(region) if covered is None else covered
+        excluded = m.failures >= c.exclude_after_failures
+        obstacles = self.world.obstacles()
+        if obstacles is not None:
+            excluded = excluded | obstacles
+        todo = gaps.uncovered(region, covered, excluded)
+        rc_px = c.coverage_radius / m.grid.resolution
+        target = gaps.grow_gaps(todo, m.area_mask & ~excluded, 2.0 * rc_px, c.min_gap_cells)
+        if int((target & todo).sum()) < c.min_gap_cells:
+            m.target = None
+            return Status.FAILURE
+        m.target = target
+        return Status.SUCCESS
+
+
+class PlanCoverage(MissionBehaviour):
+    """Asks the planner for the target; FAILURE when it has no plan (the sub-area is as
+    covered as it gets) or does not answer within ``planner_timeout``."""
+
+    def initialise(self) -> None:
+        m = self.mission
+        m.state = "planning"
+        pose = self.world.robot_pose() or (0.0, 0.0, 0.0)
+        self.future = self.planner.request(m.target, pose, self.world.obstacles())
+        self.sent_at = m.now()
+
+    def update(self) -> Status:
+        m = self.mission
+        if not self.future.done():
+            if m.now() - self.sent_at > m.config.planner_timeout:
+                m.log("planner timed out")
+                return Status.FAILURE
+            return Status.RUNNING
+        try:
+            answer = self.future.result()
+        except Exception as exc:  # noqa: BLE001 - a failed call is a failed plan, never a crash
+            answer = PlanAnswer(False, np.zeros((0, 3)), f"planner call failed: {exc}")
+        m.plans.append({"subarea": m.subarea_index, "replan": m.replans_here,
+                        "success": bool(answer.success), "message": answer.message,
+                        "poses": np.asarray(answer.poses).reshape(-1, 3).tolist(),
+                        "planning_time": answer.planning_time,
+                        "expected_coverage": answer.expected_coverage})
+        if not answer.success or len(answer.poses) == 0:
+            m.log(f"sub-area {m.subarea_index}: no plan ({answer.message})")
+            return Status.FAILURE
+        if m.replans_here > 0:
+            m.replans += 1
+        m.replans_here += 1
+        m.set_plan(answer.poses)
+        return Status.SUCCESS
+
+    def terminate(self, new_status: Status) -> None:
+        # A cancelled mission must not wait for a planner answer it will not use.
+        future = getattr(self, "future", None)
+        if new_status == Status.INVALID and future is not None:
+            future.cancel()
+
+
+class NextSubArea(MissionBehaviour):
+    def update(self) -> Status:
+        m = self.mission
+        m.log(f"sub-area {m.subarea_index} done after {m.replans_here} plan(s)")
+        m.subarea_index += 1
+        m.replans_here = 0
+        m.target = None
+        m.set_plan(np.zeros((0, 3)))
+        return Status.SUCCESS
+
+
+class AllPosesDone(MissionBehaviour):
+    def update(self) -> Status:
+        m = self.mission
+        return Status.SUCCESS if m.pose_index >= len(m.poses) else Status.FAILURE
+
+
+class PoseCovered(MissionBehaviour):
+    """SUCCESS (the pose is skipped) when it would add less than ``skip_new_fraction`` of
+    its coverage disc to what is still to cover."""
+
+    def update(self) -> Status:
+        m, c = self.mission, self.mission.config
+        covered = self.world.covered()
+        if covered is None or m.target is None:
+            return Status.FAILURE
+        todo = m.target & ~covered
+        new, total = gaps.pose_new_cells(todo.shape, m.grid.resolution, m.grid.origin,
+                                         m.poses[m.pose_index], c.coverage_radius, todo)
+        if total and new < c.skip_new_fraction * total:
+            m.poses_skipped_covered += 1
+            return Status.SUCCESS
+        return Status.FAILURE
+
+
+class DrivePose(MissionBehaviour):
+    """Drives to the current pose. A pose on a straight run counts as reached once the
+    robot is within ``pass_distance`` (the next goal then preempts this one without a
+    stop); a corner pose needs the server's SUCCEEDED. FAILURE: aborted, timed out."""
+
+    def initialise(self) -> None:
+        m = self.mission
+        m.state = "driving"
+        self.pose = m.poses[m.pose_index]
+        self.corner = bool(m.corners[m.pose_index])
+        self.nav.send(self.pose)
+        self.sent_at = m.now()
+        self.active = True
+
+    def _passed(self) -> bool:
+        if self.corner:
+            return False
+        pose = self.world.robot_pose()
+        return pose is not None and math.hypot(pose[0] - self.pose[0],
+                                               pose[1] - self.pose[1]) <= self.mission.config.pass_distance
+
+    def update(self) -> Status:
+        m = self.mission
+        status = self.nav.status()
+        if status == NAV_LOST:
+            m.abort(f"navigation server lost: {self.nav.text()}")
+            return Status.FAILURE
+        if status == NAV_SUCCEEDED or self._passed():
+            self.active = False
+            m.poses_reached += 1
+            return Status.SUCCESS
+        if status == NAV_FAILED:
+            self.active = False
+            m.log(f"pose {m.pose_index}: {self.nav.text()}")
+            return Status.FAILURE
+        if m.now() - self.sent_at > m.config.pose_timeout:
+            m.log(f"pose {m.pose_index}: not reached in {m.config.pose_timeout:.0f} s")
+            return Status.FAILURE
+        return Status.RUNNING
+
+    def terminate(self, new_status: Status) -> None:
+        # Only a goal still being driven to (timed out, or the tree interrupted) is
+        # cancelled. A passed pose hands its goal over (active = False) so the next goal
+        # replaces it without a stop; composites resetting finished leaves (INVALID) then
+        # cancel nothing.
+        if getattr(self, "active", False) and new_status != Status.SUCCESS:
+            self.nav.cancel()
+            self.active = False
+
+
+class BlockedWait(MissionBehaviour):
+    """Waits ``blocked_wait`` s (a person or machine may move off the pose)."""
+
+    def initialise(self) -> None:
+        self.mission.state = "waiting"
+        self.since = self.mission.now()
+
+    def update(self) -> Status:
+        m = self.mission
+        return Status.SUCCESS if m.now() - self.since >= m.config.blocked_wait else Status.RUNNING
+
+
+class SkipPose(MissionBehaviour):
+    """Gives the pose up; its disc counts one more failure (cells failed often enough
+    leave later targets: an unmapped obstacle is not planned for forever)."""
+
+    def update(self) -> Status:
+        m = self.mission
+        m.poses_skipped_failed += 1
+        x, y = m.poses[m.pose_index][:2]
+        stamp = np.zeros_like(m.failures)
+        ix, iy = m.grid.world_to_cell(x, y)
+        r = m.config.coverage_radius / m.grid.resolution
+        cv2.circle(stamp, (int(ix), int(iy)), int(round(r)), 1, -1)
+        m.failures = np.minimum(m.failures.astype(np.int16) + stamp, 255).astype(np.uint8)
+        return Status.SUCCESS
+
+
+class NextPose(MissionBehaviour):
+    def update(self) -> Status:
+        self.mission.pose_index += 1
+        return Status.SUCCESS

@@ -1,0 +1,78 @@
+"""Re-plan targets: what of a sub-area is still uncovered, with small gaps grown.
+
+A grid planner whose cells are the size of the coverage footprint cannot place a pose for
+a gap thinner than that footprint (the paper's sub-robot gaps, which it left uncovered).
+Growing such gaps to a plannable size (dilating each until it is the footprint's width,
+clipped to the cells that may be covered) makes the planner place a pose over them; the extra
+target cells are already covered, so driving there costs little.
+"""
+from __future__ import annotations
+
+import cv2
+import numpy as np
+from scipy import ndimage
+
+
+def disc(radius_px: float) -> np.ndarray:
+    """uint8 disc structuring element of the given radius in cells."""
+    r = max(0, int(np.floor(radius_px)))
+    yy, xx = np.mgrid[-r:r + 1, -r:r + 1]
+    return (xx * xx + yy * yy <= radius_px * radius_px + 1e-9).astype(np.uint8)
+
+
+def uncovered(region: np.ndarray, covered: np.ndarray, excluded: np.ndarray | None = None) -> np.ndarray:
+    """Cells of ``region`` not ``covered`` nor ``excluded`` (all bool (H, W))."""
+    out = region & ~covered
+    if excluded is not None:
+        out &= ~excluded
+    return out
+
+
+def grow_gaps(gaps: np.ndarray, allowed: np.ndarray, min_width_px: float,
+              min_cells: int = 1) -> np.ndarray:
+    """Grow gaps thinner than the footprint to a plannable size.
+
+    Args:
+        gaps: bool (H, W) uncovered cells.
+        allowed: bool (H, W) cells a target may hold (the area's free cells).
+        min_width_px: the width, in cells, a gap needs to be plannable (2 r_c); a thinner
+            gap (twice its largest inscribed radius) is dilated by the half difference.
+        min_cells: gaps with fewer cells are dropped (rasterisation crumbs).
+    Returns:
+        bool (H, W) target: the wide gaps as they are plus the thin ones grown.
+    """
+    labels, n = ndimage.label(gaps, structure=np.ones((3, 3)))
+    out = np.zeros_like(gaps, dtype=bool)
+    if n == 0:
+        return out
+    index = np.arange(1, n + 1)
+    sizes = ndimage.sum(gaps, labels, index)
+    # Largest inscribed radius of each gap: the peak of its distance transform.
+    widths = 2.0 * ndimage.maximum(ndimage.distance_transform_edt(gaps), labels, index)
+    grow = np.where(sizes >= min_cells, np.ceil(np.maximum(min_width_px - widths, 0.0) / 2.0), -1)
+    # One dilation per distinct growth radius (a handful), not one per gap.
+    for radius in np.unique(grow[grow >= 0]):
+        members = np.zeros(n + 1, bool)
+        members[1:] = grow == radius
+        mask = members[labels]
+        if radius > 0:
+            mask = cv2.dilate(mask.astype(np.uint8), disc(radius)).astype(bool)
+        out |= mask
+    return out & allowed
+
+
+def pose_new_cells(grid_shape, resolution: float, origin, pose, radius: float,
+                   todo: np.ndarray) -> tuple:
+    """(cells of ``todo`` under the disc of ``radius`` at ``pose``, cells of the disc
+    inside the grid): how much a pose would still add."""
+    h, w = grid_shape
+    cx = (pose[0] - origin[0]) / resolution - 0.5
+    cy = (pose[1] - origin[1]) / resolution - 0.5
+    r = radius / resolution
+    x0, x1 = max(0, int(np.floor(cx - r))), min(w, int(np.ceil(cx + r)) + 1)
+    y0, y1 = max(0, int(np.floor(cy - r))), min(h, int(np.ceil(cy + r)) + 1)
+    if x0 >= x1 or y0 >= y1:
+        return 0, 0
+    yy, xx = np.mgrid[y0:y1, x0:x1]
+    inside = (xx - cx) ** 2 + (yy - cy) ** 2 <= r * r
+    return int((todo[y0:y1, x0:x1] & inside).sum()), int(inside.sum())

@@ -1,0 +1,68 @@
+"""The coverage-mission behaviour tree (the paper's Figure fig:bt-logic), built in one
+function so that the node ticks it, the tests tick it and ``--render`` prints it.
+
+    CoverageMission (sequence)
+      CheckGoal -> SplitArea -> UntilAborted (eternal guard: no abort reason)
+        SubAreaLoop (selector)
+          AllSubAreasDone?                           -> the mission succeeds
+          NextRound (success is running: loop)
+            CoverSubArea (selector)
+              PlanAndDrive (sequence)
+                ReplansLeft? -> ComputeTarget -> PlanCoverage -> DrivePlan
+              NextSubArea                            (nothing left, no plan, no re-plans left)
+    DrivePlan (selector): AllPosesDone? | loop over VisitPose:
+      ReachOrSkip (selector): PoseCovered? | DrivePose | (BlockedWait -> DrivePose) | SkipPose
+      then NextPose
+
+Read it as the paper does: plan a sub-area, drive it, look at what is still uncovered and
+re-plan that; when the planner has nothing more to plan, go to the next sub-area.
+"""
+from __future__ import annotations
+
+import py_trees
+from py_trees.composites import Selector, Sequence
+from py_trees.decorators import EternalGuard, SuccessIsRunning
+
+from coverage_nav.coordinator import behaviours as b
+from coverage_nav.coordinator.mission import MissionState
+
+
+def _drive_plan(leaf) -> py_trees.behaviour.Behaviour:
+    reach_or_skip = Selector("ReachOrSkip", memory=True, children=[
+        leaf(b.PoseCovered, "PoseCovered?"),
+        leaf(b.DrivePose, "DrivePose"),
+        Sequence("RetryWhenBlocked", memory=True, children=[
+            leaf(b.BlockedWait, "BlockedWait"),
+            leaf(b.DrivePose, "DrivePoseAgain")]),
+        leaf(b.SkipPose, "SkipPose")])
+    visit = Sequence("VisitPose", memory=True, children=[reach_or_skip, leaf(b.NextPose, "NextPose")])
+    return Selector("DrivePlan", memory=False, children=[
+        leaf(b.AllPosesDone, "AllPosesDone?"),
+        SuccessIsRunning("EveryPose", visit)])
+
+
+def create_root(mission: MissionState, planner, nav, world) -> py_trees.behaviour.Behaviour:
+    """The mission tree over ``mission`` with its collaborators (see ``behaviours``).
+
+    Ticking returns RUNNING while the mission goes on, SUCCESS when every sub-area is done
+    and FAILURE when it aborted (``mission.abort_reason`` says why). Stopping the root
+    (``root.stop(Status.INVALID)``) cancels whatever navigation goal is active.
+    """
+    def leaf(cls, name):
+        return cls(name, mission, planner=planner, nav=nav, world=world)
+
+    plan_and_drive = Sequence("PlanAndDrive", memory=True, children=[
+        leaf(b.ReplansLeft, "ReplansLeft?"),
+        leaf(b.ComputeTarget, "ComputeTarget"),
+        leaf(b.PlanCoverage, "PlanCoverage"),
+        _drive_plan(leaf)])
+    cover_subarea = Selector("CoverSubArea", memory=True, children=[
+        plan_and_drive, leaf(b.NextSubArea, "NextSubArea")])
+    loop = Selector("SubAreaLoop", memory=False, children=[
+        leaf(b.AllSubAreasDone, "AllSubAreasDone?"),
+        SuccessIsRunning("NextRound", cover_subarea)])
+    guard = EternalGuard("UntilAborted", loop, condition=lambda: mission.abort_reason is None)
+    return Sequence("CoverageMission", memory=True, children=[
+        leaf(b.CheckGoal, "CheckGoal"),
+        leaf(b.SplitArea, "SplitArea"),
+        guard])

@@ -1,0 +1,140 @@
+"""Scripted stand-ins for the coordinator's collaborators (test doubles, no ROS):
+a clock, a planner answering from a script, and a kinematic navigation + world that
+moves the robot towards each goal and sweeps the real CoverageGrid behind it."""
+from __future__ import annotations
+
+import math
+from concurrent.futures import Future
+
+import numpy as np
+
+from coverage_nav.coordinator.behaviours import (NAV_ACTIVE, NAV_FAILED, NAV_LOST,
+                                                 NAV_SUCCEEDED, PlanAnswer)
+from coverage_nav.coverage import CoverageFootprint, CoverageGrid
+from coverage_nav.geometry import rasterize_polygon
+from coverage_nav.gridmap import GridMap
+
+RES = 0.05
+AREA = [[0.0, 0.0], [4.0, 0.0], [4.0, 4.0], [0.0, 4.0]]
+
+
+def free_grid(size_m: float = 5.0, origin=(-0.5, -0.5)) -> GridMap:
+    n = int(round(size_m / RES))
+    return GridMap(np.zeros((n, n), np.int8), RES, origin)
+
+
+class Clock:
+    def __init__(self):
+        self.t = 0.0
+
+    def __call__(self) -> float:
+        return self.t
+
+
+def lanes(target: np.ndarray, grid: GridMap, spacing: float = 0.9, step: float = 0.5) -> np.ndarray:
+    """Back-and-forth lanes over the target's cells (the poses a simple planner gives)."""
+    rows, cols = np.nonzero(target)
+    if len(rows) == 0:
+        return np.zeros((0, 3))
+    xs, ys = grid.cell_to_world(cols, rows)
+    poses, forward = [], True
+    for y in np.arange(ys.min() + 0.3, ys.max() + spacing / 2, spacing):
+        y = min(y, ys.max())
+        band = np.abs(ys - y) <= spacing / 2
+        if not band.any():
+            continue
+        x0, x1 = xs[band].min(), xs[band].max()
+        line = np.arange(x0, x1 + 1e-9, step) if forward else np.arange(x1, x0 - 1e-9, -step)
+        yaw = 0.0 if forward else math.pi
+        poses += [(x, y, yaw) for x in line]
+        forward = not forward
+    return np.asarray(poses, float)
+
+
+class FakePlanner:
+    """Answers each request with ``answer(target, n)`` (default: lanes over the target);
+    records every request. ``delay_ticks`` keeps a future pending that many polls."""
+
+    def __init__(self, grid: GridMap, answer=None):
+        self.grid = grid
+        self.answer = answer or (lambda target, n: PlanAnswer(True, lanes(target, grid), "lanes"))
+        self.requests = []
+
+    def request(self, target, start, obstacles):
+        self.requests.append(np.array(target, copy=True))
+        f = Future()
+        try:
+            f.set_result(self.answer(target, len(self.requests) - 1))
+        except Exception as exc:  # noqa: BLE001 - a failing service, as the node sees it
+            f.set_exception(exc)
+        return f
+
+
+class FakeWorld:
+    """Robot, navigation and coverage in one: ``step(dt)`` drives toward the goal.
+
+    ``fail(pose, attempt) -> bool`` scripts goals the navigation aborts at once;
+    ``stuck(pose) -> bool`` goals it never reaches (the robot stays put);
+    ``parked``: bool grid of cells a parked machine keeps from being covered."""
+
+    def __init__(self, grid: GridMap, area=AREA, start=(0.5, 0.5, 0.0), speed=1.0,
+                 fail=None, stuck=None, parked=None):
+        self.grid = grid
+        mask = rasterize_polygon(grid, area) & grid.free_mask()
+        self.coverage = CoverageGrid(grid, mask, CoverageFootprint(radius=0.58))
+        self.pose = list(start)
+        self.coverage.add_pose(*self.pose)
+        self.speed, self.fail, self.stuck = speed, fail, stuck
+        self.goal, self.state, self.msg = None, NAV_SUCCEEDED, ""
+        self.sent, self.cancels, self.attempts = [], 0, {}
+        self.server_up, self.lost = True, False
+        self.parked = parked
+
+    # nav
+    def available(self) -> bool:
+        return self.server_up
+
+    def send(self, pose) -> None:
+        key = (round(float(pose[0]), 3), round(float(pose[1]), 3))
+        self.attempts[key] = self.attempts.get(key, 0) + 1
+        self.sent.append(tuple(float(v) for v in pose))
+        self.goal, self.state = tuple(float(v) for v in pose), NAV_ACTIVE
+        if self.fail and self.fail(pose, self.attempts[key]):
+            self.goal, self.state, self.msg = None, NAV_FAILED, "goal in an obstacle"
+
+    def status(self) -> str:
+        return NAV_LOST if self.lost else self.state
+
+    def text(self) -> str:
+        return self.msg
+
+    def cancel(self) -> None:
+        self.cancels += 1
+        self.goal, self.state = None, NAV_FAILED
+
+    # world
+    def robot_pose(self):
+        return tuple(self.pose)
+
+    def covered(self):
+        return self.coverage.covered.astype(bool)
+
+    def obstacles(self):
+        return None
+
+    def step(self, dt: float) -> None:
+        if self.goal is None or self.state != NAV_ACTIVE or (self.stuck and self.stuck(self.goal)):
+            return
+        dx, dy = self.goal[0] - self.pose[0], self.goal[1] - self.pose[1]
+        d = math.hypot(dx, dy)
+        move = min(d, self.speed * dt)
+        if d > 1e-9:
+            self.pose[0] += dx / d * move
+            self.pose[1] += dy / d * move
+            self.pose[2] = math.atan2(dy, dx)
+        self.coverage.add_pose(*self.pose)
+        if self.parked is not None:
+            self.coverage.covered[self.parked] = 0
+        if d - move < 1e-6:
+            self.pose[2] = self.goal[2]
+            self.state = NAV_SUCCEEDED
