@@ -162,10 +162,11 @@ class DaskExecutor:
             return self.scheduler, None
         if self.scheduler:
             return Client(self.scheduler), None
+        # worker processes (Nanny) get the environment; ":0" picks a free dashboard port
+        env = ({"env": {"OMP_NUM_THREADS": "1", "PYTHONPATH": os.environ.get("PYTHONPATH", "")}}
+               if self.processes else {})
         cluster = LocalCluster(n_workers=self.workers, threads_per_worker=1,
-                               processes=self.processes, dashboard_address=None,
-                               env={"OMP_NUM_THREADS": "1",
-                                    "PYTHONPATH": os.environ.get("PYTHONPATH", "")})
+                               processes=self.processes, dashboard_address=":0", **env)
         return Client(cluster), cluster
 
     def run(self, dataset, jobs, settings, on_result):
