@@ -25,9 +25,10 @@ catkin_package(
 
 include_directories(include ${catkin_INCLUDE_DIRS})
 
-# C++ components: each folder src/<component>/ brings its own targets.
-foreach(component IN ITEMS cloud_filter virtual_boundary navigation localizer)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${component}/component.cmake)
-    include(${CMAKE_CURRENT_SOURCE_DIR}/src/${component}/component.cmake)
-  endif()
+# C++ components: each folder src/<component>/ brings its own targets in component.cmake.
+# CONFIGURE_DEPENDS re-runs CMake when a component appears or goes.
+file(GLOB CN_COMPONENTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*/component.cmake)
+list(SORT CN_COMPONENTS)
+foreach(component_file IN LISTS CN_COMPONENTS)
+  include(${component_file})
 endforeach()

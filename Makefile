@@ -10,7 +10,7 @@ APT_PACKAGES := $(shell grep -v '^\s*\#' config/apt-packages.txt | grep -v '^\s*
 JOBS ?= 2
 PYTEST_ARGS ?=
 
-.PHONY: setup apt venv build test test-python test-cpp run bench clean
+.PHONY: setup apt venv build test test-python test-cpp run bags clean
 
 setup: apt venv build
 
@@ -54,6 +54,13 @@ test-cpp:
 
 run: setup
 	source env.sh && python scripts/run_demo
+
+# The regression bags of test/bags/ (filter and localizer tests), made by the simulator.
+bags: setup
+	source env.sh && python scripts/record_bag --world maps/simple.world.yaml --route lawnmower \
+	    --spacing 2.0 --out test/bags/simple.bag --rtf 2 --cloud-every 30
+	source env.sh && python scripts/record_bag --world maps/circuit.world.yaml --route loop \
+	    --laps 2 --margin 1.5 --out test/bags/circuit.bag --rtf 2 --cloud-every 120
 
 clean:
 	rm -rf $(WS)
