@@ -20,8 +20,13 @@ class VoxelHash {
            static_cast<uint64_t>(iz + off);
   }
   static uint64_t key(float x, float y, float z, float inv_size) {
-    return key(static_cast<int>(std::floor(x * inv_size)), static_cast<int>(std::floor(y * inv_size)),
-               static_cast<int>(std::floor(z * inv_size)));
+    return key(cell(x * inv_size), cell(y * inv_size), cell(z * inv_size));
+  }
+  /// Cell index of a scaled coordinate, clamped to the key's range (far points share the
+  /// border cells instead of overflowing; NaN goes to the lowest cell).
+  static int cell(float v) {
+    constexpr float lim = float((1 << 20) - 1);
+    return static_cast<int>(std::floor(v >= -lim ? (v <= lim ? v : lim) : -lim));
   }
 
   /// Empties the table, sized for up to n distinct keys (load factor <= 0.5).

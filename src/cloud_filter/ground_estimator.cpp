@@ -50,10 +50,10 @@ GroundEstimator::GroundEstimator(const GroundParams& params) : params_(params) {
 }
 
 int GroundEstimator::cellIndex(float x, float y) const {
-  const int i = static_cast<int>(std::floor((x + half_) * inv_cell_));
-  const int j = static_cast<int>(std::floor((y + half_) * inv_cell_));
-  if (i < 0 || j < 0 || i >= n_ || j >= n_) return -1;
-  return j * n_ + i;
+  // Compare as floats first: casting a far (or NaN) coordinate to int is undefined.
+  const float fi = (x + half_) * inv_cell_, fj = (y + half_) * inv_cell_;
+  if (!(fi >= 0.f && fj >= 0.f && fi < n_ && fj < n_)) return -1;
+  return static_cast<int>(fj) * n_ + static_cast<int>(fi);
 }
 
 void GroundEstimator::estimate(const pcl::PointCloud<pcl::PointXYZ>& points, const std::vector<uint8_t>* candidates) {

@@ -84,6 +84,11 @@ class VirtualBoundaryNode {
     pose.x = t.transform.translation.x;
     pose.y = t.transform.translation.y;
     pose.yaw = std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
+    if (!std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(pose.yaw)) {
+      ROS_WARN_THROTTLE(kWarnPeriod, "virtual_boundary: TF %s <- %s is not finite; bounded topics not published",
+                        area_frame_.c_str(), h.frame_id.c_str());
+      return false;
+    }
     return true;
   }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <random>
 #include <unordered_map>
 
 #include <Eigen/Geometry>
@@ -314,4 +315,38 @@ TEST(CloudIo, ReadsOusterLayoutMarksZeroRangeAndRefusesMissingFields) {
   msg.data.resize(10);  // truncated buffer
   msg.fields = out.fields;
   EXPECT_FALSE(readCloud(msg, c, why));
+}
+
+TEST(CloudIo, RandomMalformedMessagesAreRefusedOrReadNeverOverrun) {
+  std::mt19937 rng(5);
+  auto u = [&](uint32_t n) { return static_cast<uint32_t>(rng() % n); };
+  CloudFilter filter;
+  for (int it = 0; it < 2000; ++it) {
+    sensor_msgs::PointCloud2 msg;
+    msg.height = u(4);
+    msg.width = u(40);
+    msg.point_step = u(64);
+    msg.row_step = u(2) ? msg.point_step * msg.width : u(3000);
+    const char* names[] = {"x", "y", "z", "range"};
+    for (const char* n : names) {
+      if (u(8) == 0) continue;  // sometimes a field is missing
+      sensor_msgs::PointField f;
+      f.name = n;
+      f.offset = u(70);
+      f.datatype = static_cast<uint8_t>(u(2) ? sensor_msgs::PointField::FLOAT32 : 1 + u(8));
+      f.count = 1;
+      msg.fields.push_back(f);
+    }
+    msg.data.resize(u(2) ? static_cast<std::size_t>(msg.row_step) * msg.height : u(5000));
+    for (auto& b : msg.data) b = static_cast<uint8_t>(rng());
+    Cloud c, obstacles, flat;
+    std::string why;
+    if (readCloud(msg, c, why)) {
+      EXPECT_EQ(c.size(), static_cast<std::size_t>(msg.width) * msg.height);
+      filter.filter(c, sensorMount(), obstacles, flat);  // random bytes: NaN, inf, huge values
+      for (const auto& p : flat.points) EXPECT_TRUE(std::isfinite(p.x) && std::isfinite(p.y));
+    } else {
+      EXPECT_FALSE(why.empty());
+    }
+  }
 }

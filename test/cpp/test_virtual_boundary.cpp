@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
 
 #include "coverage_nav/virtual_boundary.h"
 
@@ -132,4 +133,28 @@ TEST(VirtualBoundary, NoPolygonLeavesTheScanUnchanged) {
   std::vector<float> ranges(sp.size(), 3.0f);
   vb.boundScan(sp, Pose2{}, ranges);
   for (float r : ranges) EXPECT_FLOAT_EQ(r, 3.0f);
+}
+
+TEST(VirtualBoundary, RandomPolygonsAndPosesNeverGiveNanOrRangesBelowRangeMin) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> coord(-20.0, 20.0);
+  ScanParams sp;
+  int accepted = 0;
+  for (int it = 0; it < 300; ++it) {
+    Polygon2 poly(3 + rng() % 6);
+    for (auto& v : poly) v = Eigen::Vector2d(coord(rng), coord(rng));
+    std::string why;
+    if (!validatePolygon(poly, why)) continue;
+    ++accepted;
+    VirtualBoundary vb;
+    vb.setPolygon(poly);
+    std::vector<float> ranges(sp.size(), kInfF);
+    const Pose2 pose{coord(rng), coord(rng), coord(rng)};
+    vb.boundScan(sp, pose, ranges);
+    for (float r : ranges) EXPECT_TRUE(std::isinf(r) || (r >= sp.range_min && r <= sp.range_max)) << r;
+    pcl::PointCloud<pcl::PointXYZ> pts;
+    vb.wallPoints(sp, pose, ranges, 0.1, pts);
+    for (const auto& p : pts.points) EXPECT_TRUE(std::isfinite(p.x) && std::hypot(p.x, p.y) <= sp.range_max + 1e-3);
+  }
+  EXPECT_GT(accepted, 50);  // random polygons are often self-intersecting: many are refused
 }
