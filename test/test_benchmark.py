@@ -50,7 +50,7 @@ def maps(tmp_path):
 
 
 def _without_timing(rows):
-    return [{k: v for k, v in r.items() if k != "planning_time"} for r in rows]
+    return [{k: v for k, v in r.items() if k not in ("planning_time", "cpu_time")} for r in rows]
 
 
 def _csv(path):
@@ -64,8 +64,9 @@ def test_runner_records_errors_timeouts_crashes_and_bad_maps_and_goes_on(maps, t
     ds = open_dataset(f"houseexpo:{maps}")
     algs = ["bench_fakes:raises", "bench_fakes:hangs", "bench_fakes:dies", "energy_functional",
             "no_such_module:plan"]
-    run = run_benchmark(ds, algs, str(tmp_path / "out"), Settings(timeout=1.0),
-                        ProcessPool(2, timeout=1.0))
+    # the timeout leaves room for a real plan on a busy machine
+    run = run_benchmark(ds, algs, str(tmp_path / "out"), Settings(timeout=4.0),
+                        ProcessPool(2, timeout=4.0))
     rows = {(r["map_id"], r["algorithm"]): r for r in run["rows"]}
     assert len(rows) == 5 * len(algs) and not run["interrupted"]
     for m in MAPS:
@@ -168,7 +169,7 @@ def test_cli_ctrl_c_leaves_a_partial_csv_that_resume_completes_with_the_report(m
         (m, a) for m in sorted(MAPS) for a in ("bench_fakes:slow", "grid_tsp")]
     assert all(r["status"] == "ok" for r in rows)
     report = json.loads((out / "report.json").read_text())
-    assert set(report["summary"]["grid_tsp"]) == set(FIGURES)
+    assert set(report["summary"]["grid_tsp"]) >= set(FIGURES)
     assert set(report["summary"]["grid_tsp"]["coverage_free"]) >= {"mean", "std"}
     assert report["failures"] == {"bench_fakes:slow": 0, "grid_tsp": 0}
     md = (out / "report.md").read_text()

@@ -18,6 +18,7 @@ import numpy as np
 
 from coverage_nav.datasets.houseexpo import render
 from coverage_nav.evaluation.bench_report import COVERAGE_TARGET, TABLE
+from coverage_nav.evaluation.metrics import FIGURES
 
 
 def _pyplot():
@@ -86,6 +87,8 @@ def box_plots(rows, out_dir: str, algorithms) -> list:
     names = [a for a in algorithms if any(r["algorithm"] == a for r in ok)]
     paths = []
     for fig_name, title, _ in TABLE:
+        if fig_name not in FIGURES:        # the coverage limit is a map's, not a plan's
+            continue
         data = [[float(r[fig_name]) for r in ok if r["algorithm"] == a and r[fig_name] != ""]
                 for a in names]
         fig, ax = plt.subplots(figsize=(7, 3.5))

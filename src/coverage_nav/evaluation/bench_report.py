@@ -20,6 +20,7 @@ import subprocess
 
 import numpy as np
 
+from coverage_nav.evaluation.benchmark import EXTRA_FIGURES
 from coverage_nav.evaluation.metrics import FIGURES
 
 COVERAGE_TARGET = 98.0        # % of free pixels, the target for every planner
@@ -47,6 +48,7 @@ PAPER = {
                       "pose_separation": (2.22, 0.85)},
 }
 TABLE = (("coverage_free", "C% free", 2), ("coverage_coverable", "C% coverable", 2),
+         ("coverage_limit", "C% free limit", 2),
          ("planning_time", "T_c [s]", 3), ("path_length", "P_len [m]", 2),
          ("rotation", "θ_T [rad]", 2), ("pose_separation", "λ_path", 2), ("n_poses", "poses", 0))
 
@@ -66,7 +68,7 @@ def summarize(rows: list, algorithms: list) -> dict:
         mine = [r for r in rows if r["algorithm"] == name]
         ok = [r for r in mine if r["status"] == "ok"]
         out["summary"][name] = {}
-        for fig in FIGURES:
+        for fig in FIGURES + EXTRA_FIGURES:
             vals = np.array([v for v in (_number(r[fig]) for r in ok) if v is not None])
             out["summary"][name][fig] = ({"mean": float(vals.mean()), "std": float(vals.std()),
                                           "n": int(len(vals))} if len(vals) else
@@ -107,6 +109,11 @@ def machine() -> dict:
 
 def build_report(rows, algorithms, run: dict, dataset_spec: str, extra: dict) -> dict:
     report = summarize(rows, algorithms)
+    cpu = sum(_number(r.get("cpu_time")) or 0.0 for r in rows)
+    workers = max(int(extra.get("workers") or 1), 1)
+    report["cpu_time_s"] = cpu
+    # below 1: other processes had part of the cores (or the workers waited on IPC)
+    report["cpu_share"] = cpu / (workers * run["wall_time_s"]) if run["wall_time_s"] > 0 else None
     report.update(paper=PAPER, dataset=dataset_spec, n_maps=len({r["map_id"] for r in rows}),
                   n_rows=len(rows), parameters=run["settings"], wall_time_s=run["wall_time_s"],
                   jobs_run=run["jobs"], machine=machine(),
@@ -155,6 +162,8 @@ def markdown(report: dict, figures: list) -> str:
               f"- executor: {report.get('executor')}, workers: {report.get('workers')}",
               f"- machine: {mach['host']}, {mach['cpus']} CPUs ({mach['cpu']}), "
               f"load average at the end {', '.join(f'{v:.1f}' for v in mach['load_avg'])}",
+              f"- CPU time of the jobs run: {report['cpu_time_s']:.0f} s, "
+              f"{100 * (report['cpu_share'] or 0):.0f} % of workers x wall time",
               f"- commit: {git.get('commit')}{' (with local changes)' if git.get('dirty') else ''}",
               ""]
     if figures:

@@ -41,7 +41,11 @@ ROBOT_RADIUS = 0.3        # m, as ipa_coverage_planning's evaluation
 COVERAGE_RADIUS = 0.3     # m
 TIMEOUT = 120.0           # s per plan
 PREVIEW_MAPS = 3          # maps whose plans are kept for the qualitative figure
-COLUMNS = (("map_id", "algorithm", "status", "width", "height") + FIGURES
+# coverage_limit: % of the free pixels that are coverable, the most coverage_free can be;
+# cpu_time: CPU seconds of the whole job (plan and scoring), to tell a slow planner from a
+# busy machine (wall time / CPU time > 1 when other processes share the cores)
+EXTRA_FIGURES = ("coverage_limit", "cpu_time")
+COLUMNS = (("map_id", "algorithm", "status", "width", "height") + FIGURES + EXTRA_FIGURES
            + ("n_outside", "n_disconnected", "reason"))
 STATUSES = ("ok", "error", "timeout", "crash", "skipped")
 _CACHE_MAPS = 2           # problems kept per worker (jobs of a map run back to back)
@@ -94,8 +98,8 @@ def load_problem(dataset, map_id: str, settings: Settings):
     probe = CoverageProblem(grid=grid, robot_radius=settings.robot_radius,
                             coverage_radius=settings.coverage_radius, seed=settings.seed)
     # centroid start first: prepare() validates the map and builds the cspace
-    cy, cx = (float(v.mean()) for v in np.nonzero(grid.free_mask())) if grid.free_mask().any() \
-        else (0.0, 0.0)
+    free = grid.free_mask()
+    cy, cx = (float(v.mean()) for v in np.nonzero(free)) if free.any() else (0.0, 0.0)
     probe.start = tuple(float(v) for v in grid.cell_to_world(cx, cy)) + (0.0,)
     prep = common.prepare(probe)
     rc = choose_start(prep)
@@ -162,12 +166,14 @@ def run_job(dataset, map_id: str, algorithm: str, settings: Settings,
     """One (map, algorithm) job -> {"row": CSV row, "poses": list or None}.
 
     Never raises for a bad map or planner: those become the row's status and reason."""
+    cpu0 = time.process_time()
     loaded = _cached_problem(dataset, map_id, settings)
     if isinstance(loaded, Exception):
         return {"row": empty_row(map_id, algorithm, "skipped", loaded), "poses": None}
     problem, prep = loaded
     row = empty_row(map_id, algorithm, "ok")
-    row.update(width=problem.grid.width, height=problem.grid.height)
+    row.update(width=problem.grid.width, height=problem.grid.height,
+               coverage_limit=100.0 * prep.coverable.sum() / max(int(prep.target.sum()), 1))
     try:
         planner = resolve_planner(algorithm)
         plan, seconds = _call_planner(planner, problem, thread_timeout)
@@ -180,7 +186,8 @@ def run_job(dataset, map_id: str, algorithm: str, settings: Settings,
         where = traceback.extract_tb(exc.__traceback__)[-1]
         reason = f"{type(exc).__name__}: {exc} ({os.path.basename(where.filename)}:{where.lineno})"
         return {"row": dict(row, status="error", reason=_one_line(reason)), "poses": None}
-    row.update(n_outside=len(checks["outside"]), n_disconnected=len(checks["disconnected"]))
+    row.update(n_outside=len(checks["outside"]), n_disconnected=len(checks["disconnected"]),
+               cpu_time=time.process_time() - cpu0)
     keep = map_id in settings.preview_ids
     return {"row": row, "poses": np.round(poses, 4).tolist() if keep else None}
 
@@ -204,8 +211,9 @@ def read_rows(path: str) -> list:
         return []
     with open(path, newline="", encoding="utf-8") as f:
         rows = list(csv.DictReader(f))
-    return [r for r in rows if None not in r and None not in r.values()
-            and r.get("status") in STATUSES and r.get("reason") is not None]
+    # a column that an older version did not write reads as empty
+    return [dict({c: "" for c in COLUMNS}, **r) for r in rows
+            if None not in r and None not in r.values() and r.get("status") in STATUSES]
 
 
 def sort_rows(rows: list, map_ids: list, algorithms: list) -> list:

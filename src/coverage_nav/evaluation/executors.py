@@ -17,6 +17,7 @@ then keeps one worker thread busy until it returns.
 from __future__ import annotations
 
 import collections
+import logging
 import multiprocessing as mp
 import os
 import signal
@@ -166,7 +167,8 @@ class DaskExecutor:
         env = ({"env": {"OMP_NUM_THREADS": "1", "PYTHONPATH": os.environ.get("PYTHONPATH", "")}}
                if self.processes else {})
         cluster = LocalCluster(n_workers=self.workers, threads_per_worker=1,
-                               processes=self.processes, dashboard_address=":0", **env)
+                               processes=self.processes, dashboard_address=":0",
+                               silence_logs=logging.WARNING, **env)
         return Client(cluster), cluster
 
     def run(self, dataset, jobs, settings, on_result):
