@@ -7,7 +7,7 @@ cloud_filter:
   transform_tolerance: 0.1       # s, how long to wait for TF at the cloud's stamp
   max_cloud_age: 1.0             # s, clouds older than this (against ros::Time::now) are dropped; 0: never
   scan_time: 0.1                 # s, LaserScan.scan_time (the lidar's period)
-  debug: false                   # also publish each stage's cloud on ~debug/{valid,cropped,obstacles}
+  debug: false                   # also publish each stage's cloud on ~debug/{valid,cropped,ground,obstacles}
 
   # validity and range band, from the sensor origin
   min_range: 0.3                 # m, nearer returns are dropped

@@ -60,6 +60,7 @@ struct CloudFilterParams {
 struct FilterStages {
   Cloud valid;      ///< sensor frame: finite, in the range band, not isolated
   Cloud cropped;    ///< target frame: body removed
+  Cloud ground;     ///< target frame: below min_obstacle_height above the local ground
   Cloud obstacles;  ///< target frame: in the height band, before the VoxelGrid
 };
 

@@ -195,9 +195,11 @@ void CloudFilter::filter(const Cloud& sensor_cloud, const Eigen::Isometry3f& sen
   band.clear();
   band.reserve(cropped_.size());
   const float h0 = static_cast<float>(params_.min_obstacle_height), h1 = static_cast<float>(params_.max_obstacle_height);
+  if (stages) stages->ground.clear();
   for (const auto& q : cropped_.points) {
     const float h = ground_.heightAbove(q.x, q.y, q.z);
     if (h >= h0 && h <= h1) band.push_back(q);
+    else if (stages && h < h0) stages->ground.push_back(q);
   }
   counts_.obstacles = band.size();
 

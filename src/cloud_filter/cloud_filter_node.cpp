@@ -111,7 +111,7 @@ class CloudFilterNode {
     flat_pub_ = nh.advertise<sensor_msgs::PointCloud2>("points_2d", 5);
     obstacles_pub_ = nh.advertise<sensor_msgs::PointCloud2>("points_obstacles", 5);
     if (np_.debug) {
-      for (const char* stage : {"valid", "cropped", "obstacles"})
+      for (const char* stage : {"valid", "cropped", "ground", "obstacles"})
         debug_pubs_.push_back(pnh.advertise<sensor_msgs::PointCloud2>(std::string("debug/") + stage, 2));
     }
     sub_ = nh.subscribe("ouster/points", 2, &CloudFilterNode::onCloud, this);
@@ -177,8 +177,10 @@ class CloudFilterNode {
       debug_pubs_[0].publish(out);
       writeCloud(stages->cropped, h, out);
       debug_pubs_[1].publish(out);
-      writeCloud(stages->obstacles, h, out);
+      writeCloud(stages->ground, h, out);
       debug_pubs_[2].publish(out);
+      writeCloud(stages->obstacles, h, out);
+      debug_pubs_[3].publish(out);
     }
   }
 

@@ -206,6 +206,19 @@ TEST(CloudFilter, EmptyAndAllNanCloudsGiveEmptyOutputs) {
   EXPECT_TRUE(stages.valid.empty());
 }
 
+TEST(CloudFilter, DebugStagesSplitTheCroppedCloudIntoGroundAndBand) {
+  syn::Scan scan = syn::render(syn::defaultScene(32, 512));
+  CloudFilter filter;
+  Cloud obstacles, flat;
+  FilterStages stages;
+  filter.filter(scan.cloud, sensorMount(), obstacles, flat, &stages);
+  EXPECT_EQ(stages.valid.size(), filter.counts().valid);
+  EXPECT_EQ(stages.cropped.size(), filter.counts().cropped);
+  EXPECT_GT(stages.ground.size(), 1000u);
+  EXPECT_LE(stages.ground.size() + stages.obstacles.size(), stages.cropped.size());
+  for (const auto& p : stages.ground.points) EXPECT_LT(std::abs(p.z), 0.2f);  // flat ground at z = 0
+}
+
 TEST(CloudFilter, VoxelGridKeepsTheNearestPointOfEachVoxel) {
   // Two returns in one 5 cm voxel of a tall post at 3 m: the nearer survives.
   Cloud c;
