@@ -12,15 +12,19 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 RTF = 4.0  # the sim runs this much faster than real time (keeps the file within minutes)
 
 
-def start_stack(ros, world, name, rtf=RTF):
-    """Sim (fake_localization) + map_server, perception, move_base; returns the processes."""
+def start_stack(ros, world, name, rtf=RTF, map_yaml=None):
+    """Sim (fake_localization) + map_server, perception, move_base; returns the processes.
+    `map_yaml`: serve this map (worlds written by tests name their map freely)."""
     import rospy
     from move_base_msgs.msg import MoveBaseAction
     import actionlib
     procs = [ros.spawn(["roslaunch", "coverage_nav", "sim.launch", f"world:={world}", f"rtf:={rtf}",
-                        "fake_localization:=true"], f"{name}_sim"),
+                        "fake_localization:=true", f"map_server:={'false' if map_yaml else 'true'}"],
+                       f"{name}_sim"),
              ros.spawn(["roslaunch", "coverage_nav", "perception.launch"], f"{name}_perception"),
              ros.spawn(["roslaunch", "coverage_nav", "navigation.launch"], f"{name}_nav")]
+    if map_yaml:
+        procs.append(ros.spawn(["rosrun", "coverage_nav", "map_server", map_yaml], f"{name}_map"))
     client = actionlib.SimpleActionClient("move_base", MoveBaseAction)
     assert client.wait_for_server(rospy.Duration(60)), ros.log(f"{name}_nav")
     # Wait until scans flow (the costmaps are current) before the first goal.
@@ -67,10 +71,16 @@ class Watch:
         self.truth = None
         self.cmds = []
         self.last_scan = None
-        self.subs = [rospy.Subscriber("/sim/collisions", UInt32, self._col),
+        self.clock = 0.0  # sim time from /clock (this process may run on wall time)
+        from rosgraph_msgs.msg import Clock
+        self.subs = [rospy.Subscriber("/clock", Clock, self._clock),
+                     rospy.Subscriber("/sim/collisions", UInt32, self._col),
                      rospy.Subscriber("/ground_truth/odom", Odometry, self._truth),
                      rospy.Subscriber("/cmd_vel", Twist, self._cmd),
                      rospy.Subscriber("/scan_bounded", LaserScan, self._scan)]
+
+    def _clock(self, m):
+        self.clock = m.clock.to_sec()
 
     def _col(self, m):
         self.collisions = m.data
@@ -81,11 +91,10 @@ class Watch:
                       m.twist.twist.linear.x, m.twist.twist.angular.z)
 
     def _cmd(self, m):
-        import rospy
-        self.cmds.append((rospy.Time.now().to_sec(), m.linear.x, m.angular.z))
+        self.cmds.append((self.clock, m.linear.x, m.angular.z))
 
     def _scan(self, m):
-        self.last_scan = m.header.stamp.to_sec()
+        self.last_scan = self.clock  # arrival (sim time): when the stream stops, it counts
 
     def first_zero_after(self, t):
         for ts, v, w in self.cmds:

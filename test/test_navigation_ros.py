@@ -19,7 +19,7 @@ pytestmark = pytest.mark.skipif(
     reason="move_base not built (make build)")
 
 
-@pytest.fixture(scope="module")
+@pytest.fixture(scope="class")
 def circuit(ros_master, rospy_node):
     procs, client = nav_stack.start_stack(ros_master, "circuit", "circuit")
     watch = nav_stack.Watch()
@@ -29,84 +29,87 @@ def circuit(ros_master, rospy_node):
         ros_master.stop(p)
 
 
-def test_random_reachable_goals_in_circuit(circuit):
-    ros, client, watch = circuit
-    goals = nav_stack.reachable_goals("circuit", 8, seed=3)
-    results = [nav_stack.drive(client, *g) for g in goals]
-    ok = sum(r[0] == SUCCEEDED for r in results)
-    failed = [(g, r) for g, r in zip(goals, results) if r[0] != SUCCEEDED]
-    assert ok / len(goals) >= 0.97, (failed, ros.log("circuit_nav")[-1500:])
-    assert watch.collisions == 0
-    x, y, yaw = watch.truth[:3]
-    gx, gy, gyaw = goals[-1]
-    assert math.hypot(x - gx, y - gy) < 0.25
-    assert abs(math.atan2(math.sin(yaw - gyaw), math.cos(yaw - gyaw))) < 0.15
-
-
-def test_bad_goals_are_aborted_with_a_reason_and_no_drive(circuit):
-    import rospy
-    from move_base_msgs.msg import MoveBaseGoal  # noqa: F401
-    ros, client, watch = circuit
-    for goal, words in [(nav_stack.make_goal(50.0, 50.0, 0.0), "outside"),
-                        (nav_stack.make_goal(0.1, 0.1, 0.0), "obstacle"),
-                        (nav_stack.make_goal(1.0, 1.0, 0.0, frame="nowhere"), "transform")]:
-        start = watch.truth
-        client.send_goal(goal)
-        assert client.wait_for_result(rospy.Duration(10))
-        assert client.get_state() == ABORTED
-        assert words in client.get_goal_status_text(), client.get_goal_status_text()
-        assert math.hypot(watch.truth[0] - start[0], watch.truth[1] - start[1]) < 0.05
-
-
 def _drive_then(client, watch, goal, after_s):
     import rospy
     client.send_goal(nav_stack.make_goal(*goal))
-    t_end = rospy.Time.now().to_sec() + after_s
-    while rospy.Time.now().to_sec() < t_end:
+    t_end = watch.clock + after_s
+    while watch.clock < t_end:
         time.sleep(0.02)
 
 
-def test_cancel_stops_within_one_cycle(circuit):
-    import rospy
-    ros, client, watch = circuit
-    goal = nav_stack.reachable_goals("circuit", 1, seed=11, min_dist=6.0)[0]
-    _drive_then(client, watch, goal, 3.0)
-    assert abs(watch.truth[3]) > 0.2, "driving before the cancel"
-    t_cancel = rospy.Time.now().to_sec()
-    client.cancel_goal()
-    assert client.wait_for_result(rospy.Duration(5))
-    assert client.get_state() == PREEMPTED
-    time.sleep(0.5)
-    t_zero = watch.first_zero_after(t_cancel)
-    assert t_zero is not None and t_zero - t_cancel <= 0.2
-    later = [c for c in watch.cmds if c[0] > t_zero]
-    assert all(v == 0.0 and w == 0.0 for _, v, w in later), "nothing but zero after a cancel"
+
+class TestCircuit:
+    """One circuit stack for these tests (ended before the other worlds start)."""
+
+    def test_random_reachable_goals_in_circuit(self, circuit):
+        ros, client, watch = circuit
+        goals = nav_stack.reachable_goals("circuit", 8, seed=3)
+        results = [nav_stack.drive(client, *g) for g in goals]
+        ok = sum(r[0] == SUCCEEDED for r in results)
+        failed = [(g, r) for g, r in zip(goals, results) if r[0] != SUCCEEDED]
+        assert ok / len(goals) >= 0.97, (failed, ros.log("circuit_nav")[-1500:])
+        assert watch.collisions == 0
+        x, y, yaw = watch.truth[:3]
+        gx, gy, gyaw = goals[-1]
+        assert math.hypot(x - gx, y - gy) < 0.25
+        assert abs(math.atan2(math.sin(yaw - gyaw), math.cos(yaw - gyaw))) < 0.15
 
 
-def test_new_goal_replaces_the_old_one_at_once(circuit):
-    import rospy
-    ros, client, watch = circuit
-    a, b = nav_stack.reachable_goals("circuit", 2, seed=21, min_dist=5.0)
-    _drive_then(client, watch, a, 2.0)
-    state, text, _ = nav_stack.drive(client, *b)
-    assert state == SUCCEEDED, text
-    assert math.hypot(watch.truth[0] - b[0], watch.truth[1] - b[1]) < 0.25
+    def test_bad_goals_are_aborted_with_a_reason_and_no_drive(self, circuit):
+        import rospy
+        from move_base_msgs.msg import MoveBaseGoal  # noqa: F401
+        ros, client, watch = circuit
+        for goal, words in [(nav_stack.make_goal(50.0, 50.0, 0.0), "outside"),
+                            (nav_stack.make_goal(0.1, 0.1, 0.0), "obstacle"),
+                            (nav_stack.make_goal(1.0, 1.0, 0.0, frame="nowhere"), "transform")]:
+            start = watch.truth
+            client.send_goal(goal)
+            assert client.wait_for_result(rospy.Duration(10))
+            assert client.get_state() == ABORTED
+            assert words in client.get_goal_status_text(), client.get_goal_status_text()
+            assert math.hypot(watch.truth[0] - start[0], watch.truth[1] - start[1]) < 0.05
 
 
-def test_stale_scans_stop_the_robot(circuit):
-    import rospy
-    ros, client, watch = circuit
-    goal = nav_stack.reachable_goals("circuit", 1, seed=5, min_dist=6.0)[0]
-    _drive_then(client, watch, goal, 2.5)
-    perception = [p for p in ros.procs if getattr(p, "cn_name", "") == "circuit_perception"]
-    ros.stop(perception[0])  # the scan stream stops
-    time.sleep(1.0)
-    last = watch.last_scan
-    t_zero = watch.first_zero_after(last)
-    assert t_zero is not None and t_zero - last <= 0.5, (last, t_zero)
-    client.cancel_goal()
-    client.wait_for_result(rospy.Duration(5))
-    ros.procs.append(ros.spawn(["roslaunch", "coverage_nav", "perception.launch"], "circuit_perception2"))
+    def test_cancel_stops_within_one_cycle(self, circuit):
+        import rospy
+        ros, client, watch = circuit
+        goal = nav_stack.reachable_goals("circuit", 1, seed=11, min_dist=6.0)[0]
+        _drive_then(client, watch, goal, 3.0)
+        assert abs(watch.truth[3]) > 0.2, "driving before the cancel"
+        t_cancel = watch.clock
+        client.cancel_goal()
+        assert client.wait_for_result(rospy.Duration(5))
+        assert client.get_state() == PREEMPTED
+        time.sleep(0.5)
+        t_zero = watch.first_zero_after(t_cancel)
+        assert t_zero is not None and t_zero - t_cancel <= 0.2
+        later = [c for c in watch.cmds if c[0] > t_zero]
+        assert all(v == 0.0 and w == 0.0 for _, v, w in later), "nothing but zero after a cancel"
+
+
+    def test_new_goal_replaces_the_old_one_at_once(self, circuit):
+        import rospy
+        ros, client, watch = circuit
+        a, b = nav_stack.reachable_goals("circuit", 2, seed=21, min_dist=5.0)
+        _drive_then(client, watch, a, 2.0)
+        state, text, _ = nav_stack.drive(client, *b)
+        assert state == SUCCEEDED, text
+        assert math.hypot(watch.truth[0] - b[0], watch.truth[1] - b[1]) < 0.25
+
+
+    def test_stale_scans_stop_the_robot(self, circuit):
+        import rospy
+        ros, client, watch = circuit
+        goal = nav_stack.reachable_goals("circuit", 1, seed=5, min_dist=6.0)[0]
+        _drive_then(client, watch, goal, 2.5)
+        perception = [p for p in ros.procs if getattr(p, "cn_name", "") == "circuit_perception"]
+        ros.stop(perception[0])  # the scan stream stops
+        time.sleep(1.0)
+        last = watch.last_scan
+        t_zero = watch.first_zero_after(last)
+        assert t_zero is not None and t_zero - last <= 0.5, (last, t_zero)
+        client.cancel_goal()
+        client.wait_for_result(rospy.Duration(5))  # the last test of the class: no restart
 
 
 def test_goal_behind_the_unmapped_box_is_reached(ros, rospy_node):
@@ -128,7 +131,7 @@ def test_cancel_during_recovery_stops_at_once(ros, rospy_node, tmp_path):
     room = [(3.0, 3.0, 6.0, 3.2), (3.0, 5.8, 6.0, 6.0), (3.0, 3.0, 3.2, 6.0), (5.8, 3.0, 6.0, 6.0)]
     world = write_world(tmp_path, walls=room, size=(12.0, 12.0), origin=(-3.0, -3.0),
                         area=[[-2.0, -2.0], [8.0, -2.0], [8.0, 8.0], [-2.0, 8.0]])
-    procs, client = nav_stack.start_stack(ros, world, "room")
+    procs, client = nav_stack.start_stack(ros, world, "room", map_yaml=str(tmp_path / "m.yaml"))
     watch = nav_stack.Watch()
     try:
         client.send_goal(nav_stack.make_goal(4.5, 4.5, 0.0))
@@ -136,7 +139,7 @@ def test_cancel_during_recovery_stops_at_once(ros, rospy_node, tmp_path):
         while time.time() < deadline and (watch.truth is None or abs(watch.truth[4]) < 0.5):
             time.sleep(0.05)  # wait for the rotate recovery
         assert abs(watch.truth[4]) >= 0.5, ros.log("room_nav")
-        t_cancel = rospy.Time.now().to_sec()
+        t_cancel = watch.clock
         client.cancel_goal()
         assert client.wait_for_result(rospy.Duration(5))
         assert client.get_state() == PREEMPTED
