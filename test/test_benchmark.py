@@ -149,7 +149,7 @@ def _script(args, cwd, **kw):
 
 def test_cli_ctrl_c_leaves_a_partial_csv_that_resume_completes_with_the_report(maps, tmp_path):
     out = tmp_path / "cli"
-    args = ["--dataset", f"houseexpo:{maps}", "--algorithms", "bench_fakes:slow,grid_tsp",
+    args = ["--dataset", f"houseexpo:{maps}", "--algorithms", "bench_fakes:slow,neural_network",
             "--workers", "2", "--out", str(out)]
     proc = _script(args, tmp_path)
     deadline = time.time() + 60
@@ -166,19 +166,30 @@ def test_cli_ctrl_c_leaves_a_partial_csv_that_resume_completes_with_the_report(m
     assert proc.returncode == 0, err
     rows = _csv(out / "results.csv")
     assert [(r["map_id"], r["algorithm"]) for r in rows] == [
-        (m, a) for m in sorted(MAPS) for a in ("bench_fakes:slow", "grid_tsp")]
+        (m, a) for m in sorted(MAPS) for a in ("bench_fakes:slow", "neural_network")]
     assert all(r["status"] == "ok" for r in rows)
     report = json.loads((out / "report.json").read_text())
-    assert set(report["summary"]["grid_tsp"]) >= set(FIGURES)
-    assert set(report["summary"]["grid_tsp"]["coverage_free"]) >= {"mean", "std"}
-    assert report["failures"] == {"bench_fakes:slow": 0, "grid_tsp": 0}
+    assert set(report["summary"]["neural_network"]) >= set(FIGURES)
+    assert set(report["summary"]["neural_network"]["coverage_free"]) >= {"mean", "std"}
+    assert report["failures"] == {"bench_fakes:slow": 0, "neural_network": 0}
     md = (out / "report.md").read_text()
-    assert "98.93 ± 1.29" in md and "grid_tsp" in md       # the paper's row beside ours
+    assert "96.04 ± 2.65" in md and "neural_network" in md      # the paper's row beside ours
     assert (out / "preview.png").stat().st_size > 5000
-    assert (out / "box_coverage_free.png").exists() and "grid_tsp" in stdout
+    assert (out / "box_coverage_free.png").exists() and "neural_network" in stdout
 
 
 def test_cli_refuses_an_unknown_algorithm_listing_the_names(tmp_path):
     proc = _script(["--dataset", "synthetic:1", "--algorithms", "spiral"], tmp_path)
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 2 and "boustrophedon" in err and "spiral" in err
+
+
+def test_planner_params_parse_as_json_values_and_reach_the_problem(maps):
+    from coverage_nav.evaluation.benchmark import parse_params
+    params = parse_params(["fill_goal=0.999", "keep_inside_area=false", "name=abc"])
+    assert params == {"fill_goal": 0.999, "keep_inside_area": False, "name": "abc"}
+    with pytest.raises(ValueError, match="KEY=VALUE"):
+        parse_params(["fill_goal"])
+    ds = open_dataset(f"houseexpo:{maps}")
+    problem, _ = load_problem(ds, "a_room", Settings(params={"fill_goal": 0.5}))
+    assert problem.params == {"fill_goal": 0.5}

@@ -59,11 +59,12 @@ class Settings:
     timeout: float = TIMEOUT
     seed: int = 0
     preview_ids: list = field(default_factory=list)
+    params: dict = field(default_factory=dict)      # CoverageProblem.params of every plan
 
     def problem_key(self) -> dict:
         """The settings that change results (a resumed run must match them)."""
         return {"robot_radius": self.robot_radius, "coverage_radius": self.coverage_radius,
-                "seed": self.seed}
+                "seed": self.seed, "params": dict(sorted(self.params.items()))}
 
 
 # --- one job ---------------------------------------------------------------------------
@@ -96,7 +97,8 @@ def load_problem(dataset, map_id: str, settings: Settings):
     """(problem, prep) of a map; LayoutError / PlanningError when it cannot be planned."""
     grid = render(dataset.layout(map_id))
     probe = CoverageProblem(grid=grid, robot_radius=settings.robot_radius,
-                            coverage_radius=settings.coverage_radius, seed=settings.seed)
+                            coverage_radius=settings.coverage_radius, seed=settings.seed,
+                            params=dict(settings.params))
     # centroid start first: prepare() validates the map and builds the cspace
     free = grid.free_mask()
     cy, cx = (float(v.mean()) for v in np.nonzero(free)) if free.any() else (0.0, 0.0)
@@ -105,7 +107,8 @@ def load_problem(dataset, map_id: str, settings: Settings):
     rc = choose_start(prep)
     x, y = (float(v) for v in grid.cell_to_world(rc[1], rc[0]))
     problem = CoverageProblem(grid=grid, start=(x, y, 0.0), robot_radius=settings.robot_radius,
-                              coverage_radius=settings.coverage_radius, seed=settings.seed)
+                              coverage_radius=settings.coverage_radius, seed=settings.seed,
+                              params=dict(settings.params))
     if rc != prep.start_rc:        # another component: its own reachable and coverable masks
         prep = common.prepare(problem)
     return problem, prep
@@ -321,6 +324,21 @@ def run_benchmark(dataset, algorithms, out_dir: str, settings: Settings | None =
         write_rows(csv_path, rows)
     return {"rows": rows, "interrupted": interrupted, "jobs": len(jobs),
             "wall_time_s": time.perf_counter() - t0, "settings": asdict(settings)}
+
+
+def parse_params(items) -> dict:
+    """``["fill_goal=0.999", "keep_inside_area=false"]`` -> planner params (JSON values,
+    else strings); ValueError for an item without ``=``."""
+    out = {}
+    for item in items or []:
+        key, sep, text = item.partition("=")
+        if not sep or not key.strip():
+            raise ValueError(f"--param {item!r}: expected KEY=VALUE")
+        try:
+            out[key.strip()] = json.loads(text)
+        except ValueError:
+            out[key.strip()] = text
+    return out
 
 
 def default_algorithms(text: str) -> list:
