@@ -98,6 +98,7 @@ def sim_clouds():
     return out
 
 
+@functools.lru_cache(maxsize=2)
 def bag_clouds(name, limit=6):
     """(records, true height) of up to `limit` labelled clouds of test/bags/<name>.bag (flat
     worlds: the true height is z in os_sensor + the mount height)."""
@@ -188,44 +189,52 @@ def publish_until(pub, msg, inbox, timeout=15.0):
     return None
 
 
+def run_filter(pub, inboxes, clouds_, tilt_deg):
+    """Publishes each cloud (tilted) and scores the answers: (kept per cloud, leak fraction,
+    /points_2d points); also checks /scan against the reference binning."""
+    kept, leaked, n_flat = [], 0.0, 0
+    for records, height in clouds_:
+        rec = tilt(records, tilt_deg, tilt_deg) if tilt_deg else records
+        msg = array_to_pointcloud2(rec, rospy.Time.now(), "os_sensor")
+        assert publish_until(pub, msg, inboxes["/points_obstacles"])
+        assert wait_for(lambda: inboxes["/scan"].get(msg.header.stamp) and
+                        inboxes["/points_2d"].get(msg.header.stamp))
+        obstacles = xyz_of(inboxes["/points_obstacles"].get(msg.header.stamp))
+        flat = xyz_of(inboxes["/points_2d"].get(msg.header.stamp))
+        scan = inboxes["/scan"].get(msg.header.stamp)
+        assert scan.header.frame_id == "base_link" and np.all(flat[:, 2] == 0.0)
+        k, lk, _ = score(rec, height, obstacles, flat)
+        kept.append(k)
+        leaked += lk * len(flat)
+        n_flat += len(flat)
+        ranges = np.asarray(scan.ranges)
+        assert len(ranges) == 360
+        ref = reference_scan(flat, len(ranges))
+        assert np.array_equal(np.isinf(ranges), np.isinf(ref))
+        fin = np.isfinite(ref)
+        assert fin.sum() > 100 and np.abs(ranges[fin] - ref[fin]).max() <= 0.01
+    return kept, leaked / n_flat, n_flat
+
+
 @pytest.mark.parametrize("source", ["sim", "simple", "circuit"])
-@pytest.mark.parametrize("tilt_deg", [0.0, 10.0])
-def test_cloud_filter_keeps_obstacles_and_drops_ground_self_and_dust(ros, tilt_deg, source):
+def test_cloud_filter_keeps_obstacles_and_drops_ground_self_and_dust(ros, source):
+    """Flat, then tilted by 10 deg about x and y (a slope, or the robot pitching)."""
     clouds_ = clouds(source)
     set_static_tf(make_transform(rospy.Time(0), "base_link", "os_sensor", 0.0, 0.0, 0.0, MOUNT_Z))
     inboxes = {t: Inbox(t, c) for t, c in (("/points_obstacles", PointCloud2), ("/points_2d", PointCloud2),
                                             ("/scan", LaserScan))}
     stage = Inbox("/cloud_filter/debug/obstacles", PointCloud2)   # debug: each stage's cloud
     pub = rospy.Publisher("/ouster/points", PointCloud2, queue_size=5)
-    proc = launch_perception(ros, f"perception_filter_{source}_{int(tilt_deg)}", virtual_boundary="false",
-                             debug="true")
+    proc = launch_perception(ros, f"perception_filter_{source}", virtual_boundary="false", debug="true")
     try:
-        kept, leak, n_flat = [], [], 0
-        for records, height in clouds_:
-            rec = tilt(records, tilt_deg, tilt_deg) if tilt_deg else records
-            msg = array_to_pointcloud2(rec, rospy.Time.now(), "os_sensor")
-            assert publish_until(pub, msg, inboxes["/points_obstacles"]), ros.log(proc.cn_name)
-            assert wait_for(lambda: inboxes["/scan"].get(msg.header.stamp) and
-                            inboxes["/points_2d"].get(msg.header.stamp))
-            obstacles = xyz_of(inboxes["/points_obstacles"].get(msg.header.stamp))
-            flat = xyz_of(inboxes["/points_2d"].get(msg.header.stamp))
-            scan = inboxes["/scan"].get(msg.header.stamp)
-            assert scan.header.frame_id == "base_link" and np.all(flat[:, 2] == 0.0)
-            k, lk, _ = score(rec, height, obstacles, flat)
-            kept.append(k)
-            leak.append(lk * len(flat))
-            n_flat += len(flat)
-            ranges = np.asarray(scan.ranges)
-            assert len(ranges) == 360
-            ref = reference_scan(flat, len(ranges))
-            assert np.array_equal(np.isinf(ranges), np.isinf(ref))
-            fin = np.isfinite(ref)
-            assert fin.sum() > 100 and np.abs(ranges[fin] - ref[fin]).max() <= 0.01
-        print(f"{source}, tilt {tilt_deg} deg: kept min {min(kept):.4f} mean {np.mean(kept):.4f}, "
-              f"leak {sum(leak) / n_flat:.5f} of {n_flat} points")
-        assert min(kept) >= 0.99, kept
-        assert sum(leak) / n_flat <= 0.005, (sum(leak), n_flat)
+        for tilt_deg in (0.0, 10.0):
+            kept, leak, n_flat = run_filter(pub, inboxes, clouds_, tilt_deg)
+            print(f"{source}, tilt {tilt_deg} deg: kept min {min(kept):.4f} mean {np.mean(kept):.4f}, "
+                  f"leak {leak:.5f} of {n_flat} points")
+            assert min(kept) >= 0.99, (tilt_deg, kept)
+            assert leak <= 0.005, (tilt_deg, leak, n_flat)
         assert stage.count() > 0
+        assert proc.poll() is None, ros.log(proc.cn_name)
     finally:
         for box in list(inboxes.values()) + [stage]:
             box.close()
