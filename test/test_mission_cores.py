@@ -125,7 +125,7 @@ def test_corner_flags_mark_turns_and_ends_only():
 
 def test_config_yaml_sets_exactly_the_declared_parameters():
     with open(os.path.join(ROOT, "config", "coordinator.yaml")) as f:
-        doc = yaml.safe_load(f)
+        doc = yaml.safe_load(f)["mission"]
     declared = set(MissionConfig.__dataclass_fields__)
     assert set(doc) == declared
     cfg = MissionConfig.from_dict(doc)

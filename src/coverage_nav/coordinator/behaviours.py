@@ -100,10 +100,9 @@ class ComputeTarget(MissionBehaviour):
         region = m.subarea_masks[m.subarea_index]
         covered = self.world.covered()
         covered = np.zeros_like(region) if covered is None else covered
+        # Obstacles the map lacks stay in the target: the planner gets them in its map
+        # and leaves out what it cannot reach, which is what ends the re-planning.
         excluded = m.failures >= c.exclude_after_failures
-        obstacles = self.world.obstacles()
-        if obstacles is not None:
-            excluded = excluded | obstacles
         todo = gaps.uncovered(region, covered, excluded)
         rc_px = c.coverage_radius / m.grid.resolution
         target = gaps.grow_gaps(todo, m.area_mask & ~excluded, 2.0 * rc_px, c.min_gap_cells)

@@ -76,3 +76,21 @@ def pose_new_cells(grid_shape, resolution: float, origin, pose, radius: float,
     yy, xx = np.mgrid[y0:y1, x0:x1]
     inside = (xx - cx) ** 2 + (yy - cy) ** 2 <= r * r
     return int((todo[y0:y1, x0:x1] & inside).sum()), int(inside.sum())
+
+
+def plan_polygon(target: np.ndarray, grid, area, margin: float):
+    """The polygon to hand the planner with ``target``: the convex hull of the target cells
+    grown by ``margin`` (m), clipped to the mission area. Planners that sweep their whole
+    area (boustrophedon) then sweep only around what is left, and lanes may still reach
+    a tile's border. Returns an (N, 2) array, or None when nothing is left."""
+    from shapely.geometry import MultiPoint, Polygon
+    rows, cols = np.nonzero(target)
+    if len(rows) == 0:
+        return None
+    xs, ys = grid.cell_to_world(cols, rows)
+    h = 0.5 * grid.resolution
+    corners = np.r_[np.c_[xs - h, ys - h], np.c_[xs + h, ys + h], np.c_[xs - h, ys + h], np.c_[xs + h, ys - h]]
+    shape = MultiPoint(corners).convex_hull.buffer(margin, join_style=2).intersection(Polygon(area))
+    if shape.is_empty or shape.geom_type != "Polygon":
+        return np.asarray(area, float)
+    return np.asarray(shape.exterior.coords)[:-1]

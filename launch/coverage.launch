@@ -1,0 +1,44 @@
+<!-- The coverage stack without the simulator (a real robot with its own drivers publishing
+     /ouster/points, /odom and TF odom->base_link->os_sensor): map_server, perception,
+     localizer, navigation, coverage planner, coverage monitor, coordinator (/coverage_mission).
+     roslaunch coverage_nav coverage.launch map:=/path/site.yaml initial_pose_x:=1 initial_pose_y:=1
+     Then start a mission with scripts/run_mission (an area polygon or a world file). -->
+<launch>
+  <arg name="map" default="$(find coverage_nav)/maps/simple.yaml"/>  <!-- map_server YAML; "" = /map served elsewhere -->
+  <arg name="algorithm" default="boustrophedon"/>   <!-- default planner of missions that leave it empty -->
+  <arg name="navigation" default="move_base"/>      <!-- move_base | rl: default MoveBase server of missions -->
+  <arg name="localization" default="amcl"/>         <!-- amcl: our localizer; none: TF map->odom comes from elsewhere -->
+  <arg name="initial_pose_x" default="0.0"/>        <!-- m, localizer's initial pose in map -->
+  <arg name="initial_pose_y" default="0.0"/>
+  <arg name="initial_pose_a" default="0.0"/>
+  <arg name="record" default="true"/>               <!-- mission.bag beside each report -->
+  <arg name="report_dir" default=""/>               <!-- "" = results/coverage_mission-<stamp> -->
+
+  <node if="$(eval map != '')" pkg="coverage_nav" type="map_server" name="map_server" args="$(arg map)"/>
+
+  <include file="$(find coverage_nav)/launch/perception.launch"/>
+
+  <include if="$(eval localization == 'amcl')" file="$(find coverage_nav)/launch/localization.launch">
+    <arg name="initial_pose_x" value="$(arg initial_pose_x)"/>
+    <arg name="initial_pose_y" value="$(arg initial_pose_y)"/>
+    <arg name="initial_pose_a" value="$(arg initial_pose_a)"/>
+  </include>
+
+  <include if="$(eval navigation == 'move_base')" file="$(find coverage_nav)/launch/navigation.launch"/>
+
+  <node pkg="coverage_nav" type="coverage_planner" name="coverage_planner" output="screen">
+    <rosparam file="$(find coverage_nav)/config/coverage_planner.yaml" command="load"/>
+  </node>
+
+  <node pkg="coverage_nav" type="coverage_monitor" name="coverage_monitor" output="screen">
+    <rosparam file="$(find coverage_nav)/config/coverage_monitor.yaml" command="load"/>
+  </node>
+
+  <node pkg="coverage_nav" type="coordinator" name="coordinator" output="screen">
+    <rosparam file="$(find coverage_nav)/config/coordinator.yaml" command="load"/>
+    <param name="mission/algorithm" value="$(arg algorithm)"/>
+    <param name="mission/navigation" value="$(arg navigation)"/>
+    <param name="record" value="$(arg record)"/>
+    <param name="report_dir" value="$(arg report_dir)"/>
+  </node>
+</launch>

@@ -1,0 +1,37 @@
+<!-- The whole coverage stack in the headless simulator: sim (+ map_server), then
+     launch/coverage.launch (perception, localizer, navigation, planner, monitor, coordinator).
+     roslaunch coverage_nav coverage_sim.launch world:=obstacle rtf:=4 localization:=fake
+     scripts/run_sim_mission does this on its own roscore and runs one mission. -->
+<launch>
+  <arg name="world" default="simple"/>              <!-- maps/<world>.world.yaml, or a path -->
+  <arg name="algorithm" default="boustrophedon"/>
+  <arg name="navigation" default="move_base"/>      <!-- move_base | rl -->
+  <arg name="rtf" default="4"/>                     <!-- x real time; Python loops starve far above 5 -->
+  <arg name="localization" default="fake"/>         <!-- amcl: the localizer; fake: the sim's ground truth -->
+  <arg name="initial_pose_x" default="0.0"/>        <!-- amcl only: the world's robot start -->
+  <arg name="initial_pose_y" default="0.0"/>
+  <arg name="initial_pose_a" default="0.0"/>
+  <arg name="record" default="true"/>
+  <arg name="report_dir" default=""/>
+  <arg name="seed" default=""/>
+
+  <include file="$(find coverage_nav)/launch/sim.launch">
+    <arg name="world" value="$(arg world)"/>
+    <arg name="rtf" value="$(arg rtf)"/>
+    <arg name="seed" value="$(arg seed)"/>
+    <arg name="fake_localization" value="$(eval localization == 'fake')"/>
+    <arg name="report_dir" value="$(eval report_dir + '/sim' if report_dir else '')"/>
+  </include>
+
+  <include file="$(find coverage_nav)/launch/coverage.launch">
+    <arg name="map" value=""/>                      <!-- sim.launch serves the world's map -->
+    <arg name="algorithm" value="$(arg algorithm)"/>
+    <arg name="navigation" value="$(arg navigation)"/>
+    <arg name="localization" value="$(eval 'amcl' if localization == 'amcl' else 'none')"/>
+    <arg name="initial_pose_x" value="$(arg initial_pose_x)"/>
+    <arg name="initial_pose_y" value="$(arg initial_pose_y)"/>
+    <arg name="initial_pose_a" value="$(arg initial_pose_a)"/>
+    <arg name="record" value="$(arg record)"/>
+    <arg name="report_dir" value="$(arg report_dir)"/>
+  </include>
+</launch>

@@ -1,0 +1,237 @@
+"""coordinator node: the /coverage_mission action server around the behaviour tree of
+coverage_nav.coordinator.tree. Per goal: publish /coverage_area (latched, the virtual
+walls), reset the coverage monitor, tick the tree on sim time, send feedback, and at the
+end, whatever happened, stop the robot and write the report (and mission.bag).
+
+Private parameters: config/coordinator.yaml (`mission:` and the node's own), plus
+~report_dir (a fixed folder for the next missions, as run_sim_mission sets it).
+"""
+from __future__ import annotations
+
+import datetime
+import os
+import time
+import traceback
+
+import actionlib
+import numpy as np
+import py_trees
+import rospy
+from geometry_msgs.msg import PolygonStamped, Twist
+from nav_msgs.msg import OccupancyGrid, Path
+from py_trees.common import Status
+from std_srvs.srv import Trigger
+
+from coverage_nav.coordinator.mission import MissionConfig, MissionGoal, MissionState
+from coverage_nav.coordinator.report import (boundary_violation, physical_limit_min,
+                                             swept_coverage, write_report)
+from coverage_nav.coordinator.tree import create_root
+from coverage_nav.msg import CoverageMissionAction, CoverageMissionFeedback, CoverageMissionResult
+from coverage_nav.planners.base import ALGORITHMS
+from coverage_nav.robot_config import load_robot_config
+from coverage_nav.ros.grid_msgs import msg_to_gridmap
+from coverage_nav.ros.mission_io import (MissionBag, RosNavigation, RosPlanner, RosWorld,
+                                         polygon_msg, stop_robot, truth_trajectory)
+from coverage_nav.ros.planner_service import poses_to_path
+from coverage_nav.ros.processes import ROOT
+
+
+class Coordinator:
+    def __init__(self):
+        self.config = MissionConfig.from_dict(rospy.get_param("~mission", {}))
+        self.tick_rate = float(rospy.get_param("~tick_rate", 10.0))
+        self.report_root = rospy.get_param("~report_root", "results")
+        self.report_dir = rospy.get_param("~report_dir", "")
+        self.record = bool(rospy.get_param("~record", True))
+        self.robot = load_robot_config(rospy.get_param("~robot_config", "") or None)
+        self.map_msg = None
+        self.world = RosWorld("map", "base_link", rospy.get_param("~obstacle_topic", ""))
+        self.area_pub = rospy.Publisher("/coverage_area", PolygonStamped, queue_size=1, latch=True)
+        self.plan_pub = rospy.Publisher("/coverage_mission/plan", Path, queue_size=1, latch=True)
+        self.cmd_pub = rospy.Publisher("/cmd_vel", Twist, queue_size=1)
+        rospy.Subscriber("/map", OccupancyGrid, self._on_map, queue_size=1)
+        self.server = actionlib.SimpleActionServer("/coverage_mission", CoverageMissionAction,
+                                                   execute_cb=self.execute, auto_start=False)
+        self.server.start()
+        rospy.loginfo("coordinator: /coverage_mission ready")
+
+    def _on_map(self, msg):
+        self.map_msg = msg
+
+    # --- one mission ---------------------------------------------------------------------
+    def execute(self, goal) -> None:
+        started_wall = time.time()
+        folder = self.report_dir or os.path.join(
+            self.report_root, "coverage_mission-" + datetime.datetime.now().strftime("%Y%m%d-%H%M%S"))
+        folder = os.path.abspath(os.path.join(ROOT, folder) if not os.path.isabs(folder) else folder)
+        os.makedirs(folder, exist_ok=True)
+        bag = MissionBag(os.path.join(folder, "mission.bag")) if self.record else None
+        mission, status, nav = None, "aborted", None
+        try:
+            mission, nav, status = self._run(goal, bag)
+        except Exception as exc:  # noqa: BLE001 - a mission must end with a result, never kill the node
+            rospy.logerr("coordinator: mission failed: %s\n%s", exc, traceback.format_exc())
+            if mission is not None:
+                mission.abort(f"internal error: {exc}")
+            status = "aborted"
+            self._failed_reason = f"internal error: {exc}"
+        finally:
+            if nav is not None:
+                nav.cancel()
+            stop_robot(self.cmd_pub)
+        self._finish(goal, mission, status, folder, bag, time.time() - started_wall)
+
+    def _mission_goal(self, goal) -> MissionGoal:
+        area = np.array([[p.x, p.y] for p in goal.area.polygon.points], float).reshape(-1, 2)
+        return MissionGoal(area, goal.algorithm or self.config.algorithm,
+                           goal.navigation or self.config.navigation, float(goal.subarea_size))
+
+    def _run(self, goal, bag):
+        """Ticks the tree to its end; returns (mission, nav, status)."""
+        self._failed_reason = None
+        deadline = time.time() + 10.0
+        while self.map_msg is None and time.time() < deadline and not rospy.is_shutdown():
+            time.sleep(0.05)
+        if self.map_msg is None:
+            self._failed_reason = "no /map received"
+            return None, None, "aborted"
+        grid = msg_to_gridmap(self.map_msg)
+        mgoal = self._mission_goal(goal)
+        mission = MissionState(mgoal, grid, self.config, clock=lambda: rospy.get_time())
+        self.world.grid = grid
+        self.world.truth = []
+        if len(mgoal.area) >= 3:
+            self.area_pub.publish(polygon_msg(mgoal.area, grid.frame_id))
+            if bag:
+                bag.write("/coverage_area", polygon_msg(mgoal.area, grid.frame_id))
+                bag.write("/map", self.map_msg)
+        self._reset_monitor()
+        server = self.config.navigation_servers.get(mgoal.navigation)
+        nav = RosNavigation(server, self.config.server_timeout)
+        root = create_root(mission, RosPlanner(mission, self.world), nav, self.world)
+        rospy.loginfo("coordinator: mission %s / %s\n%s", mgoal.algorithm, mgoal.navigation,
+                      py_trees.display.ascii_tree(root))
+        rate = rospy.Rate(self.tick_rate)
+        plans_seen = 0
+        while not rospy.is_shutdown():
+            if self.server.is_preempt_requested():
+                root.stop(Status.INVALID)
+                mission.state = "cancelled"
+                mission.log("cancelled")
+                return mission, nav, "cancelled"
+            root.tick_once()
+            if len(mission.plans) > plans_seen:
+                plans_seen = len(mission.plans)
+                self.plan_pub.publish(poses_to_path(mission.plans[-1]["poses"], "map", rospy.Time.now()))
+            self.server.publish_feedback(self._feedback(mission))
+            if root.status != Status.RUNNING:
+                break
+            rate.sleep()
+        if rospy.is_shutdown() and root.status == Status.RUNNING:
+            root.stop(Status.INVALID)
+            return mission, nav, "cancelled"
+        return mission, nav, "succeeded" if root.status == Status.SUCCESS else "aborted"
+
+    def _reset_monitor(self) -> None:
+        """Forget what earlier missions covered; then wait for a grid of the new area."""
+        since = rospy.Time.now()
+        try:
+            rospy.wait_for_service("/coverage/reset", timeout=5.0)
+            rospy.ServiceProxy("/coverage/reset", Trigger)()
+        except (rospy.ROSException, rospy.ServiceException) as exc:
+            rospy.logwarn("coordinator: no coverage monitor reset (%s)", exc)
+        if not self.world.wait_fresh_coverage(since, 5.0):
+            rospy.logwarn("coordinator: no fresh /coverage/grid; poses are not skipped as covered")
+
+    def _feedback(self, m: MissionState) -> CoverageMissionFeedback:
+        fb = CoverageMissionFeedback()
+        fb.coverage_percent = float(self.world.believed_percent or 0.0)
+        fb.subarea_index, fb.subarea_count = m.subarea_index, m.subarea_count
+        fb.pose_index, fb.pose_count = m.pose_index, len(m.poses)
+        fb.state = m.state
+        return fb
+
+    # --- the end -------------------------------------------------------------------------
+    def _finish(self, goal, mission, status, folder, bag, wall_s) -> None:
+        reason = (mission.abort_reason if mission else None) or self._failed_reason or ""
+        report = {}
+        try:
+            report = self._write_report(goal, mission, status, reason, folder, wall_s)
+        except Exception as exc:  # noqa: BLE001 - the result must still go out
+            rospy.logerr("coordinator: report failed: %s\n%s", exc, traceback.format_exc())
+        finally:
+            if bag:
+                bag.close()
+        result = CoverageMissionResult()
+        result.coverage_percent = float(report.get("coverage_percent") or 0.0)
+        result.execution_time = float(report.get("execution_time_min") or 0.0)
+        if mission is not None:
+            result.poses_reached, result.poses_skipped = mission.poses_reached, mission.poses_skipped
+            result.replans = mission.replans
+        result.report_dir = folder
+        text = reason or status
+        rospy.loginfo("coordinator: mission %s %s; report in %s", status, reason, folder)
+        if status == "succeeded":
+            self.server.set_succeeded(result, text)
+        elif status == "cancelled":
+            self.server.set_preempted(result, text)
+        else:
+            self.server.set_aborted(result, text)
+
+    def _write_report(self, goal, mission, status, reason, folder, wall_s) -> dict:
+        report = {"status": status, "reason": reason, "wall_time_s": wall_s,
+                  "parameters": vars(self.config), "algorithms": list(ALGORITHMS)}
+        if mission is None:
+            report["coverage_percent"] = 0.0
+            write_report_json_only(folder, report)
+            return report
+        m, grid = mission, mission.grid
+        traj = truth_trajectory(self.world)
+        poses = np.vstack([np.asarray(p["poses"]).reshape(-1, 3) for p in m.plans if p["success"]]
+                          or [np.zeros((0, 3))])
+        start = tuple(traj[0]) if len(traj) else (self.world.robot_pose() or (0.0, 0.0, 0.0))
+        area_ok = m.area_mask is not None
+        report.update({
+            "algorithm": m.goal.algorithm, "navigation": m.goal.navigation,
+            "area": m.goal.area.tolist(), "subarea_count": m.subarea_count,
+            "coverage_percent": float(self.world.believed_percent or 0.0),
+            "true_coverage_percent": None if self.world.true_percent is None else float(self.world.true_percent),
+            "execution_time_min": m.execution_time() / 60.0,
+            "collisions": None if self.world.collisions is None else int(self.world.collisions),
+            "boundary_violation_max_m": boundary_violation(m.goal.area, traj, self.robot.footprint) if len(traj) else None,
+            "poses_reached": m.poses_reached, "poses_skipped": m.poses_skipped,
+            "poses_skipped_covered": m.poses_skipped_covered, "poses_skipped_failed": m.poses_skipped_failed,
+            "replans": m.replans, "events": m.events,
+            "plans": [{k: v for k, v in p.items() if k != "poses"} | {"n_poses": len(p["poses"])} for p in m.plans],
+        })
+        coverages = {}
+        if area_ok:
+            limit = physical_limit_min(grid, m.goal.area, poses, start, self.config.robot_radius,
+                                       self.config.coverage_radius, self.robot.max_vel_x, self.robot.max_vel_theta)
+            report.update(limit)
+            if limit["physical_limit_min"] > 0:
+                report["ratio_to_physical_limit"] = report["execution_time_min"] / limit["physical_limit_min"]
+            believed = self.world.covered()
+            if len(traj):
+                coverages["true"] = swept_coverage(grid, m.goal.area, traj, self.robot.coverage_radius)
+                report["true_coverage_swept_percent"] = coverages["true"].percent()
+            if believed is not None:
+                cov = swept_coverage(grid, m.goal.area, [], self.robot.coverage_radius)
+                cov.covered[believed] = 1
+                coverages["believed"] = cov
+        write_report(folder, report, grid, m.goal.area, m.plans, [s.polygon for s in m.subareas],
+                     traj, coverages)
+        return report
+
+
+def write_report_json_only(folder, report) -> None:
+    import json
+    with open(os.path.join(folder, "report.json"), "w", encoding="utf-8") as f:
+        json.dump(report, f, indent=1, default=str)
+
+
+def main() -> int:
+    rospy.init_node("coordinator")
+    Coordinator()
+    rospy.spin()
+    return 0

@@ -1,0 +1,53 @@
+"""Client side of /coverage_mission: send a goal, show progress, return the result
+(scripts/run_mission and scripts/run_sim_mission)."""
+from __future__ import annotations
+
+import sys
+import time
+
+import actionlib
+import rospy
+from actionlib_msgs.msg import GoalStatus
+
+from coverage_nav.msg import CoverageMissionAction, CoverageMissionGoal
+from coverage_nav.ros.mission_io import polygon_msg
+
+STATES = {v: k for k, v in vars(GoalStatus).items() if k.isupper() and isinstance(v, int)}
+
+
+def progress_line(fb) -> str:
+    width = 30
+    filled = int(round(width * max(0.0, min(fb.coverage_percent, 100.0)) / 100.0))
+    return (f"[{'#' * filled}{'.' * (width - filled)}] {fb.coverage_percent:5.1f}%  "
+            f"sub-area {min(fb.subarea_index + 1, fb.subarea_count)}/{fb.subarea_count}  "
+            f"pose {fb.pose_index}/{fb.pose_count}  {fb.state}")
+
+
+def run_goal(area, algorithm: str, navigation: str, subarea_size: float = 0.0,
+             timeout_wall: float = 3600.0, server_wait: float = 60.0, show: bool = True):
+    """Runs one mission; returns (state name, result or None, status text)."""
+    client = actionlib.SimpleActionClient("/coverage_mission", CoverageMissionAction)
+    if not client.wait_for_server(rospy.Duration(server_wait)):
+        return "NO_SERVER", None, f"no /coverage_mission server within {server_wait:.0f} s"
+    goal = CoverageMissionGoal(area=polygon_msg(area, "map"), algorithm=algorithm,
+                               navigation=navigation, subarea_size=subarea_size)
+    last = [0.0]
+    tty = sys.stdout.isatty()
+
+    def on_feedback(fb):
+        if show and (tty or time.time() - last[0] > 5.0):
+            last[0] = time.time()
+            sys.stdout.write(("\r" if tty else "") + progress_line(fb) + ("" if tty else "\n"))
+            sys.stdout.flush()
+
+    client.send_goal(goal, feedback_cb=on_feedback)
+    end = time.time() + timeout_wall
+    while not client.wait_for_result(rospy.Duration(0.5)):
+        if time.time() > end or rospy.is_shutdown():
+            client.cancel_goal()
+            client.wait_for_result(rospy.Duration(30.0))
+            break
+    if show and tty:
+        sys.stdout.write("\n")
+    state = client.get_state()
+    return STATES.get(state, str(state)), client.get_result(), client.get_goal_status_text()

@@ -1,0 +1,242 @@
+"""The coordinator's ROS collaborators (see coverage_nav.coordinator.behaviours): the
+MoveBase action client, the /plan_coverage client, and the world as the robot knows it
+(TF pose, /coverage/grid, the costmap's obstacles), plus what simulation offers for the
+report (ground truth, collisions) and the mission bag.
+"""
+from __future__ import annotations
+
+import threading
+from concurrent.futures import ThreadPoolExecutor
+
+import actionlib
+import numpy as np
+import rosbag
+import rospy
+import tf2_ros
+from actionlib_msgs.msg import GoalStatus
+from geometry_msgs.msg import Point32, Pose2D, PolygonStamped, Twist
+from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
+from nav_msgs.msg import OccupancyGrid, Odometry, Path
+from std_msgs.msg import Float32, UInt32
+
+from coverage_nav.coordinator.gaps import plan_polygon
+from coverage_nav.coordinator.behaviours import (NAV_ACTIVE, NAV_FAILED, NAV_LOST,
+                                                 NAV_SUCCEEDED, PlanAnswer)
+from coverage_nav.ros.grid_msgs import gridmap_to_msg, msg_to_gridmap, quaternion_to_yaw, yaw_to_quaternion
+
+_ACTIVE = (GoalStatus.PENDING, GoalStatus.ACTIVE)
+
+
+class RosNavigation:
+    """One MoveBase goal at a time on ``server`` (/move_base or /rl_controller)."""
+
+    def __init__(self, server: str | None, timeout: float, frame: str = "map"):
+        self.server, self.timeout, self.frame = server, timeout, frame
+        self.client = actionlib.SimpleActionClient(server, MoveBaseAction) if server else None
+        self.has_goal = False
+
+    def available(self) -> bool:
+        return self.client is not None and self.client.wait_for_server(rospy.Duration(self.timeout))
+
+    def send(self, pose) -> None:
+        goal = MoveBaseGoal()
+        goal.target_pose.header.frame_id = self.frame
+        goal.target_pose.header.stamp = rospy.Time.now()
+        goal.target_pose.pose.position.x, goal.target_pose.pose.position.y = float(pose[0]), float(pose[1])
+        goal.target_pose.pose.orientation = yaw_to_quaternion(float(pose[2]))
+        self.client.send_goal(goal)
+        self.has_goal = True
+
+    def status(self) -> str:
+        # No subscriber on <server>/goal any more: the server has gone.
+        if self.client.action_client.pub_goal.get_num_connections() == 0:
+            return NAV_LOST
+        state = self.client.get_state()
+        if state in _ACTIVE:
+            return NAV_ACTIVE
+        return NAV_SUCCEEDED if state == GoalStatus.SUCCEEDED else NAV_FAILED
+
+    def text(self) -> str:
+        if self.client.action_client.pub_goal.get_num_connections() == 0:
+            return f"no subscriber on {self.server}/goal"
+        return self.client.get_goal_status_text() or f"goal state {self.client.get_state()}"
+
+    def cancel(self) -> None:
+        if self.client is not None and self.has_goal:
+            self.client.cancel_all_goals()
+
+
+class RosPlanner:
+    """/plan_coverage calls on a worker thread (the tree keeps ticking meanwhile)."""
+
+    def __init__(self, mission, world, service: str = "/plan_coverage"):
+        from coverage_nav.srv import PlanCoverage
+        self.mission, self.world = mission, world
+        self.proxy = rospy.ServiceProxy(service, PlanCoverage)
+        self.pool = ThreadPoolExecutor(max_workers=1)
+
+    def request(self, target, start, obstacles):
+        m = self.mission
+        grid = m.grid
+        if obstacles is not None:
+            data = grid.data.copy()
+            data[obstacles] = 100
+            grid = grid.like(data)
+        from coverage_nav.srv import PlanCoverageRequest
+        req = PlanCoverageRequest()
+        req.map = gridmap_to_msg(grid, rospy.Time.now())
+        area = plan_polygon(target, grid, m.goal.area, m.config.robot_radius)
+        req.area = polygon_msg(m.goal.area if area is None else area, grid.frame_id)
+        req.target = gridmap_to_msg(grid.like(np.where(target, 100, 0).astype(np.int8)), rospy.Time.now())
+        req.start = Pose2D(x=float(start[0]), y=float(start[1]), theta=float(start[2]))
+        req.algorithm = m.goal.algorithm
+        req.robot_radius, req.coverage_radius = m.config.robot_radius, m.config.coverage_radius
+        return self.pool.submit(self._call, req)
+
+    def _call(self, req) -> PlanAnswer:
+        try:
+            self.proxy.wait_for_service(timeout=10.0)
+            res = self.proxy(req)
+        except (rospy.ServiceException, rospy.ROSException) as exc:
+            return PlanAnswer(False, np.zeros((0, 3)), f"/plan_coverage: {exc}")
+        poses = np.array([(p.pose.position.x, p.pose.position.y, quaternion_to_yaw(p.pose.orientation))
+                          for p in res.path.poses], float).reshape(-1, 3)
+        return PlanAnswer(bool(res.success), poses, res.message, res.planning_time, res.expected_coverage)
+
+
+def polygon_msg(points, frame: str) -> PolygonStamped:
+    msg = PolygonStamped()
+    msg.header.frame_id = frame
+    msg.header.stamp = rospy.Time.now()
+    msg.polygon.points = [Point32(x=float(x), y=float(y), z=0.0) for x, y in np.asarray(points)]
+    return msg
+
+
+class RosWorld:
+    """The robot's pose (TF), the believed coverage, the costmap's obstacles and, in
+    simulation, the ground truth for the report."""
+
+    def __init__(self, map_frame: str, base_frame: str, obstacle_topic: str):
+        self.map_frame, self.base_frame = map_frame, base_frame
+        self.lock = threading.Lock()
+        self.grid = None               # the mission's GridMap, set by the node
+        self.coverage_msg = None
+        self.coverage_stamp = None
+        self.obstacle_msg = None
+        self.truth = []                # (t, x, y, yaw) ground truth at <= 10 Hz
+        self.true_percent = None
+        self.collisions = None
+        self.believed_percent = None
+        self.tf = tf2_ros.Buffer(rospy.Duration(10.0))
+        self.tf_listener = tf2_ros.TransformListener(self.tf)
+        self.subs = [rospy.Subscriber("/coverage/grid", OccupancyGrid, self._on_cov, queue_size=1),
+                     rospy.Subscriber("/coverage/percent", Float32, self._set, "believed_percent"),
+                     rospy.Subscriber("/ground_truth/odom", Odometry, self._on_truth, queue_size=5),
+                     rospy.Subscriber("/ground_truth/coverage_percent", Float32, self._set, "true_percent"),
+                     rospy.Subscriber("/sim/collisions", UInt32, self._set, "collisions")]
+        if obstacle_topic:
+            self.subs.append(rospy.Subscriber(obstacle_topic, OccupancyGrid, self._on_obstacles, queue_size=1))
+
+    def _set(self, msg, name):
+        setattr(self, name, msg.data)
+
+    def _on_cov(self, msg):
+        with self.lock:
+            self.coverage_msg, self.coverage_stamp = msg, rospy.Time.now()
+
+    def _on_obstacles(self, msg):
+        with self.lock:
+            self.obstacle_msg = msg
+
+    def _on_truth(self, msg):
+        t = msg.header.stamp.to_sec()
+        if self.truth and t - self.truth[-1][0] < 0.1:
+            return
+        p = msg.pose.pose
+        self.truth.append((t, p.position.x, p.position.y, quaternion_to_yaw(p.orientation)))
+
+    def robot_pose(self):
+        try:
+            t = self.tf.lookup_transform(self.map_frame, self.base_frame, rospy.Time(0))
+        except (tf2_ros.LookupException, tf2_ros.ConnectivityException, tf2_ros.ExtrapolationException):
+            return None
+        tr = t.transform
+        return tr.translation.x, tr.translation.y, quaternion_to_yaw(tr.rotation)
+
+    def _grid_of(self, msg):
+        if msg is None or self.grid is None:
+            return None
+        try:
+            g = msg_to_gridmap(msg)
+        except ValueError:
+            return None
+        return g if g.same_geometry(self.grid) else None
+
+    def covered(self):
+        with self.lock:
+            g = self._grid_of(self.coverage_msg)
+        return None if g is None else g.data == 100
+
+    def obstacles(self):
+        with self.lock:
+            g = self._grid_of(self.obstacle_msg)
+        if g is None:
+            return None
+        return (g.data >= 100) & self.grid.free_mask()
+
+    def wait_fresh_coverage(self, since, timeout: float) -> bool:
+        """A /coverage/grid received after ``since`` (the reset) within ``timeout`` s wall."""
+        import time
+        end = time.time() + timeout
+        while time.time() < end and not rospy.is_shutdown():
+            with self.lock:
+                if self.coverage_stamp is not None and self.coverage_stamp >= since:
+                    return True
+            time.sleep(0.05)
+        return False
+
+    def close(self):
+        for s in self.subs:
+            s.unregister()
+
+
+def stop_robot(pub, times: int = 3) -> None:
+    """Zero /cmd_vel a few times (the base's watchdog would stop it too, later)."""
+    for _ in range(times):
+        pub.publish(Twist())
+        rospy.sleep(0.05)
+
+
+class MissionBag:
+    """mission.bag: what replaying and re-scoring a mission needs (scripts/rescore_bag)."""
+
+    TOPICS = {"/map": OccupancyGrid, "/coverage_area": PolygonStamped, "/odom": Odometry,
+              "/ground_truth/odom": Odometry, "/coverage/percent": Float32,
+              "/ground_truth/coverage_percent": Float32, "/sim/collisions": UInt32,
+              "/cmd_vel": Twist, "/coverage_mission/plan": Path}
+
+    def __init__(self, path: str):
+        self.bag = rosbag.Bag(path, "w", compression="lz4")
+        self.lock = threading.Lock()
+        self.subs = [rospy.Subscriber(t, cls, self._write, callback_args=t, queue_size=50)
+                     for t, cls in self.TOPICS.items()]
+
+    def write(self, topic, msg, stamp=None) -> None:
+        with self.lock:
+            if self.bag is not None:
+                self.bag.write(topic, msg, stamp or rospy.Time.now())
+
+    def _write(self, msg, topic):
+        self.write(topic, msg)
+
+    def close(self) -> None:
+        for s in self.subs:
+            s.unregister()
+        with self.lock:
+            if self.bag is not None:
+                self.bag.close()
+                self.bag = None
+
+
+def truth_trajectory(world: RosWorld) -> np.ndarray:
+    return np.array([r[1:] for r in world.truth], float).reshape(-1, 3)
