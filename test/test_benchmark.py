@@ -176,6 +176,11 @@ def test_cli_ctrl_c_leaves_a_partial_csv_that_resume_completes_with_the_report(m
     assert "96.04 ± 2.65" in md and "neural_network" in md      # the paper's row beside ours
     assert (out / "preview.png").stat().st_size > 5000
     assert (out / "box_coverage_free.png").exists() and "neural_network" in stdout
+    proc = _script(args + ["--report-only", "--no-figures"], tmp_path)     # plans nothing
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 0, err
+    again = json.loads((out / "report.json").read_text())
+    assert again["n_rows"] == 6 and again["wall_time_s"] is None and again["complete"]
 
 
 def test_cli_refuses_an_unknown_algorithm_listing_the_names(tmp_path):

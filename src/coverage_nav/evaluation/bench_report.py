@@ -49,7 +49,7 @@ PAPER = {
 }
 TABLE = (("coverage_free", "C% free", 2), ("coverage_coverable", "C% coverable", 2),
          ("coverage_limit", "C% free limit", 2),
-         ("planning_time", "T_c [s]", 3), ("path_length", "P_len [m]", 2),
+         ("planning_time", "T_c [s]", 3), ("cpu_time", "job CPU [s]", 3), ("path_length", "P_len [m]", 2),
          ("rotation", "θ_T [rad]", 2), ("pose_separation", "λ_path", 2), ("n_poses", "poses", 0))
 
 
@@ -113,12 +113,17 @@ def build_report(rows, algorithms, run: dict, dataset_spec: str, extra: dict) ->
     workers = max(int(extra.get("workers") or 1), 1)
     report["cpu_time_s"] = cpu
     # below 1: other processes had part of the cores (or the workers waited on IPC)
-    report["cpu_share"] = cpu / (workers * run["wall_time_s"]) if run["wall_time_s"] > 0 else None
+    wall = run["wall_time_s"]
+    report["cpu_share"] = cpu / (workers * wall) if wall else None
     report.update(paper=PAPER, dataset=dataset_spec, n_maps=len({r["map_id"] for r in rows}),
                   n_rows=len(rows), parameters=run["settings"], wall_time_s=run["wall_time_s"],
                   jobs_run=run["jobs"], machine=machine(),
                   created=datetime.datetime.now().isoformat(timespec="seconds"), **extra)
     return report
+
+
+def _seconds(value):
+    return "unknown" if value is None else f"{value:.0f} s"
 
 
 def _cell(stat, digits):
@@ -137,7 +142,9 @@ def markdown(report: dict, figures: list) -> str:
     head = "| algorithm | | " + " | ".join(t for _, t, _ in TABLE) + " | failures |"
     lines = [f"# Coverage planner benchmark: {report['dataset']}", "",
              f"{report['n_maps']} maps, {report['n_rows']} plans, wall time "
-             f"{report['wall_time_s']:.0f} s; mean ± std over successful plans; "
+             f"{_seconds(report['wall_time_s'])}"
+             f"{'' if report.get('complete', True) else ' (incomplete run)'}; "
+             "mean ± std over successful plans; "
              "the paper's row (HouseExpo, Table tab:benchmark) below each.", "",
              head, "|" + "---|" * (len(TABLE) + 3)]
     for name, figs in report["summary"].items():
@@ -163,7 +170,8 @@ def markdown(report: dict, figures: list) -> str:
               f"- machine: {mach['host']}, {mach['cpus']} CPUs ({mach['cpu']}), "
               f"load average at the end {', '.join(f'{v:.1f}' for v in mach['load_avg'])}",
               f"- CPU time of the jobs run: {report['cpu_time_s']:.0f} s, "
-              f"{100 * (report['cpu_share'] or 0):.0f} % of workers x wall time",
+              + (f"{100 * report['cpu_share']:.0f} % of workers x wall time"
+               if report["cpu_share"] else "(wall time unknown)"),
               f"- commit: {git.get('commit')}{' (with local changes)' if git.get('dirty') else ''}",
               ""]
     if figures:
