@@ -22,7 +22,8 @@ from nav_msgs.msg import OccupancyGrid, Path
 from py_trees.common import Status
 from std_srvs.srv import Trigger
 
-from coverage_nav.coordinator.mission import MissionConfig, MissionGoal, MissionState
+from coverage_nav.coordinator.mission import (MissionConfig, MissionError, MissionGoal,
+                                               MissionState, check_goal)
 from coverage_nav.coordinator.report import (boundary_violation, physical_limit_min,
                                              swept_coverage, write_report)
 from coverage_nav.coordinator.tree import create_root
@@ -100,7 +101,8 @@ class Coordinator:
         mission = MissionState(mgoal, grid, self.config, clock=lambda: rospy.get_time())
         self.world.grid = grid
         self.world.truth = []
-        if len(mgoal.area) >= 3:
+        if _valid(mgoal, grid, self.config):
+            # Only a goal that will run moves the virtual walls and the monitor's area.
             self.area_pub.publish(polygon_msg(mgoal.area, grid.frame_id))
             if bag:
                 bag.write("/coverage_area", polygon_msg(mgoal.area, grid.frame_id))
@@ -222,6 +224,14 @@ class Coordinator:
         write_report(folder, report, grid, m.goal.area, m.plans, [s.polygon for s in m.subareas],
                      traj, coverages)
         return report
+
+
+def _valid(goal, grid, config) -> bool:
+    try:
+        check_goal(goal, grid, config)
+    except MissionError:
+        return False
+    return True
 
 
 def write_report_json_only(folder, report) -> None:
