@@ -6,7 +6,8 @@ both. A plan is built in metres with shapely, in five steps:
   I.   outline: a rectangle of 4.5-6.5 m per side (renders 500-700 px with the 25 px
        pad), or an L (a corner cut off) or a U (a notch cut into one side);
   II.  rooms: recursive splits of the largest room by straight 0.1 m walls, 1-8 rooms,
-       none narrower than 1.5 m; a split may instead carve a 1.0-1.3 m corridor strip;
+       none narrower than 1.5 m (nor a wall that close to a parallel edge of the
+       outline); a split may instead carve a 1.0-1.3 m corridor strip;
   III. doors: every split wall gets one 0.8-1.0 m door where both of its sides are
        inside the outline; later walls keep clear of earlier doors;
   IV.  pillars: 0-2 square pillars of 0.2-0.35 m, at least 0.9 m from walls;
@@ -38,6 +39,7 @@ PILLAR_M = (0.2, 0.35)        # pillar side
 PILLAR_CLEAR_M = 0.9          # pillar to walls and to other pillars
 REACH_CLEARANCE_M = 0.32      # erosion that must leave the free space in one piece
 MAX_ROOMS = 8
+SPLIT_TRIES = 12            # random cut positions tried per room
 MAX_ATTEMPTS = 50
 ROOM_KINDS = ("bedroom", "living_room", "kitchen", "bathroom", "office", "dining_room",
               "storage")
@@ -107,6 +109,13 @@ class _Plan:
         return (box(lo[0], min(a.y, b.y), hi[0], max(a.y, b.y)) if vertical
                 else box(min(a.x, b.x), lo[1], max(a.x, b.x), hi[1]))
 
+    def _clear_of_outline(self, axis, cuts, lo, hi) -> bool:
+        """No wall parallel to an outline edge of an L or U and closer than a room's
+        width: the strip between them would be too narrow for the robot to enter."""
+        edges = {round(float(c[axis]), 3) for c in self.outline.exterior.coords}
+        return all(abs(c - e) < 1e-6 or abs(c - e) >= MIN_ROOM_M
+                   for c in cuts for e in edges if lo < e < hi)
+
     def _clear_of_doors(self, line: LineString) -> bool:
         return all(line.distance(d) >= DOOR_CLEAR_M for d in self.doors)
 
@@ -128,12 +137,15 @@ class _Plan:
         axis = int(np.argmax([x1 - x0, y1 - y0]))      # cut across the longer side
         lo, hi = (x0, x1) if axis == 0 else (y0, y1)
         corridor = _snap(self.rng.uniform(*CORRIDOR_M)) if self.rng.random() < CORRIDOR_P else 0.0
-        if hi - lo < 2 * MIN_ROOM_M + corridor:
+        room = hi - lo - SNAP_M                         # a margin against rounding
+        if room < 2 * MIN_ROOM_M + corridor:
             corridor = 0.0
-        if hi - lo < 2 * MIN_ROOM_M:
+        if room < 2 * MIN_ROOM_M:
             return False
         s = _snap(self.rng.uniform(lo + MIN_ROOM_M, hi - MIN_ROOM_M - corridor))
         cuts = [s] + ([s + corridor] if corridor else [])
+        if not self._clear_of_outline(axis, cuts, lo, hi):
+            return False
         walls, doors = len(self.walls), len(self.doors)
         if not all(self._add_wall(axis, c, cell) for c in cuts):
             del self.walls[walls:], self.doors[doors:]
@@ -155,7 +167,7 @@ class _Plan:
             if not order:
                 return
             i = order[0]
-            if not any(self.split(i) for _ in range(4)):
+            if not any(self.split(i) for _ in range(SPLIT_TRIES)):
                 blocked.add(self.rooms[i][0].bounds)
 
 
