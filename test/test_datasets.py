@@ -130,3 +130,13 @@ def test_bad_dataset_specs_name_the_accepted_forms(spec):
 def test_missing_houseexpo_path_is_refused():
     with pytest.raises(LayoutError, match="does not exist"):
         open_dataset("houseexpo:/nonexistent/json.tar.gz")
+
+
+def test_synthetic_maps_leave_no_strip_too_narrow_for_the_robot():
+    # walls once ran beside an L's inner edge, leaving 0.3 m strips nobody can cover
+    # (maps 6 and 7 had 94 % coverable); corners and door jambs alone cost 1-3 %
+    from coverage_nav.evaluation.benchmark import Settings, load_problem
+    ds = open_dataset("synthetic:12")
+    for m in ds.ids():
+        _, prep = load_problem(ds, m, Settings())
+        assert 100.0 * prep.coverable.sum() / prep.target.sum() >= 96.5, m
