@@ -131,12 +131,15 @@ def route_length(waypoints) -> float:
     return float(sum(math.hypot(b[0] - a[0], b[1] - a[1]) for a, b in zip(waypoints[:-1], waypoints[1:])))
 
 
-def start_sim(ros, world_path: str, rtf: float, lidar: str, perception: bool) -> None:
-    """Start the simulator (fake localization) and optionally the cloud filter on ``ros``
-    (a RosProcesses); sets /use_sim_time first so every node starts on the sim clock."""
+def start_sim(ros, world_path: str, rtf: float, lidar: str, perception: bool,
+              fake_localization: bool = False) -> None:
+    """Start the simulator and optionally the cloud filter on ``ros`` (a RosProcesses);
+    sets /use_sim_time first so every node starts on the sim clock. Recordings leave
+    fake_localization off: a map->odom in the bag would fight the localizer's on replay."""
     rospy.set_param("/use_sim_time", True)
     ros.spawn(["roslaunch", "coverage_nav", "sim.launch", f"world:={world_path}",
-               f"rtf:={rtf}", "fake_localization:=true", f"lidar:={lidar}"], "sim")
+               f"rtf:={rtf}", f"fake_localization:={str(fake_localization).lower()}",
+               f"lidar:={lidar}"], "sim")
     if perception:
         ros.spawn(["roslaunch", "coverage_nav", "perception.launch"], "perception")
 
