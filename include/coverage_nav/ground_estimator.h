@@ -6,11 +6,13 @@
 //      slope tolerance (tilt <= max_ground_slope) and the plane passing near the robot's
 //      wheels (|c| <= ground_origin_tolerance): the robot stands on the ground. Least
 //      squares on the inliers refines it.
-//   2. A grid of local minima of the residual z - plane(x, y): each cell takes the lowest
-//      residual of its 3x3 neighbourhood, which follows terrain that bends away from the
-//      plane; a neighbourhood whose lowest residual exceeds ground_local_tolerance saw no
-//      ground (only the side of an obstacle) and falls back on the plane.
-// Height above the ground of a point = z - plane(x, y) - residual(cell).
+//   2. A grid of local minima of the residual z - plane(x, y): each cell takes the median
+//      of the ground-like (<= ground_local_tolerance) cell minima of its 3x3 neighbourhood,
+//      which follows terrain that bends away from the plane; a neighbourhood without any
+//      saw no ground (only the side of an obstacle) and falls back on the plane.
+// Height above the ground of a point = (z - plane(x, y) - residual(cell)) cos(tilt) - offset:
+// along the plane's normal; the offset (the median height of the points near the ground)
+// removes the low bias of minima.
 #pragma once
 
 #include <cstdint>
@@ -51,7 +53,7 @@ class GroundEstimator {
   ///   structure (the foot of a wall is not ground, even where no ground is seen beside it)
   void estimate(const pcl::PointCloud<pcl::PointXYZ>& points, const std::vector<uint8_t>* candidates = nullptr);
 
-  /// Height of a point above the estimated local ground (m).
+  /// Height of a point above the estimated local ground (m), along the plane's normal.
   float heightAbove(float x, float y, float z) const;
 
   const GroundPlane& plane() const { return plane_; }
@@ -60,6 +62,7 @@ class GroundEstimator {
   int cellIndex(float x, float y) const;  // -1 outside the grid
   void fitPlane();
   void smoothResiduals();
+  void removeNoiseBias(const pcl::PointCloud<pcl::PointXYZ>& points, const std::vector<uint8_t>* candidates);
 
   GroundParams params_;
   int n_ = 0;  // cells per side
@@ -71,6 +74,9 @@ class GroundEstimator {
   std::vector<float> residual_;     // per-cell raw lowest residual, then its smoothed value
   std::vector<float> scratch_;
   std::vector<int> occupied_;       // cells that hold points
+  float offset_ = 0.f;              // m, median height of the ground points (noise bias)
+  float normal_z_ = 1.f;            // z of the plane's unit normal (cos of its tilt)
+  std::vector<float> heights_;      // scratch for that median
 };
 
 }  // namespace coverage_nav

@@ -3,6 +3,7 @@
 // and the true height above the ground of every return.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -33,6 +34,14 @@ struct Scene {
   float dust_max_range = 4.f;   ///< m
   float self_hit_rate = 0.02f;  ///< 1, per beam that hits the body
   uint32_t seed = 1;
+  /// Optional ramp: for x > ramp_start the ground rises with slope tan(ramp_deg) (0: flat).
+  float ramp_start = 5.f;  ///< m
+  float ramp_deg = 0.f;    ///< deg
+
+  /// Ground height at (x, y).
+  float groundAt(float x, float /*y*/) const {
+    return ramp_deg > 0.f && x > ramp_start ? (x - ramp_start) * std::tan(ramp_deg * float(M_PI) / 180.f) : 0.f;
+  }
 };
 
 /// A scene with a few boxes and a person-sized column, as the tests use it.
@@ -41,7 +50,7 @@ Scene defaultScene(int channels, int columns);
 struct Scan {
   pcl::PointCloud<pcl::PointXYZ> cloud;  ///< sensor frame, organized channels x columns, NaN = none
   std::vector<uint8_t> label;            ///< per point
-  std::vector<float> height;             ///< per point: true height above the ground, m
+  std::vector<float> height;             ///< per point: true height above the ground below it, m
 };
 
 /// Raycasts the scene from the sensor (level, at sensor_height above the origin).

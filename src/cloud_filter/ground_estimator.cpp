@@ -77,10 +77,33 @@ void GroundEstimator::estimate(const pcl::PointCloud<pcl::PointXYZ>& points, con
     }
   }
   fitPlane();
+  normal_z_ = static_cast<float>(1.0 / std::sqrt(1.0 + plane_.a * plane_.a + plane_.b * plane_.b));
+  offset_ = 0.f;
   // Residual of each cell's lowest point: on a tilted cell the lowest z sits on the downhill
   // edge, but its residual to the plane is as small as any other ground point's.
   for (int c : occupied_) residual_[c] = min_z_[c] - static_cast<float>(plane_.height(min_x_[c], min_y_[c]));
   smoothResiduals();
+  removeNoiseBias(points, use_candidates ? candidates : nullptr);
+}
+
+void GroundEstimator::removeNoiseBias(const pcl::PointCloud<pcl::PointXYZ>& points,
+                                      const std::vector<uint8_t>* candidates) {
+  // Cell minima sit in the low tail of the range noise, so the ground so far lies ~2 sigma
+  // too low and every height reads that much too high (a wall's top leaves the band). The
+  // median height of the points near the ground is that bias: remove it. A sample of
+  // every 4th point is enough for a median.
+  offset_ = 0.f;
+  heights_.clear();
+  const float near = static_cast<float>(params_.ground_fit_threshold);
+  for (std::size_t k = 0; k < points.size(); k += 4) {
+    if (candidates && !(*candidates)[k]) continue;
+    const auto& p = points.points[k];
+    const float h = heightAbove(p.x, p.y, p.z);
+    if (std::abs(h) < near) heights_.push_back(h);
+  }
+  if (heights_.size() < 20) return;
+  std::nth_element(heights_.begin(), heights_.begin() + heights_.size() / 2, heights_.end());
+  offset_ = heights_[heights_.size() / 2];
 }
 
 void GroundEstimator::fitPlane() {
@@ -130,30 +153,40 @@ void GroundEstimator::fitPlane() {
 }
 
 void GroundEstimator::smoothResiduals() {
-  // Lowest residual of the 3x3 neighbourhood: the foot of an obstacle whose own cell holds
-  // no ground still finds the ground beside it.
+  // Median of the neighbourhood's ground-like residuals: the foot of an obstacle whose own
+  // cell holds no ground still finds the ground beside it, and, unlike their minimum, the
+  // median does not add the lowest noise of nine cells (which lifted every height ~4 cm).
   const float tol = static_cast<float>(params_.ground_local_tolerance);
+  float near[9];
   for (int c : occupied_) {
     const int i = c % n_, j = c / n_;
-    float m = kInf;
+    int k = 0;
     for (int dj = -1; dj <= 1; ++dj) {
       for (int di = -1; di <= 1; ++di) {
         const int ii = i + di, jj = j + dj;
         if (ii < 0 || jj < 0 || ii >= n_ || jj >= n_) continue;
-        m = std::min(m, residual_[jj * n_ + ii]);
+        const float r = residual_[jj * n_ + ii];
+        if (r <= tol) near[k++] = std::max(r, -tol);  // a pit: clamped
       }
     }
-    // No ground in sight (only obstacle sides): trust the plane. A pit: clamp.
-    scratch_[c] = m > tol ? 0.f : std::max(m, -tol);
+    // No ground in sight (only obstacle sides): trust the plane.
+    if (k == 0) {
+      scratch_[c] = 0.f;
+      continue;
+    }
+    std::nth_element(near, near + k / 2, near + k);
+    scratch_[c] = near[k / 2];
   }
   for (int c : occupied_) residual_[c] = scratch_[c];
 }
 
 float GroundEstimator::heightAbove(float x, float y, float z) const {
+  // Along the plane's normal, not along z: things stand perpendicular to the ground they
+  // stand on, and a pitched robot sees them leaning (z overstates heights by 1 / cos tilt).
   const float base = z - static_cast<float>(plane_.height(x, y));
   const int c = cellIndex(x, y);
-  if (c < 0 || residual_[c] == kInf) return base;
-  return base - residual_[c];
+  const float local = c < 0 || residual_[c] == kInf ? 0.f : residual_[c];
+  return (base - local) * normal_z_ - offset_;
 }
 
 }  // namespace coverage_nav

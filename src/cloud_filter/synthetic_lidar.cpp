@@ -38,6 +38,24 @@ float rayWalls(const Eigen::Vector3f& o, const Eigen::Vector3f& d, const Scene& 
   return (o.z() + t * d.z()) <= s.wall_height ? t : kInf;
 }
 
+// Distance along the ray to the ground (flat, then the optional ramp rising along +x).
+float rayGround(const Eigen::Vector3f& o, const Eigen::Vector3f& d, const Scene& s) {
+  float t = kInf;
+  if (d.z() < 0.f) {
+    const float tf = -o.z() / d.z();
+    if (s.ramp_deg <= 0.f || o.x() + tf * d.x() <= s.ramp_start) t = tf;
+  }
+  if (s.ramp_deg > 0.f) {  // plane z = k (x - x0) for x > x0
+    const float k = std::tan(s.ramp_deg * float(M_PI) / 180.f);
+    const float den = d.z() - k * d.x();
+    if (std::abs(den) > 1e-9f) {
+      const float tr = (k * (o.x() - s.ramp_start) - o.z()) / den;
+      if (tr > 0.f && o.x() + tr * d.x() > s.ramp_start) t = std::min(t, tr);
+    }
+  }
+  return t;
+}
+
 }  // namespace
 
 Scene defaultScene(int channels, int columns) {
@@ -75,7 +93,7 @@ Scan render(const Scene& s) {
       auto consider = [&](float tt, uint8_t l) {
         if (tt < t) { t = tt; label = l; }
       };
-      if (d.z() < 0.f) consider(-o.z() / d.z(), kGround);
+      consider(rayGround(o, d, s), kGround);
       consider(rayWalls(o, d, s), kWall);
       for (const auto& b : s.boxes) consider(rayBox(o, d, b), kObstacle);
       const float tb = rayBox(o, d, s.body);
@@ -98,7 +116,7 @@ Scan render(const Scene& s) {
       p.y = t * d.y();
       p.z = t * d.z();
       out.label[idx] = label;
-      out.height[idx] = o.z() + p.z;
+      out.height[idx] = o.z() + p.z - s.groundAt(p.x, p.y);
     }
   }
   return out;

@@ -363,3 +363,22 @@ TEST(CloudIo, RandomMalformedMessagesAreRefusedOrReadNeverOverrun) {
     }
   }
 }
+
+// Known limit, kept as the target of future work: one ground plane per cloud plus local
+// minima within ground_local_tolerance cannot follow a ramp that starts ahead of the robot
+// (a 12 deg ramp 5 m ahead leaks ~15 % of /points_2d). Growing the residual grid outwards
+// with a slope allowance fixes the ramp (0.1 %) but, across the unseen ground between far
+// rings, climbs onto far walls; bounding that gap brings the ramp back to ~4 %.
+TEST(CloudFilter, DISABLED_FollowsARampThatStartsAhead) {
+  syn::Scene scene = syn::defaultScene(32, 512);
+  scene.ramp_deg = 12.f;
+  scene.ramp_start = 5.f;
+  scene.wall_height = 5.f;  // walls still stand above the ramp's top
+  syn::Scan scan = syn::render(scene);
+  CloudFilter filter;
+  Cloud obstacles, flat;
+  filter.filter(scan.cloud, sensorMount(), obstacles, flat);
+  const Figures f = score(scan, sensorMount(), filter.params(), obstacles, flat);
+  EXPECT_GE(f.kept, 0.99);
+  EXPECT_LE(f.leak, 0.005);
+}
