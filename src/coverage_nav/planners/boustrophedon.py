@@ -155,9 +155,9 @@ def plan(problem: CoverageProblem) -> CoveragePlan:
     t0 = time.perf_counter()
     prep = common.prepare(problem)
     angle = prep.param("angle", None)
-    angle = common.dominant_direction(prep.reachable) if angle is None else float(angle)
-    frame = common.RotatedFrame(prep.reachable.shape, angle)
-    cells = decompose(frame.mask(prep.reachable))
+    angle = common.dominant_direction(prep.useful) if angle is None else float(angle)
+    frame = common.RotatedFrame(prep.useful.shape, angle)
+    cells = decompose(frame.mask(prep.useful))
     r_draw = max(prep.rc_px - 1.0, 1.0)        # disc radius that is surely drawn
     spacing = min(prep.param("lane_spacing", LANE_SPACING) * prep.rc_px, 1.9 * r_draw)
     step = max(2.0 * math.sqrt(max(r_draw ** 2 - (spacing / 2.0) ** 2, 0.25)), 1.0)

@@ -81,6 +81,8 @@ class PreparedArea:
             ``keep_inside_area``.
         reachable: the 8-connected component of ``cspace`` that holds the start.
         coverable: target cells that a disc of coverage_radius at some reachable cell covers.
+        useful (property): reachable cells whose disc covers some coverable cell: where a
+            pose can do any good; all of ``reachable`` unless the problem has a target.
         start_rc: (row, col) start cell (moved into ``reachable`` if needed).
         start_yaw: rad.
         rc_px, robot_px: coverage and robot radius in pixels.
@@ -101,6 +103,17 @@ class PreparedArea:
     warnings: list = field(default_factory=list)
     _nearest: object = field(default=None, repr=False)
     _mcp: object = field(default=None, repr=False)
+    _useful: object = field(default=None, repr=False)
+
+    @property
+    def useful(self) -> np.ndarray:
+        if self._useful is None:
+            if self.problem.target is None:
+                self._useful = self.reachable
+            else:       # a re-plan: poses only where their disc reaches what is left
+                near = cv2.dilate(self.coverable.astype(np.uint8), disc_kernel(self.rc_px))
+                self._useful = self.reachable & near.astype(bool)
+        return self._useful
 
     @property
     def resolution(self) -> float:
@@ -581,10 +594,11 @@ def _stamp_local(prep, pose, box) -> np.ndarray:
 
 
 def boundary_poses(prep: PreparedArea, spacing_px: float) -> list:
-    """Poses along the border of the reachable space (one (K, 2) (row, col) array per
-    outline, outer outlines and holes alike), about ``spacing_px`` apart along the outline:
-    wall-hugging passes that cover the strips lanes and grid cells leave at the walls."""
-    contours, _ = cv2.findContours(prep.reachable.astype(np.uint8), cv2.RETR_LIST,
+    """Poses along the border of the useful reachable space (one (K, 2) (row, col) array
+    per outline, outer outlines and holes alike), about ``spacing_px`` apart along the
+    outline: wall-hugging passes that cover the strips lanes and grid cells leave at the
+    walls (only where the outline is the reachable space's own border, not a cut)."""
+    contours, _ = cv2.findContours(prep.useful.astype(np.uint8), cv2.RETR_LIST,
                                    cv2.CHAIN_APPROX_NONE)
     out = []
     for cnt in contours:

@@ -226,14 +226,14 @@ def plan(problem: CoverageProblem) -> CoveragePlan:
     omega = max(1.0, 2.0 * rc * (1.0 - overlap))
     spacing = max(1.0, float(prep.param("pose_spacing", POSE_SPACING)) * rc)
 
-    dist = walks.clearance(prep.reachable)
-    labels, n_cells = voronoi_cells(prep.reachable, dist,
+    dist = walks.clearance(prep.useful)
+    labels, n_cells = voronoi_cells(prep.useful, dist,
                                     float(prep.param("narrow_passage", NARROW_PASSAGE)) * rc)
     doors = critical_points(labels, dist)
     # distance to the cell's own border: walls, and the Voronoi borders to other cells
-    cell_dist = walks.clearance(prep.reachable & ~cell_borders(labels))
+    cell_dist = walks.clearance(prep.useful & ~cell_borders(labels))
     omega_cell = cell_levels(cell_dist, labels, n_cells, omega, rc * (1.0 - overlap))
-    loops = contour_loops(cell_dist, labels, omega_cell, spacing, prep.reachable)
+    loops = contour_loops(cell_dist, labels, omega_cell, spacing, prep.useful)
 
     start_cell = int(labels[prep.start_rc])
     first = start_cell if start_cell in loops else min(loops)
