@@ -366,9 +366,9 @@ TEST(CloudIo, RandomMalformedMessagesAreRefusedOrReadNeverOverrun) {
 
 // Known limit, kept as the target of future work: one ground plane per cloud plus local
 // minima within ground_local_tolerance cannot follow a ramp that starts ahead of the robot
-// (a 12 deg ramp 5 m ahead leaks ~15 % of /points_2d). Growing the residual grid outwards
-// with a slope allowance fixes the ramp (0.1 %) but, across the unseen ground between far
-// rings, climbs onto far walls; bounding that gap brings the ramp back to ~4 %.
+// (ramp 5 m ahead: 8 deg leaks 8 %, 12 deg 15 % of /points_2d). A prototype growing the
+// residual grid outwards with a slope allowance (capped over unseen ground, else it climbs
+// onto far walls) gave 0.5 % and 4 %, but lost 1 % of the walls of tilted clouds: not yet.
 TEST(CloudFilter, DISABLED_FollowsARampThatStartsAhead) {
   syn::Scene scene = syn::defaultScene(32, 512);
   scene.ramp_deg = 12.f;
