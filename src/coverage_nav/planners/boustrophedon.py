@@ -24,7 +24,7 @@ Steps:
          on the border lanes and passes poses are closer, so the scallops between discs
          stay within WALL_DEPTH of the wall.
     VI.  back to the map frame, gap filling, via points around obstacles between cells,
-         yaw - common.finish_plan
+         yaw - finish.finish_plan
 
 Parameters (problem.params): ``lane_spacing`` (× r_c, default 1.4), ``angle`` (rad, lane
 direction; default from the map).
@@ -35,7 +35,7 @@ import math
 import time
 
 import numpy as np
-from coverage_nav.planners import common, tsp
+from coverage_nav.planners import common, finish, tsp
 from coverage_nav.planners.base import CoveragePlan, CoverageProblem
 
 NAME = "boustrophedon"
@@ -175,4 +175,4 @@ def plan(problem: CoverageProblem) -> CoveragePlan:
     keep = np.r_[True, np.any(np.diff(rc, axis=0) != 0, axis=1)]   # drop repeated points
     diag = {"cells": len(cells), "angle_deg": math.degrees(angle),
             "lane_spacing_m": spacing * prep.resolution, "pose_step_m": step * prep.resolution}
-    return common.finish_plan(prep, rc[keep], NAME, t0, diag)
+    return finish.finish_plan(prep, rc[keep], NAME, t0, diag)

@@ -24,7 +24,7 @@ Steps:
     VI.  what the contours miss - the ridge left at a cell's centre, the corners the
          outer contour cannot reach, the scallops between poses - gets extra poses from
          the wall outline and the uncovered pixels (walks.add_covering_poses); then
-         common.finish_plan (gap filling, via points, yaw)
+         finish.finish_plan (gap filling, via points, yaw)
 
 The paper's version covered 62.7 %: its poses were too sparse and it had no step VI.
 
@@ -44,7 +44,7 @@ import cv2
 import numpy as np
 from scipy import ndimage
 
-from coverage_nav.planners import common, walks
+from coverage_nav.planners import common, finish, walks
 from coverage_nav.planners.base import CoveragePlan, CoverageProblem
 
 NAME = "contour_lines"
@@ -262,4 +262,4 @@ def plan(problem: CoverageProblem) -> CoveragePlan:
             "levels": int(max((lv for ls in loops.values() for lv, _ in ls), default=-1) + 1),
             "extra_poses": extra,
             "omega_m": [round(float(w) * prep.resolution, 3) for w in omega_cell[1:]]}
-    return common.finish_plan(prep, walks.link_all(prep, seq, dist), NAME, t0, diag)
+    return finish.finish_plan(prep, walks.link_all(prep, seq, dist), NAME, t0, diag)

@@ -12,7 +12,7 @@ Steps:
     II.  target cells: the coverable pixels grouped in small square blocks (side ~ r_c/4);
          a pose covers a block when its disc covers every coverable pixel of it
     III. candidate poses: reachable pixels on a lattice (spacing ~ r_c/2) plus poses along
-         the walls of the reachable space - common.boundary_poses
+         the walls of the reachable space - finish.boundary_poses
     IV.  set cover as an integer programme:  min Σ x_j  s.t.  A x ≥ 1,  x ∈ {0, 1}
          (A[i, j] = 1 when candidate j covers block i): exactly by HiGHS
          (scipy.optimize.milp) for small problems (re-planning leftovers); for whole rooms,
@@ -20,7 +20,7 @@ Steps:
          rounded by an LP-weighted greedy; the plain greedy cover beyond 3000 candidates,
          and never worse than it
     V.   visit order: TSP path from the start over geodesic distances - tsp.solve_path
-    VI.  gap filling, via points around obstacles, yaw - common.finish_plan
+    VI.  gap filling, via points around obstacles, yaw - finish.finish_plan
 
 Parameters (problem.params): ``block_size`` (× r_c, default 0.25), ``candidate_spacing``
 (× r_c, default 0.5), ``milp_max_candidates`` (default 300), ``lp_max_candidates`` (default 3000),
@@ -34,7 +34,7 @@ import numpy as np
 from scipy.optimize import Bounds, LinearConstraint, linprog, milp
 from scipy.sparse import csr_matrix
 
-from coverage_nav.planners import common, tsp
+from coverage_nav.planners import common, finish, tsp
 from coverage_nav.planners.base import CoveragePlan, CoverageProblem
 
 NAME = "convex_sensor_placement"
@@ -52,7 +52,7 @@ def candidates(prep: common.PreparedArea, spacing: float) -> np.ndarray:
     step = max(1, int(round(spacing)))
     lattice = np.zeros_like(prep.reachable)
     lattice[step // 2::step, step // 2::step] = True
-    pts = [np.argwhere(lattice & prep.reachable)] + common.boundary_poses(prep, step)
+    pts = [np.argwhere(lattice & prep.reachable)] + finish.boundary_poses(prep, step)
     return np.unique(np.vstack(pts), axis=0)
 
 
@@ -193,4 +193,4 @@ def plan(problem: CoverageProblem) -> CoveragePlan:
     diag = {"candidates": int(len(cand)), "blocks": n_blocks, "blocks_in_ilp": int(a.shape[0]),
             "placements": int(len(chosen)), "solver": how,
             "tour_length_m": info["length"] * res, "nn_tour_length_m": info["nn_length"] * res}
-    return common.finish_plan(prep, nodes[order], NAME, t0, diag)
+    return finish.finish_plan(prep, nodes[order], NAME, t0, diag)

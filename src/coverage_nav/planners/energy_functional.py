@@ -15,7 +15,7 @@ so it prefers straight moves along what is already covered (and, with ``walls_at
 along walls: cells that cannot be entered count as part of L, which makes the walk hug the
 boundary instead of leaving stripes behind). When no neighbour is left unvisited it jumps
 along the shortest collision-free path to the nearest unvisited cell. The walk ends when
-every cell is visited; ``common.finish_plan`` then adds poses for the last uncovered
+every cell is visited; ``finish.finish_plan`` then adds poses for the last uncovered
 fringes and via points around obstacles.
 
 Parameters (problem.params):
@@ -31,9 +31,8 @@ import time
 import numpy as np
 from scipy import ndimage
 
-from coverage_nav.planners import common
+from coverage_nav.planners import common, finish, walks
 from coverage_nav.planners.base import CoveragePlan, CoverageProblem
-from coverage_nav.planners import walks
 from coverage_nav.planners.walks import DIRECTIONS, HEADINGS, CellGraph, wrap_angle
 
 NAME = "energy_functional"
@@ -128,4 +127,4 @@ def plan(problem: CoverageProblem) -> CoveragePlan:
                                          prep.param("fill_goal", common.FILL_GOAL), graph.clear)
     diag = {"cells": int(len(grid.cells)), "cell_px": grid.cell_px,
             "revisits": int(len(order) - len(set(order))), "wall_poses": wall}
-    return common.finish_plan(prep, walks.link_all(prep, seq, graph.clear), NAME, t0, diag)
+    return finish.finish_plan(prep, walks.link_all(prep, seq, graph.clear), NAME, t0, diag)

@@ -11,10 +11,10 @@ Steps:
          cell centre covers the whole cell; one pose per cell with coverable pixels,
          the reachable pixel nearest the centre - common.WorkingGrid
     III. wall passes: poses along the border of the reachable space, which cover the
-         strips that cells cut by walls leave - common.boundary_poses
+         strips that cells cut by walls leave - finish.boundary_poses
     IV.  geodesic distance matrix (A*-like, on the configuration space) between the start
          and all poses; TSP path from the start: nearest neighbour + 2-opt + Or-opt
-    V.   gap filling, via points around obstacles, yaw - common.finish_plan
+    V.   gap filling, via points around obstacles, yaw - finish.finish_plan
 
 Parameters (problem.params): ``cell_size`` (m, default from r_c), ``wall_spacing``
 (× r_c between wall-pass poses, default 0.5), ``tsp_time_limit`` (s, default 1.0).
@@ -25,7 +25,7 @@ import time
 
 import numpy as np
 
-from coverage_nav.planners import common, tsp
+from coverage_nav.planners import common, finish, tsp
 from coverage_nav.planners.base import CoveragePlan, CoverageProblem
 
 NAME = "grid_tsp"
@@ -36,7 +36,7 @@ def grid_poses(prep: common.PreparedArea) -> tuple:
     """Cell poses plus wall-pass poses (duplicates removed), and the cell side in px."""
     size = prep.param("cell_size", None)
     grid = common.WorkingGrid(prep, None if size is None else max(1, int(size / prep.resolution)))
-    walls = common.boundary_poses(prep, prep.param("wall_spacing", WALL_SPACING) * prep.rc_px)
+    walls = finish.boundary_poses(prep, prep.param("wall_spacing", WALL_SPACING) * prep.rc_px)
     pts = np.vstack([grid.poses] + walls)
     return np.unique(pts, axis=0), grid.cell_px
 
@@ -54,4 +54,4 @@ def plan(problem: CoverageProblem) -> CoveragePlan:
     diag = {"cells": int(len(poses)), "cell_size_m": cell_px * res,
             "tour_length_m": info["length"] * res, "nn_tour_length_m": info["nn_length"] * res,
             "tsp_passes": info["passes"]}
-    return common.finish_plan(prep, nodes[order], NAME, t0, diag)
+    return finish.finish_plan(prep, nodes[order], NAME, t0, diag)

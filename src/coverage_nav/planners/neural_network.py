@@ -26,7 +26,7 @@ where Δθ_j is the turn needed to head to neighbour j. Covered cells may be rev
 long as the activity leads uphill; at a dead end (no uncovered neighbour and no neighbour
 more active than the current cell) the robot takes the shortest path to the nearest
 uncovered cell. The walk stops when every cell is covered; wall passes and
-``common.finish_plan`` add the last fringe poses, via points and yaws.
+``finish.finish_plan`` add the last fringe poses, via points and yaws.
 
 Parameters (problem.params):
     nn_A (1/s, default 10): passive decay rate A.
@@ -49,7 +49,7 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
-from coverage_nav.planners import common, walks
+from coverage_nav.planners import common, finish, walks
 from coverage_nav.planners.base import CoveragePlan, CoverageProblem
 from coverage_nav.planners.walks import HEADINGS, CellGraph, wrap_angle
 
@@ -148,4 +148,4 @@ def plan(problem: CoverageProblem) -> CoveragePlan:
                                          prep.param("fill_goal", common.FILL_GOAL), graph.clear)
     diag = {"cells": int(len(grid.cells)), "cell_px": grid.cell_px,
             "revisits": int(len(order) - len(set(order))), "wall_poses": wall}
-    return common.finish_plan(prep, walks.link_all(prep, seq, graph.clear), NAME, t0, diag)
+    return finish.finish_plan(prep, walks.link_all(prep, seq, graph.clear), NAME, t0, diag)

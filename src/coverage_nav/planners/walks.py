@@ -13,7 +13,7 @@ what a walk leaves (wall passes, inner points), and cheap collision-free links.
 Why the extra poses: one pose per cell leaves scallops along walls (a disc whose centre
 is r_c from a wall touches it in one point) and at convex corners; the coverable pixels
 there are reachable only from the outline of the configuration space, so candidates on
-that outline (``common.boundary_poses``) cover them with a few poses.
+that outline (``finish.boundary_poses``) cover them with a few poses.
 """
 from __future__ import annotations
 
@@ -28,7 +28,7 @@ from scipy.spatial import cKDTree
 from skimage.graph import MCP_Geometric
 from scipy.sparse.csgraph import dijkstra
 
-from coverage_nav.planners import common
+from coverage_nav.planners import common, finish
 
 # (d_row, d_col) lattice steps, counter-clockwise from +x; rows grow with y, so the
 # heading of a step is atan2(d_row, d_col) in the map frame too
@@ -281,7 +281,7 @@ def _candidates(prep, left, inner: bool) -> np.ndarray:
 
 def _outline_near(prep, left) -> np.ndarray:
     """Outline pixels of the reachable space within r_c + 1 px of an uncovered pixel."""
-    outline = np.vstack(common.boundary_poses(prep, 1.0))
+    outline = np.vstack(finish.boundary_poses(prep, 1.0))
     todo = np.argwhere(left)
     if len(todo) == 0:
         return outline[:0]
@@ -293,14 +293,14 @@ def wall_candidates(prep: common.PreparedArea) -> np.ndarray:
     """Poses along the outline of the reachable space, WALL_SPACING·r_c apart (param
     ``wall_spacing``)."""
     spacing = max(1.0, prep.param("wall_spacing", WALL_SPACING) * prep.rc_px)
-    return np.vstack(common.boundary_poses(prep, spacing))
+    return np.vstack(finish.boundary_poses(prep, spacing))
 
 
 
 def via_points(prep: common.PreparedArea, a, b, vias, clear=None) -> list | None:
     """The shortest detour a -> [v1 [, v2]] -> b through at most two of ``vias`` (doors,
     say) whose every leg is a straight collision-free segment: [] when a -> b is free
-    already, None when no such detour exists (common.connect then plans one)."""
+    already, None when no such detour exists (finish.connect then plans one)."""
     a, b = np.asarray(a, float), np.asarray(b, float)
     mask = prep.reachable
     if segments_free(mask, [a], [b], clear)[0]:
@@ -382,7 +382,7 @@ class CoarseRouter:
 
 def link_all(prep: common.PreparedArea, seq, clear=None) -> np.ndarray:
     """``seq`` with via points (CoarseRouter) wherever the straight segment between two
-    consecutive poses is cut; what the router cannot link is left to common.connect."""
+    consecutive poses is cut; what the router cannot link is left to finish.connect."""
     seq = np.reshape(np.asarray(seq, int), (-1, 2))
     if len(seq) < 2:
         return seq

@@ -1,0 +1,207 @@
+"""Finishing a planner's pose sequence (the last step of every planner).
+
+    fill_gaps(prep, rc_seq)
+        greedy extra poses for coverable pixels a sequence misses (largest pieces first,
+        up to the ``fill_goal`` fraction), inserted where they lengthen the tour least.
+    boundary_poses(prep, spacing_px)
+        wall-hugging poses along each outline of the useful reachable space.
+    connect(prep, rc_seq)
+        via points so that consecutive poses are joined by straight collision-free segments.
+    assign_yaw(xy)
+        heading of each pose towards the next one.
+    finish_plan(prep, rc_seq, algorithm, t0, diagnostics)
+        gap filling, connection, yaw, timing -> CoveragePlan.
+
+Pixel coordinates are (row, col) as in common.py.
+"""
+from __future__ import annotations
+
+import math
+import time
+
+import cv2
+import numpy as np
+from scipy import ndimage
+
+from coverage_nav.coverage import CoverageFootprint, stamp
+from coverage_nav.gridmap import GridMap
+from coverage_nav.planners.base import CoveragePlan
+from coverage_nav.planners.common import (CONNECT, FILL_GAPS, FILL_GOAL, FILL_MIN_GAIN, MAX_GAP_POSES, PreparedArea, disc_kernel, segment_free, shortest_path, simplify_path, uncovered_mask)
+
+
+def _cheapest_insert(seq: list, p) -> int:
+    """Index at which inserting p into the open path seq adds the least Euclidean length."""
+    if not seq:
+        return 0
+    arr = np.asarray(seq, float)
+    p = np.asarray(p, float)
+    to_p = np.hypot(*(arr - p).T)
+    step = np.hypot(*np.diff(arr, axis=0).T) if len(arr) > 1 else np.zeros(0)
+    inner = to_p[:-1] + to_p[1:] - step                 # between k and k+1
+    best = int(np.argmin(inner)) + 1 if len(inner) else 1
+    if len(inner) == 0 or to_p[-1] < inner.min():
+        best = len(seq)                                  # append at the end
+    return best
+
+
+def fill_gaps(prep: PreparedArea, rc_seq, goal: float | None = None) -> tuple:
+    """Add poses until ``goal`` (fraction, param ``fill_goal``) of the coverable pixels is
+    covered. Uncovered pieces are visited largest first; in each, the new pose is the
+    reachable pixel within r_c of its first uncovered pixel that covers the most
+    uncovered pixels, inserted where the path grows least; a pose that would cover less
+    than ``fill_min_gain`` of a disc is not added. Returns (sequence, added)."""
+    goal = prep.param("fill_goal", FILL_GOAL) if goal is None else goal
+    seq = [tuple(int(v) for v in p) for p in np.reshape(rc_seq, (-1, 2))]
+    left = uncovered_mask(prep, seq).astype(np.uint8)
+    allowed = int((1.0 - goal) * prep.coverable.sum())
+    ker = disc_kernel(prep.rc_px)
+    fkernel, ckernel = ker.astype(np.float32), ker[::-1, ::-1].copy()
+    k = ker.shape[0] // 2
+    min_gain = math.floor(prep.param("fill_min_gain", FILL_MIN_GAIN) * ker.sum())
+    h, w = left.shape
+    labels, _ = ndimage.label(left, structure=np.ones((3, 3)))
+    pieces = ndimage.find_objects(labels)
+    sizes = np.bincount(labels.ravel())[1:]
+    # gains only fall as poses are added: the first gain map bounds them all from above
+    bound = cv2.filter2D(left.astype(np.float32), -1, fkernel, borderType=cv2.BORDER_CONSTANT)
+    missing, added = int(left.sum()), 0
+    for lab in np.argsort(-sizes, kind="stable") + 1:
+        if missing <= allowed or added >= MAX_GAP_POSES or sizes[lab - 1] < max(min_gain, 1):
+            break               # sorted by size: every piece left is a sliver
+        sl = pieces[lab - 1]
+        rr, cc = np.nonzero(labels[sl] == lab)
+        for r, c in zip(rr + sl[0].start, cc + sl[1].start):
+            if not left[r, c]:
+                continue                # covered by an earlier gap pose
+            box = (max(r - 2 * k, 0), min(r + 2 * k + 1, h), max(c - 2 * k, 0), min(c + 2 * k + 1, w))
+            r0, r1, c0, c1 = box
+            # candidates: reachable p whose disc holds q = (r, c), i.e. q - p in the kernel
+            cand = _window(ckernel, (r - r0, c - c0), (r1 - r0, c1 - c0)) & prep.reachable[r0:r1, c0:c1]
+            if not cand.any() or bound[r0:r1, c0:c1][cand].max() < min_gain:
+                left[r, c] = 0      # no pose here can be worth it (or none exists)
+                continue
+            # gain[p] = uncovered pixels a disc at p covers (stamp offsets, correlation)
+            gain = cv2.filter2D(left[r0:r1, c0:c1].astype(np.float32), -1, fkernel,
+                                borderType=cv2.BORDER_CONSTANT)
+            _tighten(bound, gain, box, k, left.shape)
+            best = np.unravel_index(int(np.argmax(np.where(cand, gain, -1))), gain.shape)
+            pose = (int(best[0] + r0), int(best[1] + c0))
+            before = int(left[r0:r1, c0:c1].sum())
+            left[r0:r1, c0:c1][_stamp_local(prep, pose, box) > 0] = 0
+            if gain[best] < min_gain:
+                continue    # a sliver not worth a pose: counted as handled, left uncovered
+            seq.insert(_cheapest_insert(seq, pose), pose)
+            missing -= before - int(left[r0:r1, c0:c1].sum())
+            added += 1
+            if missing <= allowed or added >= MAX_GAP_POSES:
+                break
+    return seq, added
+
+
+def _tighten(bound, gain, box, k, shape) -> None:
+    """Copy the exact gains of a box into the bound map where the filter saw the whole
+    disc (k from the box's inner edges; the map's own edges are exact)."""
+    r0, r1, c0, c1 = box
+    a0 = r0 if r0 == 0 else r0 + k
+    a1 = r1 if r1 == shape[0] else r1 - k
+    b0 = c0 if c0 == 0 else c0 + k
+    b1 = c1 if c1 == shape[1] else c1 - k
+    if a1 > a0 and b1 > b0:
+        bound[a0:a1, b0:b1] = gain[a0 - r0:a1 - r0, b0 - c0:b1 - c0]
+
+
+def _window(ker: np.ndarray, centre, shape) -> np.ndarray:
+    """Bool array of ``shape`` holding ``ker`` centred at ``centre`` (clipped)."""
+    out = np.zeros(shape, bool)
+    k = ker.shape[0] // 2
+    r, c = centre
+    rr0, cc0 = max(r - k, 0), max(c - k, 0)
+    rr1, cc1 = min(r + k + 1, shape[0]), min(c + k + 1, shape[1])
+    out[rr0:rr1, cc0:cc1] = ker[rr0 - r + k:rr1 - r + k, cc0 - c + k:cc1 - c + k].astype(bool)
+    return out
+
+
+def _stamp_local(prep, pose, box) -> np.ndarray:
+    """The disc stamp of ``pose`` inside ``box`` = (r0, r1, c0, c1), drawn on the box only."""
+    r0, r1, c0, c1 = box
+    grid = prep.grid
+    sub = GridMap(np.zeros((r1 - r0, c1 - c0), np.int8), grid.resolution,
+                  (grid.origin[0] + c0 * grid.resolution, grid.origin[1] + r0 * grid.resolution, 0.0))
+    m = np.zeros((r1 - r0, c1 - c0), np.uint8)
+    x, y = prep.to_world([pose])[0]
+    stamp(m, sub, CoverageFootprint(radius=prep.problem.coverage_radius), x, y)
+    return m
+
+
+def boundary_poses(prep: PreparedArea, spacing_px: float) -> list:
+    """Poses along the border of the useful reachable space (one (K, 2) (row, col) array
+    per outline, outer outlines and holes alike), about ``spacing_px`` apart along the
+    outline: wall-hugging passes that cover the strips lanes and grid cells leave at the
+    walls (only where the outline is the reachable space's own border, not a cut)."""
+    contours, _ = cv2.findContours(prep.useful.astype(np.uint8), cv2.RETR_LIST,
+                                   cv2.CHAIN_APPROX_NONE)
+    out = []
+    for cnt in contours:
+        pts = cnt.reshape(-1, 2)[:, ::-1]                   # (x, y) -> (row, col)
+        if len(pts) < 2:
+            out.append(pts.astype(int))
+            continue
+        step = np.hypot(*np.diff(np.vstack([pts, pts[:1]]), axis=0).T)
+        arc = np.r_[0.0, np.cumsum(step)[:-1]]
+        n = max(1, int(round(arc[-1] / spacing_px)))
+        keep = np.searchsorted(arc, np.linspace(0.0, arc[-1], n, endpoint=False))
+        out.append(pts[np.unique(keep)].astype(int))
+    return out
+
+
+def connect(prep: PreparedArea, rc_seq) -> tuple:
+    """Insert via points (a simplified shortest path) wherever the straight segment between
+    consecutive poses leaves the reachable space. Returns (sequence, number of detours)."""
+    seq = np.reshape(np.asarray(rc_seq, int), (-1, 2))
+    out, detours = [seq[0]] if len(seq) else [], 0
+    for a, b in zip(seq[:-1], seq[1:]):
+        if not segment_free(prep, a, b):
+            path = simplify_path(prep.reachable, shortest_path(prep, a, b))
+            out.extend(path[1:-1])
+            detours += 1
+        out.append(b)
+    return np.asarray(out, int).reshape(-1, 2), detours
+
+
+def assign_yaw(xy, start_yaw: float = 0.0) -> np.ndarray:
+    """Yaw of each pose = direction to the next pose (the last keeps the previous one's);
+    a pose that coincides with the next inherits the previous yaw."""
+    xy = np.asarray(xy, float).reshape(-1, 2)
+    yaw = np.full(len(xy), float(start_yaw))
+    if len(xy) < 2:
+        return yaw
+    d = np.diff(xy, axis=0)
+    step = np.hypot(d[:, 0], d[:, 1])
+    prev = float(start_yaw)
+    for i in range(len(d)):
+        if step[i] > 1e-9:
+            prev = math.atan2(d[i, 1], d[i, 0])
+        yaw[i] = prev
+    yaw[-1] = prev
+    return yaw
+
+
+def finish_plan(prep: PreparedArea, rc_seq, algorithm: str, t0: float,
+                diagnostics: dict | None = None) -> CoveragePlan:
+    """Pose sequence (row, col) -> CoveragePlan: fill coverage gaps (param ``fill_gaps``),
+    add via points (param ``connect``), set yaws, time the call from ``t0``
+    (time.perf_counter() taken before ``prepare``)."""
+    diag = dict(diagnostics or {})
+    seq = np.reshape(np.asarray(rc_seq, int), (-1, 2))
+    diag["algorithm_poses"] = int(len(seq))
+    if prep.param("fill_gaps", FILL_GAPS):
+        seq, diag["gap_poses"] = fill_gaps(prep, seq)
+    if prep.param("connect", CONNECT) and len(seq) > 1:
+        seq, diag["detours"] = connect(prep, seq)
+    seq = np.reshape(np.asarray(seq, int), (-1, 2))
+    xy = prep.to_world(seq)
+    poses = np.c_[xy, assign_yaw(xy, prep.start_yaw)] if len(xy) else np.zeros((0, 3))
+    diag["warnings"] = list(prep.warnings)
+    diag["start_used"] = [float(v) for v in prep.to_world([prep.start_rc])[0]]
+    return CoveragePlan(poses=poses, algorithm=algorithm,
+                        planning_time=time.perf_counter() - t0, diagnostics=diag)
