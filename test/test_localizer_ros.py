@@ -14,19 +14,12 @@ import numpy as np
 import pytest
 
 import localizer_bags as lb
+from rosutil import wait_for
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 RATE = 4.0  # replay speed (x sim time); the filter needs ~1 ms per update
 KIDNAP_AT = 35.0  # s into the synthesised circuit drive
 
-
-def wait_for(predicate, timeout):
-    deadline = time.time() + timeout
-    while time.time() < deadline:
-        if predicate():
-            return True
-        time.sleep(0.05)
-    return False
 
 
 @pytest.fixture(scope="module")
@@ -122,21 +115,16 @@ def test_recovers_from_a_kidnap_within_30_s(ros, synth_bags):
 @pytest.mark.parametrize("world", ["simple", "circuit"])
 def test_tracks_the_recorded_bag(ros, world):
     bag = os.path.join(ROOT, "test", "bags", world + ".bag")
-    if not os.path.exists(bag):
-        pytest.skip(f"{bag} not recorded yet (scripts/record_bag)")
+    assert os.path.exists(bag), f"{bag} is missing (make bags)"
     check_tracking(replay(ros, bag, world, initial=initial_of(bag)), bag)
 
 
-def test_global_localization_converges_in_circuit_within_30_s(ros, synth_bags):
-    recorded = os.path.join(ROOT, "test", "bags", "circuit.bag")
-    bag = recorded if os.path.exists(recorded) else synth_bags["kidnap"]
+def test_global_localization_converges_in_circuit_within_30_s(ros):
+    bag = os.path.join(ROOT, "test", "bags", "circuit.bag")
+    assert os.path.exists(bag), f"{bag} is missing (make bags)"
     rows = replay(ros, bag, "circuit", global_localization=True)
     truth, _ = lb.read_bag_series(bag)
-    if bag != recorded:  # judge the synthesised drive before its kidnap only
-        rows = rows[rows[:, 0] < truth[0, 0] + KIDNAP_AT]
-        settle = settle_time(rows, truth[truth[:, 0] < truth[0, 0] + KIDNAP_AT], 0.25, 0.25)
-    else:
-        settle = settle_time(rows, truth, 0.25, 0.25)
+    settle = settle_time(rows, truth, 0.25, 0.25)
     pos, yaw = lb.errors_against_truth(rows, truth)
     trace = " ".join(f"{t - truth[0, 0]:.0f}s:{p:.2f}/{a:.2f}" for t, p, a in
                      zip(rows[::10, 0], pos[::10], yaw[::10]))

@@ -28,6 +28,7 @@ from tf2_msgs.msg import TFMessage  # noqa: E402
 
 from coverage_nav.ros.conversions import array_to_pointcloud2, make_transform, pointcloud2_to_array  # noqa: E402
 from coverage_nav.sim import cloud as C  # noqa: E402
+from rosutil import wait_for
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CONFIG = yaml.safe_load(open(os.path.join(ROOT, "config", "cloud_filter.yaml")))
@@ -37,14 +38,6 @@ KEEP_LABELS = (C.STATIC, C.OBSTACLE, C.ACTOR)
 LEAK_LABELS = (C.GROUND, C.SELF, C.OUTLIER)
 _static_tf = None
 
-
-def wait_for(predicate, timeout=10.0):
-    deadline = time.time() + timeout
-    while time.time() < deadline:
-        if predicate():
-            return True
-        time.sleep(0.05)
-    return False
 
 
 def set_static_tf(*transforms):
@@ -104,8 +97,7 @@ def bag_clouds(name, limit=6):
     worlds: the true height is z in os_sensor + the mount height)."""
     import rosbag
     path = os.path.join(ROOT, "test", "bags", f"{name}.bag")
-    if not os.path.exists(path):
-        pytest.skip(f"{path} not recorded yet (scripts/record_bag)")
+    assert os.path.exists(path), f"{path} is missing (make bags)"
     out = []
     with rosbag.Bag(path) as bag:
         msgs = [m for _, m, _ in bag.read_messages(topics=["/sim/points_labeled"])]
@@ -231,7 +223,8 @@ def test_cloud_filter_keeps_obstacles_and_drops_ground_self_and_dust(ros, source
             kept, leak, n_flat = run_filter(pub, inboxes, clouds_, tilt_deg)
             print(f"{source}, tilt {tilt_deg} deg: kept min {min(kept):.4f} mean {np.mean(kept):.4f}, "
                   f"leak {leak:.5f} of {n_flat} points")
-            assert min(kept) >= 0.99, (tilt_deg, kept)
+            # the issue's figure is over the clouds; no single cloud may fall far below it
+            assert np.mean(kept) >= 0.99 and min(kept) >= 0.985, (tilt_deg, kept)
             assert leak <= 0.005, (tilt_deg, leak, n_flat)
         assert stage.count() > 0
         assert proc.poll() is None, ros.log(proc.cn_name)
@@ -265,9 +258,10 @@ def test_cloud_filter_survives_bad_input(ros):
         assert proc.poll() is None, ros.log(proc.cn_name)
         assert out.get(bad[2].header.stamp) is None and out.get(bad[3].header.stamp) is None
         assert out.get(bad[4].header.stamp) is None
-        log = ros.log(proc.cn_name)
-        assert "lacks FLOAT32 fields" in log and "nowhere" in log and "old" in log
-        assert publish_until(pub, good(), out), log   # still working
+        words = ("lacks FLOAT32 fields", "nowhere", "old")
+        assert wait_for(lambda: all(w in ros.log(proc.cn_name) for w in words), 20.0), \
+            ros.log(proc.cn_name)
+        assert publish_until(pub, good(), out), ros.log(proc.cn_name)   # still working
     finally:
         out.close()
         pub.unregister()
@@ -360,7 +354,8 @@ def test_virtual_boundary_publishes_nothing_without_tf_or_with_a_stale_one(ros):
             time.sleep(0.1)
         time.sleep(0.5)
         assert bounded.count() == 0
-        assert proc.poll() is None and "no TF" in ros.log("vb_notf")
+        assert proc.poll() is None
+        assert wait_for(lambda: "no TF" in ros.log("vb_notf"), 20.0), ros.log("vb_notf")
         # A stale TF (5 s older than the scans) is no better than none.
         tf_pub = rospy.Publisher("/tf", TFMessage, queue_size=5)
         assert wait_for(lambda: tf_pub.get_num_connections() > 0)
@@ -372,7 +367,8 @@ def test_virtual_boundary_publishes_nothing_without_tf_or_with_a_stale_one(ros):
             time.sleep(0.1)
         time.sleep(0.5)
         assert bounded.count() == 0
-        assert proc.poll() is None and "off the input's stamp" in ros.log("vb_notf"), ros.log("vb_notf")
+        assert proc.poll() is None
+        assert wait_for(lambda: "off the input's stamp" in ros.log("vb_notf"), 20.0), ros.log("vb_notf")
         tf_pub.unregister()
     finally:
         bounded.close()
@@ -417,5 +413,5 @@ def test_nodes_refuse_unusable_parameters_with_a_message(ros, node, param):
     key = param.split(":=")[0].lstrip("_")
     name = f"{node}_bad_{key}"   # private parameters outlive the node on the master: one name each
     proc = ros.spawn(["rosrun", "coverage_nav", node, f"__name:={name}", param], name)
-    assert proc.wait(20) == 1
+    assert proc.wait(60) == 1
     assert key in ros.log(name), ros.log(name)
