@@ -49,7 +49,7 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
-from coverage_nav.planners import common, finish, walks
+from coverage_nav.planners import common, walks
 from coverage_nav.planners.base import CoveragePlan, CoverageProblem
 from coverage_nav.planners.walks import HEADINGS, CellGraph, wrap_angle
 
@@ -138,14 +138,7 @@ def walk(graph: CellGraph, start: int, start_yaw: float, model: Shunting, c: flo
 def plan(problem: CoverageProblem) -> CoveragePlan:
     t0 = time.perf_counter()
     prep = common.prepare(problem)
-    cell = prep.param("cell_size", None)
-    grid = common.WorkingGrid(prep, None if cell is None else max(1, int(cell / prep.resolution)))
-    graph = CellGraph(prep, grid)
+    grid, graph = walks.cell_lattice(prep)
     order = walk(graph, graph.start_cell(), prep.start_yaw, Shunting.from_params(prep),
                  float(prep.param("nn_c", 0.3)))
-    # wall passes: a few outline poses for the scallops that one pose per cell leaves
-    seq, wall = walks.add_covering_poses(prep, grid.poses[order],
-                                         prep.param("fill_goal", common.FILL_GOAL), graph.clear)
-    diag = {"cells": int(len(grid.cells)), "cell_px": grid.cell_px,
-            "revisits": int(len(order) - len(set(order))), "wall_poses": wall}
-    return finish.finish_plan(prep, walks.link_all(prep, seq, graph.clear), NAME, t0, diag)
+    return walks.finish_walk(prep, grid, graph, order, NAME, t0)

@@ -397,3 +397,22 @@ def link_all(prep: common.PreparedArea, seq, clear=None) -> np.ndarray:
         last = i + 1
     out.extend(seq[last:])
     return np.asarray(out, int).reshape(-1, 2)
+
+
+def cell_lattice(prep: common.PreparedArea) -> tuple:
+    """(WorkingGrid, CellGraph) of the grid-walk planners; ``cell_size`` (m) overrides
+    the working grid's default cell."""
+    cell = prep.param("cell_size", None)
+    grid = common.WorkingGrid(prep, None if cell is None else max(1, int(cell / prep.resolution)))
+    return grid, CellGraph(prep, grid)
+
+
+def finish_walk(prep: common.PreparedArea, grid, graph: CellGraph, order, name: str,
+                t0: float):
+    """A cell walk's plan: wall passes for the scallops one pose per cell leaves, links
+    around obstacles, then common finishing (gap fill, yaw, timing)."""
+    seq, wall = add_covering_poses(prep, grid.poses[order],
+                                   prep.param("fill_goal", common.FILL_GOAL), graph.clear)
+    diag = {"cells": int(len(grid.cells)), "cell_px": grid.cell_px,
+            "revisits": int(len(order) - len(set(order))), "wall_poses": wall}
+    return finish.finish_plan(prep, link_all(prep, seq, graph.clear), name, t0, diag)
