@@ -15,12 +15,20 @@ mission:
   max_replans: 3               # re-plans per sub-area after its first plan
   blocked_wait: 5.0            # s (sim), wait before retrying a pose the navigation refused
   pose_timeout: 60.0           # s (sim), a pose not reached by then fails
-  pass_distance: 0.35          # m, a pose on a straight run counts as reached this near
+  drive_runs: true             # a pass pose's goal is the end of its straight run (the next corner): the robot drives runs at speed
+  pass_distance: 0.5           # m, a pose on a straight run counts as reached this near
   corner_angle: 0.5            # rad, poses where the path turns more are driven to exactly
   skip_new_fraction: 0.03      # 1, a pose adding less than this of its disc is skipped
   min_gap_cells: 12            # cells, smaller uncovered crumbs are not re-planned
   exclude_after_failures: 2    # failed poses over a cell before it leaves later targets
-  robot_radius: 0.42           # m, planner's configuration-space radius (config/coverage_planner.yaml)
+  unstick_distance: 0.5        # m, a robot nearer the area edge after a failed pose is driven straight off it before the retry (move_base finds no command there); 0: off
+  unstick_speed: 0.2           # m/s, that drive
+  unstick_time: 4.0            # s (sim), at most this long
+  robot_radius: 0.55           # m, planner's radius: lanes this far from the area edge (inscribed 0.42 + padding + cells; move_base refuses nearer poses)
+  approach_distance: 1.5      # m, a pose nearer the edge than turn_clearance and farther than this from the robot is approached through a stop turn_clearance off the edge
+  jog_tolerance: 0.08          # m, plan poses off the line of their neighbours by less are dropped (a planner's cell-sized jogs would each be a stop and two turns)
+  rejoin_distance: 0.8         # m, a lane whose end turn moved off the edge goes back to the planned line this far from the turn (a lane along a wall stays on it)
+  turn_clearance: 0.72         # m, poses where the robot turns in place move this far from the area edge (circumscribed 0.58 + padding + cells); 0: off
   coverage_radius: 0.58        # m, r_c (config/robot.yaml)
   planner_timeout: 120.0       # s (wall), a /plan_coverage call taking longer fails
   server_timeout: 10.0         # s (wall), wait this long for the navigation action server

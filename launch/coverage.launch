@@ -13,6 +13,7 @@
   <arg name="initial_pose_a" default="0.0"/>
   <arg name="record" default="true"/>               <!-- mission.bag beside each report -->
   <arg name="report_dir" default=""/>               <!-- "" = results/coverage_mission-<stamp> -->
+  <arg name="lane_spacing" default="1.7"/>          <!-- x r_c between boustrophedon lanes (< 2) -->
 
   <node if="$(eval map != '')" pkg="coverage_nav" type="map_server" name="map_server" args="$(arg map)"/>
 
@@ -25,9 +26,16 @@
   </include>
 
   <include if="$(eval navigation == 'move_base')" file="$(find coverage_nav)/launch/navigation.launch"/>
+  <!-- Mission overrides of the navigation parameters (recovery order, goal tolerance);
+       later settings of a parameter win in roslaunch. -->
+  <rosparam if="$(eval navigation == 'move_base')" ns="move_base" command="load"
+            file="$(find coverage_nav)/config/navigation_mission.yaml"/>
 
   <node pkg="coverage_nav" type="coverage_planner" name="coverage_planner" output="screen">
     <rosparam file="$(find coverage_nav)/config/coverage_planner.yaml" command="load"/>
+    <!-- Missions: boustrophedon lanes 1.7 r_c apart (0.99 m; discs still overlap 0.17 m,
+         more than the path-tracking error), a quarter fewer lanes and turns than 1.4 r_c. -->
+    <param name="params/lane_spacing" value="$(arg lane_spacing)"/>
   </node>
 
   <node pkg="coverage_nav" type="coverage_monitor" name="coverage_monitor" output="screen">

@@ -23,7 +23,11 @@ def make(area=AREA, algorithm="boustrophedon", subarea_size=2.0, world_kw=None,
          planner_answer=None, **config):
     grid = free_grid()
     clock = Clock()
-    cfg = MissionConfig(**{"blocked_wait": 2.0, "pose_timeout": 20.0, **config})
+    # The tree's branches on an ideal robot: poses stay where the planner put them (the
+    # turn room a real robot's in-place turns need is tested in test_mission_cores).
+    cfg = MissionConfig(**{"blocked_wait": 2.0, "pose_timeout": 20.0, "robot_radius": 0.42,
+                           "pass_distance": 0.35, "drive_runs": False,
+                           "turn_clearance": 0.0, **config})
     mission = MissionState(MissionGoal(np.asarray(area, float), algorithm, "move_base", subarea_size),
                            grid, cfg, clock=clock)
     world = FakeWorld(grid, **(world_kw or {}))

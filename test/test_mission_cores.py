@@ -135,9 +135,132 @@ def test_config_yaml_sets_exactly_the_declared_parameters():
     with open(os.path.join(ROOT, "config", "robot.yaml")) as f:
         assert yaml.safe_load(f)["coverage_radius"] == cfg.coverage_radius
     with open(os.path.join(ROOT, "config", "coverage_planner.yaml")) as f:
-        assert yaml.safe_load(f)["robot_radius"] == cfg.robot_radius
+        # The coordinator keeps its poses at least the planner's inscribed radius from walls.
+        assert yaml.safe_load(f)["robot_radius"] <= cfg.robot_radius
 
 
 def test_config_typo_is_refused_by_name():
     with pytest.raises(ValueError, match="blocked_wiat"):
         MissionConfig.from_dict({"blocked_wiat": 2.0})
+
+
+def test_turn_room_moves_corner_poses_off_the_walls_only():
+    from coverage_nav.coordinator.mission import corner_flags, keep_turn_room
+    area = [[0.0, 0.0], [10.0, 0.0], [10.0, 10.0], [0.0, 10.0]]
+    # A lane along the bottom wall, a turn at its end near the right wall, the next lane.
+    poses = np.array([[0.55, 0.55, 0.0], [3.0, 0.55, 0.0], [9.45, 0.55, np.pi / 2],
+                      [9.45, 1.35, np.pi], [5.0, 1.35, np.pi], [5.0, 5.0, 0.0]])
+    corners = corner_flags(poses, 0.5)
+    out = keep_turn_room(poses, corners, area, 0.68)
+    assert np.allclose(out[1], poses[1]) and np.allclose(out[4], poses[4])   # passed: untouched
+    assert np.allclose(out[0, :2], [0.68, 0.68])                             # area corner: both walls
+    assert np.allclose(out[2, :2], [9.32, 0.68])
+    assert np.allclose(out[3, :2], [9.32, 1.35])                             # one wall
+    assert np.allclose(out[5], poses[5])                                     # far from walls
+    assert np.allclose(out[:, 2], poses[:, 2])                                # headings as planned
+    # Clockwise polygons and clearance 0 too.
+    assert np.allclose(keep_turn_room(poses, corners, area[::-1], 0.68), out)
+    assert np.allclose(keep_turn_room(poses, corners, area, 0.0), poses)
+
+
+def test_a_pose_at_the_edge_reached_from_afar_is_approached_off_the_edge():
+    from coverage_nav.coordinator.mission import MissionGoal, MissionState
+    area = np.array([[0.0, 0.0], [10.0, 0.0], [10.0, 10.0], [0.0, 10.0]])
+    m = MissionState(MissionGoal(area, "boustrophedon", "move_base", 5.0), None,
+                     MissionConfig(turn_clearance=0.72, approach_distance=1.5))
+    stop = m.approach_pose([4.5, 0.58, 0.0], (0.7, 5.0, 0.0))
+    assert np.allclose(stop, [4.5, 0.72, 0.0])
+    assert m.approach_pose([4.5, 0.58, 0.0], (3.5, 0.58, 0.0)) is None     # near: along the lane
+    assert m.approach_pose([4.5, 3.0, 0.0], (0.7, 8.0, 0.0)) is None       # off the edge already
+    assert m.approach_pose([4.5, 0.58, 0.0], None) is None
+
+
+def test_target_parts_split_scattered_leftovers_largest_first():
+    t = np.zeros((40, 40), bool)
+    t[0:10, 0:3] = True        # 30 cells
+    t[20:22, 30:40] = True     # 20 cells
+    t[35, 35] = True           # 1 cell
+    parts = gaps.target_parts(t, 6)
+    assert [int(p.sum()) for p in parts] == [30, 20, 1]
+    assert not (parts[0] & parts[1]).any()
+    capped = gaps.target_parts(t, 2)
+    assert [int(p.sum()) for p in capped] == [30, 21]
+    assert len(gaps.target_parts(t[:10, :5], 6)) == 1
+
+
+def test_edge_distance_and_inward_normal_either_orientation():
+    from coverage_nav.coordinator.mission import MissionGoal, MissionState
+    area = np.array([[0.0, 0.0], [10.0, 0.0], [10.0, 10.0], [0.0, 10.0]])
+    for ring in (area, area[::-1]):
+        m = MissionState(MissionGoal(ring, "boustrophedon", "move_base", 5.0), None, MissionConfig())
+        d, n = m.edge_distance((4.0, 0.4))
+        assert abs(d - 0.4) < 1e-9 and np.allclose(n, [0.0, 1.0])
+        d, n = m.edge_distance((9.7, 5.0))
+        assert abs(d - 0.3) < 1e-9 and np.allclose(n, [-1.0, 0.0])
+
+
+def test_turn_room_heads_each_pose_for_the_next():
+    from coverage_nav.coordinator.mission import MissionGoal, MissionState
+    area = np.array([[0.0, 0.0], [10.0, 0.0], [10.0, 10.0], [0.0, 10.0]])
+    m = MissionState(MissionGoal(area, "boustrophedon", "move_base", 5.0), None,
+                     MissionConfig(jog_tolerance=0.0))
+    poses = np.array([[2.0, 2.0, 0.0], [2.6, 2.0, 0.79], [2.65, 2.0, 0.0], [4.0, 2.0, 1.57], [4.0, 3.0, 1.0]])
+    out = m.turn_room(poses)
+    assert np.allclose(out[:4, 2], [0.0, 0.0, 0.0, np.pi / 2]) and out[4, 2] == 1.0
+
+
+def test_target_parts_cut_an_l_of_leftovers_into_squares():
+    t = np.zeros((100, 100), bool)
+    t[0:4, :] = True            # along the bottom wall
+    t[:, 0:4] = True            # and the left one: one L-shaped part
+    assert len(gaps.target_parts(t, 20)) == 1
+    parts = gaps.target_parts(t, 20, 50)
+    assert len(parts) == 3 and sum(int(p.sum()) for p in parts) == int(t.sum())
+
+
+def test_simplify_drops_jogs_and_collinear_poses_keeps_turns():
+    from coverage_nav.coordinator.mission import simplify
+    lane = np.array([[0.0, 0.0, 0], [1.0, 0.0, 0], [1.05, 0.05, 0], [2.0, 0.05, 0], [3.0, 0.0, 0],
+                     [3.0, 1.0, 0], [0.0, 1.0, 0]])
+    out = simplify(lane, 0.08)
+    assert np.allclose(out[:, :2], [[0, 0], [3, 0], [3, 1], [0, 1]])
+    back = np.array([[0.0, 0.0, 0], [2.0, 0.0, 0], [1.0, 0.0, 0]])       # a pose going back stays
+    assert len(simplify(back, 0.08)) == 3
+
+
+def test_unstick_drives_off_the_edge_the_way_the_robot_faces_then_stops():
+    from py_trees.common import Status
+
+    from coverage_nav.coordinator.behaviours import Unstick
+    from coverage_nav.coordinator.mission import MissionGoal, MissionState
+    area = np.array([[0.0, 0.0], [10.0, 0.0], [10.0, 10.0], [0.0, 10.0]])
+    t = [0.0]
+    m = MissionState(MissionGoal(area, "boustrophedon", "move_base", 5.0), None, MissionConfig(),
+                     clock=lambda: t[0])
+
+    class Nav:
+        cmds = []
+
+        def nudge(self, v, w):
+            self.cmds.append((v, w))
+
+    class World:
+        pose = (4.0, 0.40, -np.pi / 2)          # facing the bottom wall, in its inscribed zone
+
+        def robot_pose(self):
+            return self.pose
+
+    nav, world = Nav(), World()
+    leaf = Unstick("Unstick", m, nav=nav, world=world)
+    leaf.initialise()
+    assert leaf.update() == Status.RUNNING and nav.cmds[-1][0] < 0          # backs off
+    world.pose = (4.0, 0.56, -np.pi / 2)
+    assert leaf.update() == Status.SUCCESS and nav.cmds[-1] == (0.0, 0.0)   # out: stopped
+    world.pose = (4.0, 0.40, np.pi / 2)
+    leaf.initialise()
+    assert leaf.update() == Status.RUNNING and nav.cmds[-1][0] > 0          # forward
+    t[0] = 10.0
+    assert leaf.update() == Status.SUCCESS                                    # gives up in time
+    world.pose = (5.0, 5.0, 0.0)
+    leaf.initialise()
+    assert leaf.update() == Status.SUCCESS                                    # not stuck: nothing

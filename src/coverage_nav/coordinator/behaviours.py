@@ -135,18 +135,20 @@ class PlanCoverage(MissionBehaviour):
             answer = self.future.result()
         except Exception as exc:  # noqa: BLE001 - a failed call is a failed plan, never a crash
             answer = PlanAnswer(False, np.zeros((0, 3)), f"planner call failed: {exc}")
+        # Where the robot turns in place it needs its circumscribed circle inside the walls.
+        poses = m.turn_room(answer.poses) if answer.success else np.asarray(answer.poses).reshape(-1, 3)
         m.plans.append({"subarea": m.subarea_index, "replan": m.replans_here,
                         "success": bool(answer.success), "message": answer.message,
-                        "poses": np.asarray(answer.poses).reshape(-1, 3).tolist(),
+                        "poses": np.asarray(poses).reshape(-1, 3).tolist(),
                         "planning_time": answer.planning_time,
                         "expected_coverage": answer.expected_coverage})
-        if not answer.success or len(answer.poses) == 0:
+        if not answer.success or len(poses) == 0:
             m.log(f"sub-area {m.subarea_index}: no plan ({answer.message})")
             return Status.FAILURE
         if m.replans_here > 0:
             m.replans += 1
         m.replans_here += 1
-        m.set_plan(answer.poses)
+        m.set_plan(poses)
         return Status.SUCCESS
 
     def terminate(self, new_status: Status) -> None:
@@ -201,12 +203,32 @@ class DrivePose(MissionBehaviour):
         m.state = "driving"
         self.pose = m.poses[m.pose_index]
         self.corner = bool(m.corners[m.pose_index])
-        self.nav.send(self.pose)
+        # A pose near the area's edge reached from afar (after skipped poses, or a new
+        # plan) is approached through a stop turn_clearance off the edge with the pose's
+        # heading: arriving at speed and at an angle, the robot would end in the walls'
+        # inscribed zone, where move_base finds no command out.
+        robot = self.world.robot_pose()
+        self.approach = m.approach_pose(self.pose, robot)
+        goal = self.pose if self.approach is None else self.approach
+        if not self.corner and self.approach is None:
+            # On a straight run the goal is the run's end (the next corner): the robot
+            # drives the run at speed instead of slowing for every pose on it; the poses
+            # on the way still count as each is passed.
+            goal = m.run_end(m.pose_index, robot)
+        self._send(goal)
         self.sent_at = m.now()
         self.active = True
 
+    def _send(self, goal) -> None:
+        m = self.mission
+        goal = np.asarray(goal, float)
+        same = m.nav_goal is not None and np.allclose(goal, m.nav_goal, atol=1e-6)
+        if not (same and self.nav.status() == NAV_ACTIVE):
+            self.nav.send(goal)
+        m.nav_goal = goal
+
     def _passed(self) -> bool:
-        if self.corner:
+        if self.corner or self.approach is not None:
             return False
         pose = self.world.robot_pose()
         return pose is not None and math.hypot(pose[0] - self.pose[0],
@@ -218,6 +240,10 @@ class DrivePose(MissionBehaviour):
         if status == NAV_LOST:
             m.abort(f"navigation server lost: {self.nav.text()}")
             return Status.FAILURE
+        if status == NAV_SUCCEEDED and self.approach is not None:
+            self.approach = None                     # at the approach stop: now the pose
+            self._send(self.pose)
+            return Status.RUNNING
         if status == NAV_SUCCEEDED or self._passed():
             self.active = False
             m.poses_reached += 1
@@ -238,6 +264,7 @@ class DrivePose(MissionBehaviour):
         # cancel nothing.
         if getattr(self, "active", False) and new_status != Status.SUCCESS:
             self.nav.cancel()
+            self.mission.nav_goal = None
             self.active = False
 
 
@@ -251,6 +278,48 @@ class BlockedWait(MissionBehaviour):
     def update(self) -> Status:
         m = self.mission
         return Status.SUCCESS if m.now() - self.since >= m.config.blocked_wait else Status.RUNNING
+
+
+class Unstick(MissionBehaviour):
+    """Drives the robot straight out of the virtual walls' inscribed zone (nearer the area's
+    edge than ``unstick_distance``), where move_base finds no valid command and stays for
+    good: forward or backward, whichever leads off the edge, at ``unstick_speed`` for at
+    most ``unstick_time``. SUCCESS at once when the robot is not there (or the navigation
+    cannot be driven directly); the retry follows."""
+
+    def initialise(self) -> None:
+        self.since = self.mission.now()
+        self.driving = False
+
+    def update(self) -> Status:
+        m, c = self.mission, self.mission.config
+        pose = self.world.robot_pose()
+        nudge = getattr(self.nav, "nudge", None)
+        if pose is None or nudge is None or c.unstick_distance <= 0:
+            return Status.SUCCESS
+        dist, inward = m.edge_distance(pose[:2])
+        limit = c.unstick_distance + (0.05 if self.driving else 0.0)
+        if dist >= limit or m.now() - self.since > c.unstick_time:
+            self._stop()
+            return Status.SUCCESS
+        if not self.driving:
+            m.log(f"pose {m.pose_index}: robot {dist:.2f} m from the edge, driving it off")
+            m.state = "unsticking"
+        along = math.cos(pose[2]) * inward[0] + math.sin(pose[2]) * inward[1]
+        turn = math.sin(pose[2]) * inward[0] - math.cos(pose[2]) * inward[1]   # inward to the right: < 0
+        v = c.unstick_speed if along >= 0 else -c.unstick_speed
+        w = 0.0 if abs(along) > 0.3 else -0.3 * math.copysign(1.0, turn) * math.copysign(1.0, v)
+        nudge(v, w)
+        self.driving = True
+        return Status.RUNNING
+
+    def _stop(self) -> None:
+        if self.driving and getattr(self.nav, "nudge", None) is not None:
+            self.nav.nudge(0.0, 0.0)
+        self.driving = False
+
+    def terminate(self, new_status: Status) -> None:
+        self._stop()
 
 
 class SkipPose(MissionBehaviour):

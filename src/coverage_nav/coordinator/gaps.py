@@ -94,3 +94,27 @@ def plan_polygon(target: np.ndarray, grid, area, margin: float):
     if shape.is_empty or shape.geom_type != "Polygon":
         return np.asarray(area, float)
     return np.asarray(shape.exterior.coords)[:-1]
+
+
+def target_parts(target, max_parts: int, tile_px: int = 0) -> list:
+    """The target's 8-connected parts (bool masks), each cut further into ``tile_px``
+    squares when that is > 0 (an L of leftovers along two walls would otherwise span the
+    whole sub-area's hull), largest first; parts past ``max_parts`` join the last one."""
+    labels, n = ndimage.label(target, structure=np.ones((3, 3)))
+    if n == 0:
+        return [target]
+    if tile_px > 0:
+        rows, cols = np.indices(target.shape)
+        tiles = (rows // tile_px) * (target.shape[1] // tile_px + 1) + cols // tile_px
+        keyed = np.where(target, labels.astype(np.int64) * (int(tiles.max()) + 1) + tiles, 0)
+        _, inverse = np.unique(keyed, return_inverse=True)
+        labels = inverse.reshape(target.shape)
+        n = int(labels.max())
+    if n <= 1:
+        return [target]
+    sizes = ndimage.sum(target, labels, np.arange(1, n + 1))
+    order = np.argsort(-sizes) + 1
+    parts = [labels == k for k in order[:max_parts]]
+    for k in order[max_parts:]:
+        parts[-1] |= labels == k
+    return parts

@@ -3,6 +3,7 @@ behaviours of the tree (one object instead of a global blackboard, so tests make
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field, fields
 
 import numpy as np
@@ -27,12 +28,26 @@ class MissionConfig:
     max_replans: int = 3                    # plans per sub-area after the first
     blocked_wait: float = 5.0               # s (sim), wait before retrying a pose that failed
     pose_timeout: float = 60.0              # s (sim), a pose not reached by then fails
-    pass_distance: float = 0.35             # m, a pose on a straight run counts once this near
+    drive_runs: bool = True                 # a pass pose's goal is the end of its straight run
+    pass_distance: float = 0.5              # m, a pose on a straight run counts once this near
     corner_angle: float = 0.5               # rad, turns sharper than this are driven to exactly
     skip_new_fraction: float = 0.03         # 1, a pose adding less of its disc is skipped
     min_gap_cells: int = 12                 # cells, smaller uncovered crumbs are not re-planned
     exclude_after_failures: int = 2         # failed poses over a cell before it is dropped
-    robot_radius: float = 0.42              # m, for the planner (configuration space)
+    unstick_distance: float = 0.5           # m, a robot nearer the area edge after a failed pose
+    #   is driven straight off it before the retry (move_base finds no command there); 0: off
+    unstick_speed: float = 0.2              # m/s, that drive
+    unstick_time: float = 4.0               # s (sim), at most this long
+    robot_radius: float = 0.55              # m, for the planner: lanes this far from the area edge
+    #   (inscribed 0.42 + footprint padding + a cell each way, so move_base takes the pose)
+    approach_distance: float = 1.5          # m, a pose nearer the edge than turn_clearance and
+    #   farther than this from the robot is approached through a stop turn_clearance off the edge
+    jog_tolerance: float = 0.08             # m, poses off the line of their neighbours by less are
+    #   dropped (a planner's cell-sized jogs would each be a stop and two turns)
+    rejoin_distance: float = 0.8            # m, a lane whose end turn moved off the edge goes
+    #   back to the planned line this far from the turn (a lane along a wall stays on it)
+    turn_clearance: float = 0.72            # m, poses where the robot turns in place are moved
+    #   at least this far from the area edge (circumscribed 0.58 + padding + cells); 0: off
     coverage_radius: float = 0.58           # m, r_c (DESIGN §4)
     planner_timeout: float = 120.0          # s (wall), a /plan_coverage call taking longer fails
     server_timeout: float = 10.0            # s (wall), wait for the navigation server
@@ -125,6 +140,7 @@ class MissionState:
     state: str = "starting"
     started_at: float | None = None
     clock: object = None                          # () -> seconds (sim time in ROS)
+    nav_goal: np.ndarray | None = None            # the goal the navigation was last sent
 
     def now(self) -> float:
         return float(self.clock()) if self.clock else 0.0
@@ -167,6 +183,70 @@ class MissionState:
         self.corners = corner_flags(self.poses, self.config.corner_angle)
         self.pose_index = 0
 
+    def edge_distance(self, xy) -> tuple:
+        """(distance from ``xy`` to the area's boundary, unit inward normal of the nearest
+        edge); (inf, (0, 0)) for a degenerate area."""
+        ring = np.asarray(self.goal.area, float).reshape(-1, 2)
+        best, normal = math.inf, np.zeros(2)
+        ccw = _signed_area(ring) > 0
+        for a, b in zip(ring, np.roll(ring, -1, axis=0)):
+            d = b - a
+            length = math.hypot(*d)
+            if length < 1e-9:
+                continue
+            u = d / length
+            t = min(max(float(np.dot(np.asarray(xy, float) - a, u)), 0.0), length)
+            dist = math.hypot(*(np.asarray(xy, float) - (a + t * u)))
+            if dist < best:
+                best = dist
+                normal = np.array([-u[1], u[0]]) if ccw else np.array([u[1], -u[0]])
+        return best, normal
+
+    def run_end(self, index: int, robot=None) -> np.ndarray:
+        """The goal for pass pose ``index``: the end of its straight run (the next corner
+        pose, or where the path bends), when the robot is within ``approach_distance`` of
+        the pose; else the pose."""
+        pose = self.poses[index]
+        if (not self.config.drive_runs or robot is None
+                or math.hypot(pose[0] - robot[0], pose[1] - robot[1]) > self.config.approach_distance):
+            return pose
+        j = index
+        while j + 1 < len(self.poses) and not self.corners[j]:
+            if j > index:
+                a = self.poses[j, :2] - self.poses[j - 1, :2]
+                b = self.poses[j + 1, :2] - self.poses[j, :2]
+                bend = abs(math.remainder(math.atan2(b[1], b[0]) - math.atan2(a[1], a[0]), 2 * math.pi))
+                if bend > 0.05:
+                    break
+            j += 1
+        return self.poses[j]
+
+    def approach_pose(self, pose, robot) -> np.ndarray | None:
+        """The stop before ``pose`` when the robot (x, y, yaw) is farther than
+        ``approach_distance`` and the pose nearer the area's edge than ``turn_clearance``:
+        the pose moved off the edge (``keep_turn_room``); else None."""
+        c = self.config
+        if robot is None or c.turn_clearance <= 0 or c.approach_distance <= 0:
+            return None
+        pose = np.asarray(pose, float).reshape(3)
+        if math.hypot(pose[0] - robot[0], pose[1] - robot[1]) <= c.approach_distance:
+            return None
+        moved = keep_turn_room(pose.reshape(1, 3), np.ones(1, bool), self.goal.area, c.turn_clearance)[0]
+        return None if np.allclose(moved[:2], pose[:2]) else moved
+
+    def turn_room(self, poses) -> np.ndarray:
+        """``poses`` as the robot can drive them: each heading for the next pose (a planner's
+        in-between headings, e.g. diagonal ones at wall steps, would make the robot turn in
+        place where it has no room), then turn room from the area's edges
+        (``keep_turn_room``). Unchanged when ``turn_clearance`` is 0."""
+        poses = np.asarray(poses, float).reshape(-1, 3)
+        if self.config.turn_clearance <= 0 or len(poses) == 0:
+            return poses
+        poses = heading_to_next(simplify(poses, self.config.jog_tolerance))
+        moved = keep_turn_room(poses, corner_flags(poses, self.config.corner_angle),
+                               self.goal.area, self.config.turn_clearance)
+        return rejoin_lanes(poses, moved, self.config.rejoin_distance)
+
     def execution_time(self) -> float:
         return 0.0 if self.started_at is None else self.now() - self.started_at
 
@@ -184,3 +264,119 @@ def corner_flags(poses: np.ndarray, corner_angle: float) -> np.ndarray:
     off = np.abs(np.angle(np.exp(1j * (poses[1:-1, 2] - heading[1:]))))
     flags[1:-1] = (turn > corner_angle) | (off > corner_angle)
     return flags
+
+
+def rejoin_lanes(planned: np.ndarray, moved: np.ndarray, distance: float) -> np.ndarray:
+    """``moved`` (``planned`` with some poses moved off the edge) with a pose put back on
+    each planned segment ``distance`` from a moved end, where the segment is long enough:
+    the robot turns off the edge but drives the lane where it was planned."""
+    planned = np.asarray(planned, float).reshape(-1, 3)
+    moved = np.asarray(moved, float).reshape(-1, 3)
+    if distance <= 0 or len(moved) < 2:
+        return moved.copy()
+    out = [moved[0]]
+    for i in range(len(moved) - 1):
+        q0, q1 = planned[i, :2], planned[i + 1, :2]
+        seg = q1 - q0
+        length = math.hypot(*seg)
+        m0 = not np.allclose(moved[i, :2], q0)
+        m1 = not np.allclose(moved[i + 1, :2], q1)
+        if (m0 or m1) and length > 2.0 * distance + 0.1:
+            u = seg / length
+            yaw = math.atan2(u[1], u[0])
+            if m0:
+                out.append(np.array([*(q0 + distance * u), yaw]))
+            if m1:
+                out.append(np.array([*(q1 - distance * u), yaw]))
+        out.append(moved[i + 1])
+    return np.vstack(out)
+
+
+def simplify(poses: np.ndarray, tolerance: float) -> np.ndarray:
+    """Douglas-Peucker on the poses' positions: the fewest poses whose polyline stays
+    within ``tolerance`` of the original one (first and last kept)."""
+    poses = np.asarray(poses, float).reshape(-1, 3)
+    if len(poses) < 3 or tolerance <= 0:
+        return poses.copy()
+    keep = np.zeros(len(poses), bool)
+    keep[0] = keep[-1] = True
+    stack = [(0, len(poses) - 1)]
+    while stack:
+        i, j = stack.pop()
+        if j <= i + 1:
+            continue
+        a, b = poses[i, :2], poses[j, :2]
+        seg = b - a
+        pts = poses[i + 1:j, :2] - a
+        length = math.hypot(*seg)
+        if length < 1e-9:
+            dist = np.hypot(pts[:, 0], pts[:, 1])
+        else:
+            dist = np.abs(seg[0] * pts[:, 1] - seg[1] * pts[:, 0]) / length
+            # Past either end counts by the distance to that end (a pose going back).
+            t = (pts @ seg) / (length * length)
+            dist = np.where(t < 0, np.hypot(pts[:, 0], pts[:, 1]), dist)
+            dist = np.where(t > 1, np.hypot(*(poses[i + 1:j, :2] - b).T), dist)
+        k = int(np.argmax(dist))
+        if dist[k] > tolerance:
+            keep[i + 1 + k] = True
+            stack += [(i, i + 1 + k), (i + 1 + k, j)]
+    return poses[keep].copy()
+
+
+def heading_to_next(poses: np.ndarray) -> np.ndarray:
+    """Each pose's yaw set to the direction of the next pose (the last keeps its yaw; a
+    pose on top of the next keeps its own)."""
+    out = np.asarray(poses, float).reshape(-1, 3).copy()
+    if len(out) < 2:
+        return out
+    d = np.diff(out[:, :2], axis=0)
+    far = np.hypot(d[:, 0], d[:, 1]) > 1e-3
+    out[:-1, 2] = np.where(far, np.arctan2(d[:, 1], d[:, 0]), out[:-1, 2])
+    return out
+
+
+def _signed_area(ring: np.ndarray) -> float:
+    x, y = ring[:, 0], ring[:, 1]
+    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
+
+
+def keep_turn_room(poses: np.ndarray, corners: np.ndarray, area, clearance: float) -> np.ndarray:
+    """Moves every corner pose (the robot stops and turns in place there) at least
+    ``clearance`` from each edge of the ``area`` polygon (the virtual walls), along the
+    edge's inward normal; a turning square robot sweeps its circumscribed circle, which
+    the planner's robot_radius (the lanes' distance from the edge) does not leave room for.
+    Headings stay as planned (along the lanes and walls: turned towards a pose nearer the
+    wall, the footprint would not fit there). A pose that would leave the polygon is kept
+    where it was. Returns a new (N, 3) array."""
+    from shapely.geometry import Point, Polygon
+
+    out = np.asarray(poses, float).reshape(-1, 3).copy()
+    ring = np.asarray(area, float).reshape(-1, 2)
+    if len(ring) < 3 or clearance <= 0:
+        return out
+    poly = Polygon(ring)
+    if not poly.is_valid or poly.area <= 0:
+        return out
+    sign = 1.0 if poly.exterior.is_ccw else -1.0       # inward normal = left of a ccw edge
+    a, b = ring, np.roll(ring, -1, axis=0)
+    d = b - a
+    length = np.hypot(d[:, 0], d[:, 1])
+    keep = length > 1e-9
+    a, d, length = a[keep], d[keep], length[keep]
+    u = d / length[:, None]
+    normal = sign * np.c_[-u[:, 1], u[:, 0]]
+    for i in np.nonzero(np.asarray(corners, bool))[0]:
+        p = out[i, :2].copy()
+        for _ in range(3):                             # a corner of the area: two edges
+            rel = p - a
+            along = (rel * u).sum(axis=1)
+            dist = (rel * normal).sum(axis=1)
+            near = (along > -clearance) & (along < length + clearance) & (dist < clearance) & (dist > -clearance)
+            if not near.any():
+                break
+            k = int(np.argmin(np.where(near, dist, np.inf)))
+            p = p + (clearance - dist[k]) * normal[k]
+        if not np.allclose(p, out[i, :2]) and poly.contains(Point(*p)):
+            out[i, :2] = p
+    return out

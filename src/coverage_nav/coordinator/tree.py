@@ -11,7 +11,7 @@ function so that the node ticks it, the tests tick it and ``--render`` prints it
                 ReplansLeft? -> ComputeTarget -> PlanCoverage -> DrivePlan
               NextSubArea                            (nothing left, no plan, no re-plans left)
     DrivePlan (selector): AllPosesDone? | loop over VisitPose:
-      ReachOrSkip (selector): PoseCovered? | DrivePose | (BlockedWait -> DrivePose) | SkipPose
+      ReachOrSkip (selector): PoseCovered? | DrivePose | (BlockedWait -> Unstick -> DrivePose) | SkipPose
       then NextPose
 
 Read it as the paper does: plan a sub-area, drive it, look at what is still uncovered and
@@ -33,6 +33,7 @@ def _drive_plan(leaf) -> py_trees.behaviour.Behaviour:
         leaf(b.DrivePose, "DrivePose"),
         Sequence("RetryWhenBlocked", memory=True, children=[
             leaf(b.BlockedWait, "BlockedWait"),
+            leaf(b.Unstick, "Unstick"),
             leaf(b.DrivePose, "DrivePoseAgain")]),
         leaf(b.SkipPose, "SkipPose")])
     visit = Sequence("VisitPose", memory=True, children=[reach_or_skip, leaf(b.NextPose, "NextPose")])

@@ -19,7 +19,7 @@ from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
 from nav_msgs.msg import OccupancyGrid, Odometry, Path
 from std_msgs.msg import Float32, UInt32
 
-from coverage_nav.coordinator.gaps import plan_polygon
+from coverage_nav.coordinator.gaps import plan_polygon, target_parts
 from coverage_nav.coordinator.behaviours import (NAV_ACTIVE, NAV_FAILED, NAV_LOST,
                                                  NAV_SUCCEEDED, PlanAnswer)
 from coverage_nav.ros.grid_msgs import gridmap_to_msg, msg_to_gridmap, quaternion_to_yaw, yaw_to_quaternion
@@ -34,6 +34,7 @@ class RosNavigation:
         self.server, self.timeout, self.frame = server, timeout, frame
         self.client = actionlib.SimpleActionClient(server, MoveBaseAction) if server else None
         self.has_goal = False
+        self.cmd_pub = None
 
     def available(self) -> bool:
         return self.client is not None and self.client.wait_for_server(rospy.Duration(self.timeout))
@@ -65,6 +66,14 @@ class RosNavigation:
         if self.client is not None and self.has_goal:
             self.client.cancel_all_goals()
 
+    def nudge(self, v: float, w: float) -> None:
+        """A direct /cmd_vel command while no goal runs (the coordinator's Unstick)."""
+        if self.cmd_pub is None:
+            self.cmd_pub = rospy.Publisher("/cmd_vel", Twist, queue_size=1)
+        cmd = Twist()
+        cmd.linear.x, cmd.angular.z = float(v), float(w)
+        self.cmd_pub.publish(cmd)
+
 
 class RosPlanner:
     """/plan_coverage calls on a worker thread (the tree keeps ticking meanwhile)."""
@@ -82,7 +91,20 @@ class RosPlanner:
             data = grid.data.copy()
             data[obstacles] = 100
             grid = grid.like(data)
+        # Planners that sweep the whole polygon they get (boustrophedon) would sweep the hull
+        # of scattered leftovers, i.e. the whole sub-area again: each part of the target
+        # gets its own request, around its own hull, visited nearest first.
+        # The first plan of a sub-area sweeps it whole; re-plans cut what is left.
+        tile_px = int(round(self.part_size / grid.resolution)) if m.replans_here > 0 else 0
+        parts = target_parts(target, self.max_parts, tile_px)
+        return self.pool.submit(self._call_parts, grid, parts, start)
+
+    max_parts = 8          # requests per re-plan at most (the rest joins the last)
+    part_size = 2.5        # m, leftovers are cut into squares this big, each its own request
+
+    def _request(self, grid, target, start):
         from coverage_nav.srv import PlanCoverageRequest
+        m = self.mission
         req = PlanCoverageRequest()
         req.map = gridmap_to_msg(grid, rospy.Time.now())
         area = plan_polygon(target, grid, m.goal.area, m.config.robot_radius)
@@ -91,7 +113,27 @@ class RosPlanner:
         req.start = Pose2D(x=float(start[0]), y=float(start[1]), theta=float(start[2]))
         req.algorithm = m.goal.algorithm
         req.robot_radius, req.coverage_radius = m.config.robot_radius, m.config.coverage_radius
-        return self.pool.submit(self._call, req)
+        return req
+
+    def _call_parts(self, grid, parts, start) -> PlanAnswer:
+        answers, left = [], list(parts)
+        pos = np.asarray(start, float)
+        while left:
+            # The part whose nearest cell is nearest to where the robot will be.
+            k = int(np.argmin([np.min(np.hypot(*(grid.cell_to_world(c, r) - pos[:2, None]))) for r, c in
+                               (np.nonzero(p) for p in left)]))
+            part = left.pop(k)
+            a = self._call(self._request(grid, part, pos))
+            if a.success and len(a.poses):
+                answers.append(a)
+                pos = np.asarray(a.poses[-1], float)
+        if not answers:
+            return self._call(self._request(grid, np.logical_or.reduce(parts), start)) if parts else \
+                PlanAnswer(False, np.zeros((0, 3)), "nothing to plan")
+        return PlanAnswer(True, np.vstack([a.poses for a in answers]),
+                          "; ".join(a.message for a in answers),
+                          sum(a.planning_time for a in answers),
+                          float(np.mean([a.expected_coverage for a in answers])))
 
     def _call(self, req) -> PlanAnswer:
         try:

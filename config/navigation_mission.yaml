@@ -1,0 +1,16 @@
+# Coverage missions only: loaded over config/navigation/*.yaml into the move_base node's
+# namespace by launch/coverage.launch (the navigation defaults stay as they are).
+# Lane ends sit turn_clearance (config/coordinator.yaml) off the virtual walls, and the
+# robot often stops a little past them: backing up is then the only way out (turning in
+# place would sweep the footprint's corners into the wall), so it is the first recovery,
+# not the fourth (it was reached after ~20 s of clearing and rotating).
+recovery_behaviors:
+  - {name: backup_recovery, type: "coverage_nav/BackUpRecovery"}
+  - {name: conservative_reset, type: "clear_costmap_recovery/ClearCostmapRecovery"}
+  - {name: rotate_recovery, type: "rotate_recovery/RotateRecovery"}
+  - {name: aggressive_reset, type: "clear_costmap_recovery/ClearCostmapRecovery"}
+backup_recovery:
+  backup_distance: 0.3       # m, enough to turn at a lane end
+  backup_speed: 0.2          # m/s
+DWAPlannerROS:
+  xy_goal_tolerance: 0.1     # m, corner stops nearer the pose (less overshoot towards the wall)
