@@ -21,13 +21,14 @@ mission:
   skip_new_fraction: 0.03      # 1, a pose adding less than this of its disc is skipped
   min_gap_cells: 12            # cells, smaller uncovered crumbs are not re-planned
   exclude_after_failures: 2    # failed poses over a cell before it leaves later targets
-  unstick_distance: 0.5        # m, a robot nearer the area edge after a failed pose is driven straight off it before the retry (move_base finds no command there); 0: off
+  unstick_distance: 0.65       # m, a robot nearer the area edge after a failed pose is driven straight off it before the retry (its footprint touches the virtual wall: move_base finds no command there); 0: off
   unstick_speed: 0.2           # m/s, that drive
   unstick_time: 4.0            # s (sim), at most this long
   robot_radius: 0.55           # m, planner's radius: lanes this far from the area edge (inscribed 0.42 + padding + cells; move_base refuses nearer poses)
   approach_distance: 1.5      # m, a pose nearer the edge than turn_clearance and farther than this from the robot is approached through a stop turn_clearance off the edge
   jog_tolerance: 0.08          # m, plan poses off the line of their neighbours by less are dropped (a planner's cell-sized jogs would each be a stop and two turns)
   rejoin_distance: 0.8         # m, a lane whose end turn moved off the edge goes back to the planned line this far from the turn (a lane along a wall stays on it)
+  approach_angle: 0.4          # rad, a nearer pose at the edge gets the stop too when the way to it heads into the edge more steeply than this
   turn_clearance: 0.72         # m, poses where the robot turns in place move this far from the area edge (circumscribed 0.58 + padding + cells); 0: off
   coverage_radius: 0.58        # m, r_c (config/robot.yaml)
   planner_timeout: 120.0       # s (wall), a /plan_coverage call taking longer fails

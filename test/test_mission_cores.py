@@ -171,6 +171,7 @@ def test_a_pose_at_the_edge_reached_from_afar_is_approached_off_the_edge():
     stop = m.approach_pose([4.5, 0.58, 0.0], (0.7, 5.0, 0.0))
     assert np.allclose(stop, [4.5, 0.72, 0.0])
     assert m.approach_pose([4.5, 0.58, 0.0], (3.5, 0.58, 0.0)) is None     # near: along the lane
+    assert np.allclose(m.approach_pose([4.5, 0.58, 0.0], (4.1, 1.5, 0.0)), [4.5, 0.72, 0.0])  # near, steep
     assert m.approach_pose([4.5, 3.0, 0.0], (0.7, 8.0, 0.0)) is None       # off the edge already
     assert m.approach_pose([4.5, 0.58, 0.0], None) is None
 
@@ -254,7 +255,7 @@ def test_unstick_drives_off_the_edge_the_way_the_robot_faces_then_stops():
     leaf = Unstick("Unstick", m, nav=nav, world=world)
     leaf.initialise()
     assert leaf.update() == Status.RUNNING and nav.cmds[-1][0] < 0          # backs off
-    world.pose = (4.0, 0.56, -np.pi / 2)
+    world.pose = (4.0, 0.71, -np.pi / 2)
     assert leaf.update() == Status.SUCCESS and nav.cmds[-1] == (0.0, 0.0)   # out: stopped
     world.pose = (4.0, 0.40, np.pi / 2)
     leaf.initialise()

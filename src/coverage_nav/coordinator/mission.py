@@ -34,7 +34,7 @@ class MissionConfig:
     skip_new_fraction: float = 0.03         # 1, a pose adding less of its disc is skipped
     min_gap_cells: int = 12                 # cells, smaller uncovered crumbs are not re-planned
     exclude_after_failures: int = 2         # failed poses over a cell before it is dropped
-    unstick_distance: float = 0.5           # m, a robot nearer the area edge after a failed pose
+    unstick_distance: float = 0.65          # m, a robot nearer the area edge after a failed pose
     #   is driven straight off it before the retry (move_base finds no command there); 0: off
     unstick_speed: float = 0.2              # m/s, that drive
     unstick_time: float = 4.0               # s (sim), at most this long
@@ -46,6 +46,8 @@ class MissionConfig:
     #   dropped (a planner's cell-sized jogs would each be a stop and two turns)
     rejoin_distance: float = 0.8            # m, a lane whose end turn moved off the edge goes
     #   back to the planned line this far from the turn (a lane along a wall stays on it)
+    approach_angle: float = 0.4             # rad, a nearer pose at the edge gets the stop too when
+    #   the way to it heads into the edge more steeply than this
     turn_clearance: float = 0.72            # m, poses where the robot turns in place are moved
     #   at least this far from the area edge (circumscribed 0.58 + padding + cells); 0: off
     coverage_radius: float = 0.58           # m, r_c (DESIGN §4)
@@ -229,10 +231,18 @@ class MissionState:
         if robot is None or c.turn_clearance <= 0 or c.approach_distance <= 0:
             return None
         pose = np.asarray(pose, float).reshape(3)
-        if math.hypot(pose[0] - robot[0], pose[1] - robot[1]) <= c.approach_distance:
-            return None
+        way = pose[:2] - np.asarray(robot[:2], float)
+        far = math.hypot(*way)
         moved = keep_turn_room(pose.reshape(1, 3), np.ones(1, bool), self.goal.area, c.turn_clearance)[0]
-        return None if np.allclose(moved[:2], pose[:2]) else moved
+        if np.allclose(moved[:2], pose[:2]) or far < 0.3:
+            return None
+        # Nearer: only a way in that heads into the edge (steeper than approach_angle);
+        # along a lane the way is parallel to the wall.
+        _, inward = self.edge_distance(pose[:2])
+        into = -float(np.dot(way, inward)) / far
+        if far <= c.approach_distance and into < math.sin(c.approach_angle):
+            return None
+        return moved
 
     def turn_room(self, poses) -> np.ndarray:
         """``poses`` as the robot can drive them: each heading for the next pose (a planner's
