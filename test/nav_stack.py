@@ -18,6 +18,10 @@ def start_stack(ros, world, name, rtf=RTF, map_yaml=None):
     import rospy
     from move_base_msgs.msg import MoveBaseAction
     import actionlib
+    # Every node of the stack must run on sim time. sim.launch sets /use_sim_time, but the
+    # three launches start at once: a node that reads the parameter before sim.launch has
+    # set it runs on wall time for good (move_base then finds every transform "too old").
+    rospy.set_param("/use_sim_time", True)
     procs = [ros.spawn(["roslaunch", "coverage_nav", "sim.launch", f"world:={world}", f"rtf:={rtf}",
                         "fake_localization:=true", f"map_server:={'false' if map_yaml else 'true'}"],
                        f"{name}_sim"),
@@ -44,18 +48,37 @@ def make_goal(x, y, yaw, frame="map"):
     return g
 
 
+_clock = None
+
+
+def sim_now() -> float:
+    """Sim time from /clock. The test process may run rospy on wall time (it is started
+    before any sim sets /use_sim_time), so sim durations are measured here."""
+    global _clock
+    import rospy
+    from rosgraph_msgs.msg import Clock
+    if _clock is None:
+        _clock = {"t": None}
+        rospy.Subscriber("/clock", Clock, lambda m: _clock.__setitem__("t", m.clock.to_sec()))
+    deadline = time.time() + 30.0
+    while _clock["t"] is None and time.time() < deadline:
+        time.sleep(0.01)
+    assert _clock["t"] is not None, "no /clock"
+    return _clock["t"]
+
+
 def drive(client, x, y, yaw, timeout_sim=120.0):
     """Sends a goal and waits; returns (state, text, sim seconds)."""
     import rospy
-    t0 = rospy.Time.now()
+    t0 = sim_now()
     client.send_goal(make_goal(x, y, yaw))
     deadline = time.time() + timeout_sim / 2.0 + 30.0
     while not client.wait_for_result(rospy.Duration(0.5)):
-        if (rospy.Time.now() - t0).to_sec() > timeout_sim or time.time() > deadline:
+        if sim_now() - t0 > timeout_sim or time.time() > deadline:
             client.cancel_goal()
             client.wait_for_result(rospy.Duration(5))
             break
-    return client.get_state(), client.get_goal_status_text(), (rospy.Time.now() - t0).to_sec()
+    return client.get_state(), client.get_goal_status_text(), sim_now() - t0
 
 
 class Watch:

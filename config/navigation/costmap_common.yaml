@@ -15,7 +15,8 @@ obstacle_layer:
     obstacle_range: 5.0      # m, returns farther away are not marked
     raytrace_range: 6.0      # m, free space cleared up to this distance
     inf_is_valid: true       # no return: the ray is free up to raytrace_range
-    expected_update_rate: 0.3  # s, an older scan makes the costmap stale: the robot stops
+    expected_update_rate: 0.25 # s, an older scan makes the costmap stale: the robot stops (2.5 scan
+                             # periods at 10 Hz; + one control period + lag must stay within 0.5 s)
 
 inflation_layer:
   inflation_radius: 1.0      # m

@@ -1,4 +1,5 @@
-# Local planner (dwa_local_planner names; reverse_penalty is ours). Panther limits (DESIGN §4).
+# Local planner (dwa_local_planner names; reverse_penalty, reverse_only_when_blocked and
+# rotate_to_heading_min_angle are ours). Panther limits (DESIGN §4).
 DWAPlannerROS:
   max_vel_x: 1.0             # m/s
   min_vel_x: -0.3            # m/s, reverse allowed down to this speed (backs out of tight spots)
@@ -16,6 +17,10 @@ DWAPlannerROS:
   occdist_scale: 0.01
   forward_point_distance: 0.325  # m
   reverse_penalty: 20.0      # cost per m/s of reverse speed
+  reverse_only_when_blocked: true  # reverse samples only where no turn in place is free (backing
+                             # up at |min_vel_x| to a goal behind the robot is slow: turn instead)
+  rotate_to_heading_min_angle: 1.0  # rad (regulated_pure_pursuit name): path off the heading by more ->
+                             # stop and turn in place at full rate first (0: off)
   oscillation_reset_dist: 0.05   # m
   oscillation_reset_angle: 0.2   # rad
   xy_goal_tolerance: 0.15    # m

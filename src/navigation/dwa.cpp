@@ -13,6 +13,9 @@ namespace {
 
 constexpr float kUnreached = std::numeric_limits<float>::infinity();
 constexpr double kSmoothGoalDistance = 1.0;  // m, see goalDistance()
+constexpr double kClosingInTolerance = 0.3;  // of xy_goal_tolerance, see computeVelocity()
+constexpr double kHeadingLookahead = 1.0;    // m along the plan, see pathHeading()
+constexpr double kHeadingDone = 0.3;         // rad: a turn to the path heading hands over here
 
 int sign(double v, double eps) { return v > eps ? 1 : (v < -eps ? -1 : 0); }
 
@@ -89,6 +92,8 @@ void DwaPlanner::setPlan(const Path2D& plan) {
   plan_ = plan;
   if (!same_goal) {
     xy_latched_ = false;
+    closing_in_ = false;
+    turning_to_heading_ = false;
     osc_.reset();
   }
 }
@@ -172,13 +177,14 @@ void DwaPlanner::scoreTrajectory(const Costmap2D& cm, const Pose2D& pose, Trajec
     s.yaw = wrapAngle(s.yaw + t.cmd.w * dt);
     if (collides(cm, s)) {
       t.cost = -1.0;
+      t.poses.clear();  // empty: it collided (see search())
       return;
     }
     worst = std::max(worst, cm.worldCost(s.x, s.y));
     t.poses.push_back(s);
     // A rollout that reaches the goal ends there: otherwise only speeds that just get
     // there at the horizon score well, and the approach slows down endlessly.
-    if (distance(s.x, s.y, goal.x, goal.y) < 0.5 * p.xy_goal_tolerance) {
+    if (distance(s.x, s.y, goal.x, goal.y) < 0.5 * xyTolerance()) {
       reach_time = (k + 1) * dt;
       break;
     }
@@ -223,7 +229,25 @@ bool DwaPlanner::search(const Costmap2D& cm, const Pose2D& pose, const Twist2D& 
   if (v_lo < 0.0 && v_hi > 0.0) vs.push_back(0.0);  // rotation in place is always a candidate
   const std::vector<double> ws = samples(w_lo, w_hi, p.vth_samples);
   best_.cost = -1.0;
-  evaluated_ = 0;
+  evaluated_ = collided_ = unreached_ = 0;
+  if (p.reverse_only_when_blocked && v_lo < 0.0 && v_hi >= 0.0) {
+    // Backing up is slow (|min_vel_x| << max_vel_x): the myopic critics would still pick
+    // it for a goal behind the robot and reverse all the way there. Only where no turn in
+    // place is free (a tight spot) do the reverse samples stay.
+    // "Free": a quarter turn in place, one way or the other, touches nothing.
+    bool turn_free = false;
+    const double step = std::max(0.02, p.angular_sim_granularity);
+    for (const double dir : {1.0, -1.0}) {
+      bool clear = true;
+      for (double a = step; a <= M_PI / 2 + 1e-9 && clear; a += step)
+        clear = !collides(cm, {pose.x, pose.y, pose.yaw + dir * a});
+      turn_free = turn_free || clear;
+    }
+    if (turn_free) {
+      vs.erase(std::remove_if(vs.begin(), vs.end(), [](double v) { return v < -1e-9; }), vs.end());
+      if (std::find(vs.begin(), vs.end(), 0.0) == vs.end()) vs.push_back(0.0);
+    }
+  }
   for (bool guarded : {true, false}) {
     for (double v : vs) {
       for (double w : ws) {
@@ -231,6 +255,7 @@ bool DwaPlanner::search(const Costmap2D& cm, const Pose2D& pose, const Twist2D& 
         if (guarded && !osc_.allowed(scratch_.cmd)) continue;
         scoreTrajectory(cm, pose, scratch_);
         ++evaluated_;
+        if (scratch_.cost < 0.0) ++(scratch_.poses.empty() ? collided_ : unreached_);
         if (scratch_.cost >= 0.0 && (best_.cost < 0.0 || scratch_.cost < best_.cost))
           std::swap(best_, scratch_);
       }
@@ -240,7 +265,12 @@ bool DwaPlanner::search(const Costmap2D& cm, const Pose2D& pose, const Twist2D& 
     if (best_.cost >= 0.0 && !standing) break;
     if (guarded) osc_.reset();
   }
-  if (best_.cost < 0.0) return false;
+  if (best_.cost < 0.0) {
+    failure_ = "all " + std::to_string(evaluated_) + " rollouts invalid (" + std::to_string(collided_) +
+               " collide, " + std::to_string(unreached_) + " end off the path's reach)";
+    if (collides(cm, pose)) failure_ += "; the footprint at the robot already touches an obstacle";
+    return false;
+  }
   cmd = best_.cmd;
   return true;
 }
@@ -254,35 +284,111 @@ DwaPlanner::Status DwaPlanner::rotateToGoal(const Costmap2D& cm, const Pose2D& p
     cmd = {};
     return stopped ? Status::GoalReached : Status::Ok;
   }
-  if (std::abs(vel.v) > p.trans_stopped_vel) {  // brake first, then turn
-    cmd = {vel.v > 0 ? std::max(0.0, vel.v - p.acc_lim_x * p.sim_period)
-                     : std::min(0.0, vel.v + p.acc_lim_x * p.sim_period), 0.0};
+  if (std::abs(vel.v) > p.trans_stopped_vel) {
+    // Brake first, then turn. A zero command, not one step below the measured speed: the
+    // odometry lags the base, and stepping down from a lagging speed brakes too softly
+    // (the robot rolls on past the goal). The base's own limits shape the stop.
+    cmd = {};
     return Status::Ok;
   }
-  // Fastest rate that can still stop at the goal yaw, within the acceleration window.
+  // Fastest rate that can still stop at the goal yaw, within the acceleration window;
+  // the short way round first, the long way when that one is blocked.
+  const auto blocked = [&](double w) {
+    for (double t = p.sim_period; t <= 3.0 * p.sim_period + 1e-9; t += p.sim_period)
+      if (collides(cm, {pose.x, pose.y, pose.yaw + w * t})) return true;
+    return false;
+  };
+  for (const double dir : {err > 0 ? 1.0 : -1.0, err > 0 ? -1.0 : 1.0}) {
+    const double left = dir * err > 0 ? std::abs(err) : 2.0 * M_PI - std::abs(err);
+    double w = std::min(p.max_vel_theta, std::sqrt(2.0 * p.acc_lim_theta * left));
+    w = std::max(w, p.min_in_place_vel_theta) * dir;
+    w = std::clamp(w, vel.w - p.acc_lim_theta * p.sim_period, vel.w + p.acc_lim_theta * p.sim_period);
+    if (std::abs(w) < 1e-6 || blocked(w)) continue;
+    cmd = {0.0, w};
+    return Status::Ok;
+  }
+  cmd = {};
+  failure_ = "turning to the goal yaw would collide";
+  return Status::NoValidCommand;
+}
+
+bool DwaPlanner::pathHeading(const Pose2D& pose, double& heading) const {
+  size_t nearest = 0;
+  double best = 1e18;
+  for (size_t i = 0; i < plan_.size(); ++i) {
+    const double d = distance(plan_[i].x, plan_[i].y, pose.x, pose.y);
+    if (d < best) best = d, nearest = i;
+  }
+  size_t j = nearest;
+  while (j + 1 < plan_.size() && distance(plan_[j].x, plan_[j].y, pose.x, pose.y) < kHeadingLookahead) ++j;
+  if (distance(plan_[j].x, plan_[j].y, pose.x, pose.y) < 0.5 * kHeadingLookahead) return false;
+  heading = std::atan2(plan_[j].y - pose.y, plan_[j].x - pose.x);
+  return true;
+}
+
+bool DwaPlanner::turnInPlace(const Costmap2D& cm, const Pose2D& pose, const Twist2D& vel, double err,
+                             Twist2D& cmd) const {
+  const DwaParams& p = params_;
   double w = std::min(p.max_vel_theta, std::sqrt(2.0 * p.acc_lim_theta * std::abs(err)));
   w = std::max(w, p.min_in_place_vel_theta) * (err > 0 ? 1.0 : -1.0);
   w = std::clamp(w, vel.w - p.acc_lim_theta * p.sim_period, vel.w + p.acc_lim_theta * p.sim_period);
-  for (double t = p.sim_period; t <= 3.0 * p.sim_period + 1e-9; t += p.sim_period) {
-    if (collides(cm, {pose.x, pose.y, pose.yaw + w * t})) {
-      cmd = {};
-      return Status::NoValidCommand;
-    }
-  }
+  if (std::abs(w) < 1e-6) return false;
+  for (double t = p.sim_period; t <= 3.0 * p.sim_period + 1e-9; t += p.sim_period)
+    if (collides(cm, {pose.x, pose.y, pose.yaw + w * t})) return false;
   cmd = {0.0, w};
-  return Status::Ok;
+  return true;
+}
+
+double DwaPlanner::xyTolerance() const {
+  return closing_in_ ? kClosingInTolerance * params_.xy_goal_tolerance : params_.xy_goal_tolerance;
 }
 
 DwaPlanner::Status DwaPlanner::computeVelocity(const Costmap2D& cm, const Pose2D& pose,
                                                const Twist2D& vel, Twist2D& cmd) {
   cmd = {};
-  if (plan_.empty()) return Status::NoPlan;
+  failure_.clear();
+  if (plan_.empty()) {
+    failure_ = "no plan";
+    return Status::NoPlan;
+  }
   const Pose2D& goal = plan_.back();
   const double goal_dist = distance(pose.x, pose.y, goal.x, goal.y);
-  if (goal_dist <= params_.xy_goal_tolerance && params_.latch_xy_goal_tolerance) xy_latched_ = true;
-  if (xy_latched_ || goal_dist <= params_.xy_goal_tolerance)
-    return rotateToGoal(cm, pose, vel, cmd);
+  const double tol = xyTolerance();
+  if (goal_dist <= tol && params_.latch_xy_goal_tolerance) xy_latched_ = true;
+  if (xy_latched_ || goal_dist <= tol) {
+    const Status s = rotateToGoal(cm, pose, vel, cmd);
+    // Blocked both ways short of the goal position (a wall beside a loose tolerance):
+    // give up the latch and drive on to the goal position, where the turn is free.
+    if (s != Status::NoValidCommand || closing_in_ || goal_dist < kClosingInTolerance * params_.xy_goal_tolerance)
+      return s;
+    xy_latched_ = false;
+    closing_in_ = true;
+    failure_.clear();
+  }
   osc_.update(pose, params_.oscillation_reset_dist, params_.oscillation_reset_angle);
+  // Path far off the heading (a goal behind, a start facing the wrong way): stop and turn
+  // in place at full rate, as the ideal run does; the DWA window would only crawl round
+  // in arcs (or, symmetric, stand still). Blocked: the DWA search below deals with it.
+  double heading;
+  if (params_.rotate_to_heading_min_angle > 0.0 && pathHeading(pose, heading)) {
+    const double err = wrapAngle(heading - pose.yaw);
+    const double limit = turning_to_heading_ ? kHeadingDone : params_.rotate_to_heading_min_angle;
+    turning_to_heading_ = std::abs(err) > limit;
+    if (turning_to_heading_) {
+      if (std::abs(vel.v) > params_.trans_stopped_vel) {  // brake first (see rotateToGoal), then turn
+        cmd = {};
+        return Status::Ok;
+      }
+      // Only a turn that is free all the way to the heading (else a tight spot: the DWA
+      // search, reverse included, gets out of it).
+      bool free = true;
+      const double step = std::max(0.02, params_.angular_sim_granularity);
+      for (double a = step; a < std::abs(err) + step && free; a += step)
+        free = !collides(cm, {pose.x, pose.y, pose.yaw + (err > 0 ? a : -a)});
+      if (free && turnInPlace(cm, pose, vel, err, cmd)) return Status::Ok;
+      turning_to_heading_ = false;
+    }
+  }
   prepareGrids(cm, pose);
   // Never faster than a stop at the goal allows: no overshoot, no swing back (#147).
   const double v_cap = std::min(params_.max_vel_x, std::sqrt(params_.acc_lim_x * goal_dist));

@@ -172,3 +172,60 @@ TEST(Dwa, ClosedLoopReachesGoalRoundABoxWithoutSwingingBack) {
   // About 9.5 m of path at <= 1 m/s plus a 0.5 rad turn: ideal 10 s.
   EXPECT_LT(t, 13.0);
 }
+
+namespace {
+
+// Closed loop of the planner on a perfect base (commands become the velocity at once);
+// returns the final status and fills the time taken and the time spent reversing.
+DwaPlanner::Status closedLoop(DwaPlanner& dwa, const Costmap2D& cm, Pose2D& pose, double& t,
+                              double& t_reverse) {
+  Twist2D vel;
+  DwaPlanner::Status s = DwaPlanner::Status::Ok;
+  int failures = 0;
+  for (t = 0.0, t_reverse = 0.0; t < 60.0 && s != DwaPlanner::Status::GoalReached && failures < 30; t += 0.1) {
+    Twist2D cmd;
+    s = dwa.computeVelocity(cm, pose, vel, cmd);
+    if (s == DwaPlanner::Status::NoValidCommand) ++failures;
+    if (cmd.v < -1e-6) t_reverse += 0.1;
+    vel = cmd;
+    pose.x += vel.v * std::cos(pose.yaw) * 0.1;
+    pose.y += vel.v * std::sin(pose.yaw) * 0.1;
+    pose.yaw = wrapAngle(pose.yaw + vel.w * 0.1);
+    if (dwa.collides(cm, pose)) return DwaPlanner::Status::NoValidCommand;
+  }
+  return s;
+}
+
+}  // namespace
+
+TEST(Dwa, TurnsRoundForAGoalBehindInsteadOfReversingThere) {
+  // Open space, goal 4 m straight behind: reversing at |min_vel_x| = 0.3 m/s would take
+  // 13 s; turning round (pi at 1 rad/s) and driving takes about 8.
+  const Costmap2D cm = scene({});
+  DwaPlanner dwa = makePlanner();
+  dwa.setPlan(line(7.0, 5.0, 3.0, 5.0, M_PI));
+  Pose2D pose{7.0, 5.0, 0.0};
+  double t, t_rev;
+  ASSERT_EQ(closedLoop(dwa, cm, pose, t, t_rev), DwaPlanner::Status::GoalReached)
+      << dwa.failure() << " at " << pose.x << "," << pose.y << "," << pose.yaw << " t=" << t;
+  EXPECT_LT(distance(pose.x, pose.y, 3.0, 5.0), 0.2);
+  EXPECT_LT(t_rev, 1.0) << "reversed for " << t_rev << " s";
+  EXPECT_LT(t, 10.0);
+}
+
+TEST(Dwa, DrivesOnToTheGoalWhenTheTurnThereIsBlockedAtTheToleranceEdge) {
+  // A wall 0.65 m beside the goal (the turn needs 0.58 m): arriving 0.15 m short on the
+  // wall's side, the latched turn would touch it (both ways); the planner must drive on
+  // to the goal position and turn there.
+  const Costmap2D cm = scene({{{0.0, 3.0, 10.0, 4.40}}});
+  DwaPlanner dwa = makePlanner();
+  dwa.setPlan(line(5.0, 5.05, 5.0, 5.05, M_PI / 4));
+  Pose2D pose{5.0, 4.92, M_PI / 2};  // came up from below: 0.13 m short, 0.52 m from the wall
+  ASSERT_TRUE(!dwa.collides(cm, pose));
+  ASSERT_TRUE(dwa.collides(cm, {5.0, 4.92, M_PI / 4})) << "the scene must block the turn here";
+  double t, t_rev;
+  ASSERT_EQ(closedLoop(dwa, cm, pose, t, t_rev), DwaPlanner::Status::GoalReached)
+      << dwa.failure() << " at " << pose.x << "," << pose.y << "," << pose.yaw;
+  EXPECT_LT(std::abs(wrapAngle(pose.yaw - M_PI / 4)), 0.1);
+  EXPECT_LT(distance(pose.x, pose.y, 5.0, 5.05), 0.15);
+}

@@ -6,6 +6,7 @@
 // obstacle cost, an oscillation guard and a reverse penalty.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "coverage_nav/navigation/costmap.hpp"
@@ -13,7 +14,8 @@
 namespace coverage_nav {
 namespace nav {
 
-/** Parameters, named as dwa_local_planner names them (reverse_penalty is ours). */
+/** Parameters, named as dwa_local_planner names them (reverse_penalty and
+ * reverse_only_when_blocked are ours). */
 struct DwaParams {
   double max_vel_x = 1.0;        // m/s
   double min_vel_x = -0.3;       // m/s, negative: reverse allowed down to this speed
@@ -32,6 +34,8 @@ struct DwaParams {
   double occdist_scale = 0.01;
   double forward_point_distance = 0.325;  // m
   double reverse_penalty = 20.0;          // cost per m/s of reverse speed
+  bool reverse_only_when_blocked = true;  // reverse samples only where no turn in place is free
+  double rotate_to_heading_min_angle = 1.0;  // rad, turn in place first when the path is off by more (0: off)
   double oscillation_reset_dist = 0.05;   // m
   double oscillation_reset_angle = 0.2;   // rad
   double xy_goal_tolerance = 0.15;        // m
@@ -94,6 +98,8 @@ class DwaPlanner {
   /** The best rollout of the last DWA search (for inspection and tests). */
   const Trajectory& best() const { return best_; }
   int evaluated() const { return evaluated_; }
+  /** Why the last computeVelocity() found no command ("" after a success). */
+  const std::string& failure() const { return failure_; }
   /** True when a footprint at `pose` hits a lethal or unknown cell. */
   bool collides(const Costmap2D& cm, const Pose2D& pose) const;
 
@@ -102,6 +108,12 @@ class DwaPlanner {
   bool search(const Costmap2D& cm, const Pose2D& pose, const Twist2D& vel, double v_cap,
               Twist2D& cmd);
   void prepareGrids(const Costmap2D& cm, const Pose2D& pose);
+  double xyTolerance() const;
+  /** Direction from the robot to the plan ~1 m ahead of its nearest point; false when too close. */
+  bool pathHeading(const Pose2D& pose, double& heading) const;
+  /** In-place turn by `err` (rad) at the fastest rate that stops there; false when blocked. */
+  bool turnInPlace(const Costmap2D& cm, const Pose2D& pose, const Twist2D& vel, double err,
+                   Twist2D& cmd) const;
   void scoreTrajectory(const Costmap2D& cm, const Pose2D& pose, Trajectory& t) const;
   double goalDistance(const Costmap2D& cm, double x, double y) const;
   double gridDistance(const std::vector<float>& grid, const Costmap2D& cm, double x, double y) const;
@@ -111,12 +123,18 @@ class DwaPlanner {
   uint8_t check_cost_ = kInscribed;  // centre costs from here up need a footprint check
   Path2D plan_;
   bool xy_latched_ = false;
+  // Turning to the goal yaw was blocked short of the goal position: drive on to the goal
+  // position itself (the goal pose is collision-free) before turning again.
+  bool closing_in_ = false;
+  bool turning_to_heading_ = false;  // hysteresis of rotate_to_heading_min_angle
   OscillationGuard osc_;
   std::vector<float> path_dist_, goal_dist_;
   Pose2D local_goal_;
   bool near_goal_ = false;
   Trajectory best_, scratch_;
   int evaluated_ = 0;
+  int collided_ = 0, unreached_ = 0;  // of the last search: rollouts that hit / left the field
+  std::string failure_;
 };
 
 /** 4-connected grid distance (m) from seed cells, through cells cheaper than 253. */

@@ -82,6 +82,8 @@ DwaParams readDwaParams(const ros::NodeHandle& nh, double controller_frequency) 
   p.occdist_scale = param(nh, "occdist_scale", p.occdist_scale);
   p.forward_point_distance = param(nh, "forward_point_distance", p.forward_point_distance);
   p.reverse_penalty = param(nh, "reverse_penalty", p.reverse_penalty);
+  p.reverse_only_when_blocked = param(nh, "reverse_only_when_blocked", p.reverse_only_when_blocked);
+  p.rotate_to_heading_min_angle = param(nh, "rotate_to_heading_min_angle", p.rotate_to_heading_min_angle);
   p.oscillation_reset_dist = param(nh, "oscillation_reset_dist", p.oscillation_reset_dist);
   p.oscillation_reset_angle = param(nh, "oscillation_reset_angle", p.oscillation_reset_angle);
   p.xy_goal_tolerance = param(nh, "xy_goal_tolerance", p.xy_goal_tolerance);

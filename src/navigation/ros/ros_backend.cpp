@@ -114,7 +114,9 @@ NavBackend::ControlResult RosBackend::computeVelocity(Twist2D& cmd) {
   switch (dwa_.computeVelocity(local_->costmap(), pose, odom_vel_, cmd)) {
     case DwaPlanner::Status::Ok: return ControlResult::Ok;
     case DwaPlanner::Status::GoalReached: return ControlResult::GoalReached;
-    default: return ControlResult::Failed;
+    default:
+      ROS_WARN_THROTTLE(1.0, "move_base: DWA: %s", dwa_.failure().c_str());
+      return ControlResult::Failed;
   }
 }
 
