@@ -130,18 +130,66 @@ class Watch:
             s.unregister()
 
 
+def world_path(world) -> str:
+    """maps/<world>.world.yaml, or `world` itself when it is a path to a world file."""
+    return world if str(world).endswith(".yaml") else os.path.join(ROOT, "maps", f"{world}.world.yaml")
+
+
+def _load_world(world):
+    """(world doc, map YAML doc, image rows bottom-up) of a world file."""
+    import yaml
+    from PIL import Image
+    wpath = world_path(world)
+    with open(wpath) as f:
+        w = yaml.safe_load(f)
+    mpath = os.path.join(os.path.dirname(wpath), w["map"])
+    with open(mpath) as f:
+        m = yaml.safe_load(f)
+    img = np.array(Image.open(os.path.join(os.path.dirname(mpath), m["image"])))[::-1]
+    return w, m, img
+
+
+def make_house_world(folder, index=0, seed=0, scale=2, clearance=0.8) -> str:
+    """A house-like world: synthetic floor plan `index` of coverage_nav.datasets (rooms,
+    doors, corridors, pillars) enlarged `scale` times, so that its doors (0.8-1.0 m for a
+    small robot) let the 0.80 x 0.84 m Panther through: 1.6-2.0 m doors, rooms of 3 m and
+    more, 0.2 m walls. Writes <folder>/house.yaml + .pgm + house.world.yaml; returns the
+    world path. The robot starts at the free cell farthest from any wall."""
+    import yaml
+    from scipy import ndimage
+    from coverage_nav.datasets import synthetic
+    from coverage_nav.datasets.houseexpo import render
+    from coverage_nav.mapio import GridMap, save_map
+    g = render(synthetic.generate(index, seed), pixels_per_metre=20, pad=10)  # 0.05 m cells
+    data = np.kron(np.asarray(g.data), np.ones((scale, scale), np.int8)).astype(np.int8)
+    origin = (g.origin[0] * scale, g.origin[1] * scale, 0.0)
+    save_map(GridMap(data, g.resolution, origin), os.path.join(str(folder), "house"))
+    doc = {"map": "house.yaml"}
+    wpath = os.path.join(str(folder), "house.world.yaml")
+    with open(os.path.join(str(folder), "house.yaml")) as f:
+        m = yaml.safe_load(f)
+    from PIL import Image
+    img = np.array(Image.open(os.path.join(str(folder), m["image"])))[::-1]
+    dist = ndimage.distance_transform_edt(img > 250) * m["resolution"]
+    r, c = np.unravel_index(np.argmax(dist), dist.shape)
+    assert dist[r, c] >= clearance, "house too cramped for the robot"
+    res, (ox, oy) = m["resolution"], m["origin"][:2]
+    h, w = img.shape
+    doc["robot"] = {"start": [float(ox + (c + 0.5) * res), float(oy + (r + 0.5) * res), 0.0]}
+    doc["area"] = [[ox, oy], [ox + w * res, oy], [ox + w * res, oy + h * res], [ox, oy + h * res]]
+    doc["area"] = [[float(a), float(b)] for a, b in doc["area"]]
+    with open(wpath, "w") as f:
+        yaml.safe_dump(doc, f)
+    return wpath
+
+
 def reachable_goals(world, n, seed, clearance=0.8, min_dist=3.0):
     """Random goals in free space reachable from the world's start, at least `clearance`
     from walls (the footprint's circumscribed radius plus a margin)."""
     import yaml
     from PIL import Image
     from scipy import ndimage
-    wpath = os.path.join(ROOT, "maps", f"{world}.world.yaml")
-    with open(wpath) as f:
-        w = yaml.safe_load(f)
-    with open(os.path.join(ROOT, "maps", w["map"])) as f:
-        m = yaml.safe_load(f)
-    img = np.array(Image.open(os.path.join(ROOT, "maps", m["image"])))[::-1]
+    w, m, img = _load_world(world)
     free = img > 250
     res, (ox, oy) = m["resolution"], m["origin"][:2]
     dist = ndimage.distance_transform_edt(free) * res
@@ -167,11 +215,8 @@ def geodesic_length(world, a, b):
     import heapq
     import yaml
     from PIL import Image
-    with open(os.path.join(ROOT, "maps", f"{world}.world.yaml")) as f:
-        w = yaml.safe_load(f)
-    with open(os.path.join(ROOT, "maps", w["map"])) as f:
-        m = yaml.safe_load(f)
-    free = np.array(Image.open(os.path.join(ROOT, "maps", m["image"])))[::-1] > 250
+    _, m, img = _load_world(world)
+    free = img > 250
     res, (ox, oy) = m["resolution"], m["origin"][:2]
     h, wd = free.shape
     s = (int((a[1] - oy) / res), int((a[0] - ox) / res))

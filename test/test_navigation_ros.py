@@ -1,5 +1,5 @@
 """move_base integration in the simulator (fake_localization, sim at RTF x real time):
-random reachable goals in `circuit`, a goal behind the unmapped box of `obstacle`, cancel
+random reachable goals in `circuit` and in a house-like floor plan, a goal behind the unmapped box of `obstacle`, cancel
 and new goals honoured at once (also during recovery), stale scans stop the robot, bad
 goals are refused with a reason, a bad footprint keeps the node from starting."""
 import math
@@ -110,6 +110,24 @@ class TestCircuit:
         assert t_zero is not None and t_zero - last <= 0.5, (last, t_zero)
         client.cancel_goal()
         client.wait_for_result(rospy.Duration(5))  # the last test of the class: no restart
+
+
+def test_random_reachable_goals_in_a_house(ros, rospy_node, tmp_path):
+    # A synthetic floor plan (four rooms, doors, a corridor) enlarged for the Panther.
+    world = nav_stack.make_house_world(tmp_path, index=3)
+    procs, client = nav_stack.start_stack(ros, world, "house")
+    watch = nav_stack.Watch()
+    try:
+        goals = nav_stack.reachable_goals(world, 6, seed=3)
+        results = [nav_stack.drive(client, *g) for g in goals]
+        failed = [(g, r) for g, r in zip(goals, results) if r[0] != SUCCEEDED]
+        assert not failed, (failed, ros.log("house_nav")[-1500:])
+        assert watch.collisions == 0
+        gx, gy, gyaw = goals[-1]
+        assert math.hypot(watch.truth[0] - gx, watch.truth[1] - gy) < 0.25
+        assert abs(math.atan2(math.sin(watch.truth[2] - gyaw), math.cos(watch.truth[2] - gyaw))) < 0.15
+    finally:
+        watch.close()
 
 
 def test_goal_behind_the_unmapped_box_is_reached(ros, rospy_node):
