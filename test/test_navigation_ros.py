@@ -14,9 +14,6 @@ sys.path.insert(0, os.path.dirname(__file__))
 import nav_stack  # noqa: E402
 
 SUCCEEDED, ABORTED, PREEMPTED = 3, 4, 2
-pytestmark = pytest.mark.skipif(
-    not os.path.exists(os.path.join(nav_stack.ROOT, ".catkin_ws", "devel", "lib", "coverage_nav", "move_base")),
-    reason="move_base not built (make build)")
 
 
 @pytest.fixture(scope="class")
@@ -97,19 +94,25 @@ class TestCircuit:
         assert math.hypot(watch.truth[0] - b[0], watch.truth[1] - b[1]) < 0.25
 
 
-    def test_stale_scans_stop_the_robot(self, circuit):
-        import rospy
-        ros, client, watch = circuit
+def test_stale_scans_stop_the_robot(ros, rospy_node):
+    """Run in real time: at rtf 4 the 0.5 s bound is 125 ms of wall time, less than the
+    receive lag between the test and move_base on a loaded 2-core machine."""
+    import rospy
+    procs, client = nav_stack.start_stack(ros, "circuit", "stale", rtf=1.0)
+    watch = nav_stack.Watch()
+    try:
         goal = nav_stack.reachable_goals("circuit", 1, seed=5, min_dist=6.0)[0]
         _drive_then(client, watch, goal, 2.5)
-        perception = [p for p in ros.procs if getattr(p, "cn_name", "") == "circuit_perception"]
+        perception = [p for p in procs if getattr(p, "cn_name", "") == "stale_perception"]
         ros.stop(perception[0])  # the scan stream stops
-        time.sleep(1.0)
+        time.sleep(1.5)
         last = watch.last_scan
         t_zero = watch.first_zero_after(last)
         assert t_zero is not None and t_zero - last <= 0.5, (last, t_zero)
         client.cancel_goal()
-        client.wait_for_result(rospy.Duration(5))  # the last test of the class: no restart
+        client.wait_for_result(rospy.Duration(5))
+    finally:
+        watch.close()
 
 
 def test_random_reachable_goals_in_a_house(ros, rospy_node, tmp_path):
