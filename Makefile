@@ -10,7 +10,7 @@ APT_PACKAGES := $(shell grep -v '^\s*\#' config/apt-packages.txt | grep -v '^\s*
 JOBS ?= 2
 PYTEST_ARGS ?=
 
-.PHONY: setup apt venv build test test-python test-cpp run bags clean
+.PHONY: setup apt venv build test test-python test-cpp run demo bags clean
 
 setup: apt venv build
 
@@ -52,7 +52,14 @@ test-cpp:
 	source env.sh && for t in $$(ls $(WS)/devel/lib/coverage_nav/test_* 2>/dev/null); do \
 	  echo "[gtest] $$t"; $$t --gtest_brief=1; done
 
+# The default mission: simple world, boustrophedon, move_base, amcl, rtf 4 (~5 min wall).
 run: setup
+	source env.sh && python scripts/run_sim_mission --world simple --algorithm boustrophedon \
+	    --navigation move_base --localization amcl --rtf 4 --timeout 540 \
+	    --out results/run_sim_mission-$$(date +%Y%m%d-%H%M%S)
+
+# Plans with all six planners, then drives one plan with a pure-pursuit follower (no navigation).
+demo: setup
 	source env.sh && python scripts/run_demo
 
 # The regression bags of test/bags/ (filter and localizer tests), made by the simulator.
