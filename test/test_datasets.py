@@ -93,7 +93,7 @@ def test_synthetic_maps_are_500_to_700_px_with_one_reachable_free_space():
         assert (g.width, g.height) == render_size(layout)
         assert cv2.connectedComponents(g.free_mask().astype(np.uint8))[0] - 1 == 1, layout["id"]
         assert _cspace_pieces(g) == 1, layout["id"]       # the 0.3 m robot reaches every room
-        assert 1 <= layout["room_num"] <= 8
+        assert layout["room_num"] in range(1, 9), layout["id"]
         rooms.add(layout["room_num"])
         pillars += layout["pillars"] > 0
         corridors += "corridor" in layout["room_category"]

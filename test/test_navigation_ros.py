@@ -26,6 +26,20 @@ def circuit(ros_master, rospy_node):
         ros_master.stop(p)
 
 
+def _cancel_and_time_the_stop(client, watch):
+    """Cancel the goal; (sim time of the first zero /cmd_vel after it, time of the cancel).
+    The stop must come within one control cycle (0.2 s sim time)."""
+    import rospy
+    t_cancel = watch.clock
+    client.cancel_goal()
+    assert client.wait_for_result(rospy.Duration(5))
+    assert client.get_state() == PREEMPTED
+    time.sleep(0.5)
+    t_zero = watch.first_zero_after(t_cancel)
+    assert t_zero is not None and t_zero - t_cancel <= 0.2
+    return t_zero, t_cancel
+
+
 def _drive_then(client, watch, goal, after_s):
     import rospy
     client.send_goal(nav_stack.make_goal(*goal))
@@ -73,13 +87,7 @@ class TestCircuit:
         goal = nav_stack.reachable_goals("circuit", 1, seed=11, min_dist=6.0)[0]
         _drive_then(client, watch, goal, 3.0)
         assert abs(watch.truth[3]) > 0.2, "driving before the cancel"
-        t_cancel = watch.clock
-        client.cancel_goal()
-        assert client.wait_for_result(rospy.Duration(5))
-        assert client.get_state() == PREEMPTED
-        time.sleep(0.5)
-        t_zero = watch.first_zero_after(t_cancel)
-        assert t_zero is not None and t_zero - t_cancel <= 0.2
+        t_zero, t_cancel = _cancel_and_time_the_stop(client, watch)
         later = [c for c in watch.cmds if c[0] > t_zero]
         assert all(v == 0.0 and w == 0.0 for _, v, w in later), "nothing but zero after a cancel"
 
@@ -160,13 +168,7 @@ def test_cancel_during_recovery_stops_at_once(ros, rospy_node, tmp_path):
         while time.time() < deadline and (watch.truth is None or abs(watch.truth[4]) < 0.5):
             time.sleep(0.05)  # wait for the rotate recovery
         assert abs(watch.truth[4]) >= 0.5, ros.log("room_nav")
-        t_cancel = watch.clock
-        client.cancel_goal()
-        assert client.wait_for_result(rospy.Duration(5))
-        assert client.get_state() == PREEMPTED
-        time.sleep(0.5)
-        t_zero = watch.first_zero_after(t_cancel)
-        assert t_zero is not None and t_zero - t_cancel <= 0.2
+        t_zero, t_cancel = _cancel_and_time_the_stop(client, watch)
     finally:
         watch.close()
 

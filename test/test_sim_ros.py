@@ -58,11 +58,8 @@ class Inbox:
 
 
 def _teleport(x, y, yaw):
-    try:
-        from coverage_nav.srv import Teleport
-        from geometry_msgs.msg import Pose2D
-    except ImportError:
-        pytest.skip("coverage_nav/Teleport is not built (no catkin workspace on the path)")
+    from coverage_nav.srv import Teleport        # built by make setup (catkin workspace)
+    from geometry_msgs.msg import Pose2D
     rospy.wait_for_service("/sim/teleport", 10)
     return rospy.ServiceProxy("/sim/teleport", Teleport)(pose=Pose2D(x=x, y=y, theta=yaw))
 
@@ -145,8 +142,7 @@ def test_sim_launch_starts_headless_with_its_own_master_and_publishes(ros):
     from coverage_nav.ros.processes import free_port
     port = free_port()
     env = dict(ros.env, ROS_MASTER_URI=f"http://127.0.0.1:{port}")
-    if not _rospack_finds_the_package(env):
-        pytest.skip("coverage_nav is not on ROS_PACKAGE_PATH (source env.sh after make setup)")
+    assert _rospack_finds_the_package(env), "coverage_nav is not on ROS_PACKAGE_PATH (source env.sh)"
     ros.spawn(["roslaunch", "-p", str(port), "coverage_nav", "sim.launch", "world:=circuit",
                "rtf:=0", "fake_localization:=true", "map_server:=false"], "sim_launch",
               {"ROS_MASTER_URI": env["ROS_MASTER_URI"]})
