@@ -23,11 +23,21 @@ def rospy_node(ros_master):
     rospy.signal_shutdown("tests done")
 
 
+def _wall_clock(rospy):
+    """Tests that run the simulator set /use_sim_time on the shared master; a node started
+    later by another test would then wait for a /clock that never comes."""
+    if rospy.has_param("/use_sim_time"):
+        rospy.delete_param("/use_sim_time")
+
+
 @pytest.fixture
 def ros(ros_master, rospy_node):
-    """The session's master; processes spawned through it in this test end with the test."""
+    """The session's master; processes spawned through it in this test end with the test,
+    and the master is back on wall time."""
+    _wall_clock(rospy_node)
     before = len(ros_master.procs)
     yield ros_master
     for proc in ros_master.procs[before:]:
         ros_master.stop(proc)
     del ros_master.procs[before:]
+    _wall_clock(rospy_node)
