@@ -12,6 +12,8 @@ import subprocess
 import tempfile
 import time
 
+import psutil
+
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
 
 
@@ -73,13 +75,27 @@ class RosProcesses:
             return ""
 
     def stop(self, proc, timeout: float = 10.0) -> None:
-        if proc.poll() is None:
-            os.killpg(proc.pid, signal.SIGINT)
+        """SIGINT to the process group, SIGKILL after ``timeout``. roslaunch starts every
+        node in a session of its own, so the nodes found under ``proc`` beforehand are
+        killed too if they outlive it (a SIGKILLed roslaunch leaves its nodes running)."""
+        if proc.poll() is not None:
+            return
+        try:
+            nodes = psutil.Process(proc.pid).children(recursive=True)
+        except psutil.Error:
+            nodes = []
+        os.killpg(proc.pid, signal.SIGINT)
+        try:
+            proc.wait(timeout)
+        except subprocess.TimeoutExpired:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait(5)
+        _, alive = psutil.wait_procs(nodes, timeout=5)
+        for node in alive:
             try:
-                proc.wait(timeout)
-            except subprocess.TimeoutExpired:
-                os.killpg(proc.pid, signal.SIGKILL)
-                proc.wait(5)
+                node.kill()
+            except psutil.Error:
+                pass
 
     def close(self) -> None:
         for proc in reversed(self.procs):
