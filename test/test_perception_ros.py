@@ -339,6 +339,17 @@ def test_virtual_boundary_walls_of_a_square_area(ros):
             p.unregister()
 
 
+def _scans_give_no_bounded_scan(ros, proc, scan_pub, bounded, warning):
+    """Ten scans in: nothing on /scan_bounded, the node alive and saying ``warning``."""
+    for _ in range(10):
+        scan_pub.publish(make_scan(rospy.Time.now()))
+        time.sleep(0.1)
+    time.sleep(0.5)
+    assert bounded.count() == 0
+    assert proc.poll() is None
+    assert wait_for(lambda: warning in ros.log(proc.cn_name), 20.0), ros.log(proc.cn_name)
+
+
 def test_virtual_boundary_publishes_nothing_without_tf_or_with_a_stale_one(ros):
     set_static_tf(make_transform(rospy.Time(0), "base_link", "os_sensor", 0.0, 0.0, 0.0, MOUNT_Z))
     bounded = Inbox("/scan_bounded", LaserScan)
@@ -349,26 +360,14 @@ def test_virtual_boundary_publishes_nothing_without_tf_or_with_a_stale_one(ros):
     try:
         assert wait_for(lambda: "4 vertices" in ros.log("vb_notf")), ros.log("vb_notf")
         assert wait_for(lambda: scan_pub.get_num_connections() > 0)
-        for _ in range(10):
-            scan_pub.publish(make_scan(rospy.Time.now()))
-            time.sleep(0.1)
-        time.sleep(0.5)
-        assert bounded.count() == 0
-        assert proc.poll() is None
-        assert wait_for(lambda: "no TF" in ros.log("vb_notf"), 20.0), ros.log("vb_notf")
+        _scans_give_no_bounded_scan(ros, proc, scan_pub, bounded, "no TF")
         # A stale TF (5 s older than the scans) is no better than none.
         tf_pub = rospy.Publisher("/tf", TFMessage, queue_size=5)
         assert wait_for(lambda: tf_pub.get_num_connections() > 0)
         old = rospy.Time.now() - rospy.Duration(5.0)
         tf_pub.publish(TFMessage([make_transform(old, "map", "base_link", 1.0, 2.0, 0.3)]))
         time.sleep(0.3)
-        for _ in range(10):
-            scan_pub.publish(make_scan(rospy.Time.now()))
-            time.sleep(0.1)
-        time.sleep(0.5)
-        assert bounded.count() == 0
-        assert proc.poll() is None
-        assert wait_for(lambda: "off the input's stamp" in ros.log("vb_notf"), 20.0), ros.log("vb_notf")
+        _scans_give_no_bounded_scan(ros, proc, scan_pub, bounded, "off the input's stamp")
         tf_pub.unregister()
     finally:
         bounded.close()
