@@ -77,6 +77,8 @@ void StaticLayer::updateCosts(Costmap2D& master, const CellBounds& b) {
 
 void ObstacleLayer::matchSize(const Costmap2D& m) {
   grid_.resize(m.sizeX(), m.sizeY(), m.resolution(), m.originX(), m.originY(), defaultValue());
+  written_.assign(grid_.data().size(), 0);
+  changes_.clear();
   dirty_all_ = true;
 }
 
@@ -102,7 +104,18 @@ void ObstacleLayer::resetOutside(double x, double y, double window) {
   dirty_all_ = true;
 }
 
-void ObstacleLayer::raytrace(const Observation& obs, const Point2D& end, CellBounds& touched) {
+void ObstacleLayer::write(int x, int y, uint8_t value) {
+  const int i = grid_.index(x, y);
+  uint8_t& cell = grid_.data()[i];
+  if (cell == value) return;
+  if (!written_[i]) {
+    written_[i] = 1;
+    changes_.push_back({i, cell});
+  }
+  cell = value;
+}
+
+void ObstacleLayer::raytrace(const Observation& obs, const Point2D& end) {
   int ox, oy;
   if (!grid_.worldToMap(obs.origin.x, obs.origin.y, ox, oy)) return;
   double ex = end.x - obs.origin.x, ey = end.y - obs.origin.y;
@@ -116,35 +129,41 @@ void ObstacleLayer::raytrace(const Observation& obs, const Point2D& end, CellBou
   // The end cell itself is left alone: it holds the return (marking decides about it).
   walkLine(ox, oy, tx, ty, [&](int x, int y) {
     if (!grid_.inside(x, y) || (x == tx && y == ty)) return false;
-    grid_.setCost(x, y, kFreeSpace);
-    touched.expand(x, y);
+    write(x, y, kFreeSpace);
     return true;
   });
 }
 
-void ObstacleLayer::mark(const Observation& obs, CellBounds& touched) {
+void ObstacleLayer::mark(const Observation& obs) {
   const double r2 = obs.obstacle_range * obs.obstacle_range;
   for (const auto& p : obs.hits) {
     const double dx = p.x - obs.origin.x, dy = p.y - obs.origin.y;
     if (dx * dx + dy * dy > r2) continue;
     int mx, my;
     if (!grid_.worldToMap(p.x, p.y, mx, my)) continue;
-    grid_.setCost(mx, my, kLethal);
-    touched.expand(mx, my);
+    write(mx, my, kLethal);
   }
 }
 
 void ObstacleLayer::updateBounds(const Costmap2D& master, CellBounds& bounds) {
-  CellBounds touched;
   // Clear first, then mark: a return always wins over a ray passing through its cell.
   for (const auto& obs : pending_) {
     if (!obs.clearing) continue;
-    for (const auto& p : obs.hits) raytrace(obs, p, touched);
-    for (const auto& p : obs.free_ends) raytrace(obs, p, touched);
+    for (const auto& p : obs.hits) raytrace(obs, p);
+    for (const auto& p : obs.free_ends) raytrace(obs, p);
   }
   for (const auto& obs : pending_)
-    if (obs.marking) mark(obs, touched);
+    if (obs.marking) mark(obs);
   pending_.clear();
+  // Only cells whose value differs from before the update need repainting (a wall seen
+  // again, or cleared by a grazing ray and marked again, changes nothing).
+  CellBounds touched;
+  const int nx = grid_.sizeX();
+  for (const Change& c : changes_) {
+    written_[c.index] = 0;
+    if (grid_.data()[c.index] != c.before) touched.expand(c.index % nx, c.index / nx);
+  }
+  changes_.clear();
   if (dirty_all_) touched = master.fullBounds();
   dirty_all_ = false;
   bounds.merge(touched);

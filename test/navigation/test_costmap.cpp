@@ -104,6 +104,101 @@ TEST(Inflation, ShouldNotCreateUnknownsAndKeepsUnknownBelowInscribed) {
   EXPECT_EQ(cm.cost(30, 37), kInscribed);      // known cells next to it are inflated as usual
 }
 
+// Brute force: every cell against every lethal cell (what the old kernel stamping did).
+std::vector<uint8_t> bruteForceInflation(const Costmap2D& painted, const InflationLayer& infl) {
+  const int nx = painted.sizeX(), ny = painted.sizeY();
+  const double res = painted.resolution();
+  const uint8_t floor = infl.params().inflate_unknown ? 1 : kInscribed;
+  std::vector<std::pair<int, int>> lethal;
+  for (int y = 0; y < ny; ++y)
+    for (int x = 0; x < nx; ++x)
+      if (painted.cost(x, y) == kLethal) lethal.push_back({x, y});
+  std::vector<uint8_t> out = painted.data();
+  for (int y = 0; y < ny; ++y) {
+    for (int x = 0; x < nx; ++x) {
+      double best = 1e9;
+      for (const auto& l : lethal) best = std::min(best, std::hypot(l.first - x, l.second - y) * res);
+      const uint8_t c = lethal.empty() ? 0 : infl.costAt(best);
+      uint8_t& cell = out[y * nx + x];
+      if (cell == kNoInformation) {
+        if (c >= floor) cell = c;
+      } else if (cell < c) {
+        cell = c;
+      }
+    }
+  }
+  return out;
+}
+
+TEST(Inflation, DistanceTransformEqualsBruteForceOnRandomScenes) {
+  std::mt19937 rng(11);
+  const double resolutions[] = {0.05, 0.1, 0.03};
+  const double radii[] = {1.0, 0.55, 0.37};
+  int scenes = 0;
+  for (double res : resolutions) {
+    for (double radius : radii) {
+      for (bool inflate_unknown : {false, true}) {
+        InflationParams p = panther();
+        p.inflation_radius = radius;
+        p.inscribed_radius = std::min(0.40, radius * 0.6);
+        p.inflate_unknown = inflate_unknown;
+        auto stat = std::make_shared<StaticLayer>(StaticLayerParams{});
+        auto infl = std::make_shared<InflationLayer>(p);
+        auto plain = std::make_shared<StaticLayer>(StaticLayerParams{});
+        LayeredCostmap lc(false, true), raw(false, true);
+        lc.addLayer(stat);
+        lc.addLayer(infl);
+        raw.addLayer(plain);
+        const int nx = 70, ny = 55;
+        lc.resize(nx, ny, res, 0, 0);
+        raw.resize(nx, ny, res, 0, 0);
+        std::vector<int8_t> occ(nx * ny, 0);
+        std::uniform_int_distribution<int> cell(0, nx * ny - 1), kind(0, 9);
+        for (int k = 0; k < 25; ++k) occ[cell(rng)] = 100;               // scattered obstacles
+        for (int x = 5; x < 40; ++x) occ[20 * nx + x] = 100;             // a wall
+        for (int k = 0; k < 300; ++k) if (kind(rng) < 6) occ[cell(rng)] = -1;  // unknown cells
+        stat->setMap(nx, ny, res, 0, 0, occ);
+        plain->setMap(nx, ny, res, 0, 0, occ);
+        lc.update(0, 0);
+        raw.update(0, 0);
+        const std::vector<uint8_t> expected = bruteForceInflation(raw.costmap(), *infl);
+        int differ = 0;
+        for (size_t i = 0; i < expected.size(); ++i) differ += expected[i] != lc.costmap().data()[i];
+        EXPECT_EQ(differ, 0) << "res " << res << " radius " << radius << " inflate_unknown " << inflate_unknown;
+        ++scenes;
+      }
+    }
+  }
+  EXPECT_EQ(scenes, 18);
+}
+
+TEST(ObstacleLayer, RepeatedScanRepaintsNothingAndChangesStayLocal) {
+  Stack s(200, 0.05);
+  Observation o;
+  o.origin = {5.0, 5.0};
+  o.obstacle_range = 4.0;
+  o.raytrace_range = 4.5;
+  for (int k = 0; k < 90; ++k) {
+    const double a = 2 * M_PI * k / 90;
+    o.hits.push_back({5.0 + 3.0 * std::cos(a), 5.0 + 3.0 * std::sin(a)});
+  }
+  s.obs->addObservation(o);
+  s.lc.update(0, 0);
+  s.obs->addObservation(o);
+  s.lc.update(0, 0);  // the first update after resize paints everything; this one is bounded
+  s.obs->addObservation(o);
+  s.lc.update(0, 0);
+  EXPECT_TRUE(s.lc.lastBounds().empty()) << "the same scan again changes no cell";
+  // One return moves: only its neighbourhood (two cells + the 1.0 m inflation margin) is repainted.
+  o.hits[0] = {8.5, 5.0};
+  s.obs->addObservation(o);
+  s.lc.update(0, 0);
+  const CellBounds& b = s.lc.lastBounds();
+  ASSERT_FALSE(b.empty());
+  EXPECT_LE(b.x1 - b.x0, 2 * 20 + 12);
+  EXPECT_LE(b.y1 - b.y0, 2 * 20 + 2);
+}
+
 TEST(ObstacleLayer, MarksReturnsAndRaytraceClears) {
   Stack s(100, 0.05);
   Observation o;

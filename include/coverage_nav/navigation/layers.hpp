@@ -90,10 +90,18 @@ class ObstacleLayer : public Layer {
 
  private:
   uint8_t defaultValue() const { return track_unknown_ ? kNoInformation : kFreeSpace; }
-  void raytrace(const Observation& obs, const Point2D& end, CellBounds& touched);
-  void mark(const Observation& obs, CellBounds& touched);
+  void raytrace(const Observation& obs, const Point2D& end);
+  void mark(const Observation& obs);
+  /** Sets a cell, remembering its value before this update (first write only). */
+  void write(int x, int y, uint8_t value);
   bool track_unknown_;
   Costmap2D grid_;
+  struct Change {
+    int index;
+    uint8_t before;
+  };
+  std::vector<Change> changes_;  // cells written during this update, with their old value
+  std::vector<uint8_t> written_; // per cell: already in changes_
   std::vector<Observation> pending_;
   bool dirty_all_ = false;
 };
@@ -122,16 +130,17 @@ class InflationLayer : public Layer {
   int boundsPadding() const override { return radius_cells_; }
 
  private:
-  struct KernelCell {
-    int dx, dy;
-    uint8_t cost;
-  };
-  void buildKernel(double resolution);
-  void stamp(Costmap2D& master, int sx, int sy, const CellBounds& b) const;
+  void buildTable(double resolution);
+  /** Squared distances (cells^2) to the nearest lethal cell for the cells of `b`, into dist2_. */
+  void distanceTransform(const Costmap2D& master, const CellBounds& b);
   InflationParams params_;
-  std::vector<KernelCell> kernel_;
-  double kernel_resolution_ = 0.0;
+  std::vector<uint8_t> cost_by_d2_;  // cost at squared cell distance 0 .. radius_cells_^2 * 2
+  double table_resolution_ = 0.0;
   int radius_cells_ = 0;
+  // Scratch buffers of the distance transform, kept between updates (no reallocation).
+  std::vector<uint16_t> up_, down_, column_;
+  std::vector<int> dist2_, sites_;
+  std::vector<double> breaks_;
   bool dirty_all_ = true;
 };
 
