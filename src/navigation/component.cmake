@@ -9,6 +9,7 @@ add_library(cn_navigation_core STATIC
   ${CN_NAV_DIR}/footprint.cpp
   ${CN_NAV_DIR}/layers.cpp
   ${CN_NAV_DIR}/inflation.cpp
+  ${CN_NAV_DIR}/keepout.cpp
   ${CN_NAV_DIR}/layered_costmap.cpp
   ${CN_NAV_DIR}/navfn.cpp
   ${CN_NAV_DIR}/navfn_path.cpp
@@ -35,7 +36,7 @@ if(NOT CN_NAV_CORE_ONLY AND EXISTS ${CN_NAV_DIR}/ros/move_base_node.cpp)
 endif()
 
 if(CATKIN_ENABLE_TESTING)
-  foreach(t costmap navfn dwa move_base_core)
+  foreach(t costmap keepout navfn dwa move_base_core)
     catkin_add_gtest(test_navigation_${t} ${CN_NAV_ROOT}/test/navigation/test_${t}.cpp)
     if(TARGET test_navigation_${t})
       target_link_libraries(test_navigation_${t} cn_navigation_core gtest_main)
