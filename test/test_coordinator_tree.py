@@ -153,6 +153,8 @@ def test_poses_already_covered_are_not_driven_to():
     half = len(planner.requests) and len(mission.plans[0]["poses"]) // 2
     assert mission.poses_skipped_covered >= 0.9 * half
     assert len(world.sent) <= 1.1 * half
+    # The physical limit is taken over the driven poses: the skipped second copy is not in.
+    assert mission.poses_reached <= len(mission.driven) <= 1.1 * half
 
 
 def test_replans_stop_at_max_replans():

@@ -203,6 +203,7 @@ class DrivePose(MissionBehaviour):
         m.state = "driving"
         self.pose = m.poses[m.pose_index]
         self.corner = bool(m.corners[m.pose_index])
+        m.note_driven()
         # A pose near the area's edge reached from afar (after skipped poses, or a new
         # plan) is approached through a stop turn_clearance off the edge with the pose's
         # heading: arriving at speed and at an angle, the robot would end in the walls'

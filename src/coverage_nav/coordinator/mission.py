@@ -143,6 +143,9 @@ class MissionState:
     started_at: float | None = None
     clock: object = None                          # () -> seconds (sim time in ROS)
     nav_goal: np.ndarray | None = None            # the goal the navigation was last sent
+    driven: list = field(default_factory=list)    # [(x, y, yaw)] poses the robot was sent to,
+    #   in order, each once (the physical limit counts these, not the skipped ones)
+    _driven_key: tuple | None = None
 
     def now(self) -> float:
         return float(self.clock()) if self.clock else 0.0
@@ -179,6 +182,13 @@ class MissionState:
     @property
     def poses_skipped(self) -> int:
         return self.poses_skipped_covered + self.poses_skipped_failed
+
+    def note_driven(self) -> None:
+        """Records the current pose as driven (once, retries included)."""
+        key = (len(self.plans), self.pose_index)
+        if key != self._driven_key:
+            self._driven_key = key
+            self.driven.append(tuple(float(v) for v in self.poses[self.pose_index]))
 
     def set_plan(self, poses) -> None:
         self.poses = np.asarray(poses, float).reshape(-1, 3)

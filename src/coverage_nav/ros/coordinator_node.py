@@ -189,8 +189,8 @@ class Coordinator:
             return report
         m, grid = mission, mission.grid
         traj = truth_trajectory(self.world)
-        poses = np.vstack([np.asarray(p["poses"]).reshape(-1, 3) for p in m.plans if p["success"]]
-                          or [np.zeros((0, 3))])
+        # The physical limit counts the poses the robot was sent to (skipped ones are not driven).
+        poses = np.asarray(m.driven, float).reshape(-1, 3)
         start = tuple(traj[0]) if len(traj) else (self.world.robot_pose() or (0.0, 0.0, 0.0))
         area_ok = m.area_mask is not None
         report.update({
