@@ -92,6 +92,7 @@ class Watch:
         from std_msgs.msg import UInt32
         self.collisions = 0
         self.truth = None
+        self.track = []  # (x, y) of every ground-truth message (clear it before a drive)
         self.cmds = []
         self.last_scan = None
         self.clock = 0.0  # sim time from /clock (this process may run on wall time)
@@ -112,6 +113,7 @@ class Watch:
         p = m.pose.pose
         self.truth = (p.position.x, p.position.y, 2 * math.atan2(p.orientation.z, p.orientation.w),
                       m.twist.twist.linear.x, m.twist.twist.angular.z)
+        self.track.append(self.truth[:3])
 
     def _cmd(self, m):
         self.cmds.append((self.clock, m.linear.x, m.angular.z))
@@ -238,3 +240,49 @@ def geodesic_length(world, a, b):
                         dist[(rr, cc)] = nd
                         heapq.heappush(q, (nd, (rr, cc)))
     return math.hypot(b[0] - a[0], b[1] - a[1])
+
+
+def publish_area(points, frame="map"):
+    """Latches /coverage_area (what the coordinator does); [] = no area. Returns the publisher."""
+    import rospy
+    from geometry_msgs.msg import Point32, PolygonStamped
+    global _area_pub
+    if _area_pub is None:
+        _area_pub = rospy.Publisher("/coverage_area", PolygonStamped, queue_size=1, latch=True)
+    msg = PolygonStamped()
+    msg.header.frame_id = frame
+    msg.header.stamp = rospy.Time.now()
+    msg.polygon.points = [Point32(x=float(x), y=float(y), z=0.0) for x, y in points]
+    _area_pub.publish(msg)
+    return _area_pub
+
+
+_area_pub = None
+
+
+def footprint_margin_inside(poly, pose, half_x=0.40, half_y=0.42):
+    """Smallest signed distance (m) of the footprint's corners to the polygon's edges
+    (negative: a corner is outside)."""
+    x, y, yaw = pose
+    c, s = math.cos(yaw), math.sin(yaw)
+    worst = math.inf
+    for cx, cy in ((half_x, half_y), (-half_x, half_y), (-half_x, -half_y), (half_x, -half_y)):
+        px, py = x + c * cx - s * cy, y + s * cx + c * cy
+        d = min(_segment_distance(px, py, poly[i], poly[(i + 1) % len(poly)]) for i in range(len(poly)))
+        worst = min(worst, d if _inside(poly, px, py) else -d)
+    return worst
+
+
+def _inside(poly, x, y):
+    """Even-odd rule."""
+    inside = False
+    for (ax, ay), (bx, by) in zip(poly, poly[-1:] + poly[:-1]):
+        if (ay > y) != (by > y) and x < ax + (y - ay) * (bx - ax) / (by - ay):
+            inside = not inside
+    return inside
+
+
+def _segment_distance(px, py, a, b):
+    ex, ey = b[0] - a[0], b[1] - a[1]
+    t = max(0.0, min(1.0, ((px - a[0]) * ex + (py - a[1]) * ey) / (ex * ex + ey * ey)))
+    return math.hypot(px - a[0] - t * ex, py - a[1] - t * ey)

@@ -102,6 +102,35 @@ class TestCircuit:
         assert math.hypot(watch.truth[0] - b[0], watch.truth[1] - b[1]) < 0.25
 
 
+    def test_keep_out_layer_keeps_the_footprint_inside_the_coverage_area(self, circuit):
+        """An L-shaped /coverage_area: a goal in its notch is refused at once; a goal at the
+        other end of the L is reached around the corner, the footprint inside all the way."""
+        import rospy
+        ros, client, watch = circuit
+        area = [(1.0, 1.0), (9.0, 1.0), (9.0, 3.5), (3.5, 3.5), (3.5, 9.0), (1.0, 9.0)]
+        state, text, _ = nav_stack.drive(client, 2.25, 7.5, -math.pi / 2)  # top of the L, area off
+        assert state == SUCCEEDED, text
+        nav_stack.publish_area(area)
+        try:
+            time.sleep(1.0)  # both costmaps take the area in (update at 5 and 10 Hz, sim rtf 4)
+            t0 = time.time()
+            start = watch.truth
+            state, text, _ = nav_stack.drive(client, 6.0, 6.0, 0.0)  # in the notch: outside the area
+            assert state == ABORTED and "coverage area" in text, (state, text)
+            assert time.time() - t0 < 5.0, "refused at once, not after recoveries"
+            assert math.hypot(watch.truth[0] - start[0], watch.truth[1] - start[1]) < 0.05
+            watch.track.clear()
+            state, text, _ = nav_stack.drive(client, 7.5, 2.25, 0.0)  # the straight line leaves the L
+            assert state == SUCCEEDED, (text, ros.log("circuit_nav")[-1500:])
+            margins = [nav_stack.footprint_margin_inside(area, p) for p in watch.track[::5]]
+            print(f"keep-out: smallest footprint margin inside the area {min(margins):.3f} m")
+            assert min(margins) > 0.0, f"footprint left the area by {-min(margins):.3f} m"
+            assert watch.collisions == 0
+        finally:
+            nav_stack.publish_area([])  # layer off again
+            time.sleep(0.5)
+
+
 def test_stale_scans_stop_the_robot(ros, rospy_node):
     """Run in real time: at rtf 4 the 0.5 s bound is 125 ms of wall time, less than the
     receive lag between the test and move_base on a loaded 2-core machine."""

@@ -9,6 +9,7 @@ global_costmap:
   plugins:
     - {name: static_layer, type: "costmap_2d::StaticLayer"}
     - {name: obstacle_layer, type: "costmap_2d::ObstacleLayer"}
+    - {name: keepout_layer, type: "coverage_nav::KeepOutLayer"}   # off until /coverage_area has a polygon
     - {name: inflation_layer, type: "costmap_2d::InflationLayer"}
   static_layer:
     map_topic: /map
@@ -16,3 +17,5 @@ global_costmap:
     unknown_cost_value: -1
     trinary_costmap: true
     track_unknown_space: true
+  keepout_layer:             # cells outside the coverage polygon are lethal (inflated like walls)
+    topic: /coverage_area    # geometry_msgs/PolygonStamped, latched; empty polygon: layer off

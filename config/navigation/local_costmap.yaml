@@ -11,7 +11,10 @@ local_costmap:
   plugins:
     - {name: static_layer, type: "costmap_2d::StaticLayer"}
     - {name: obstacle_layer, type: "costmap_2d::ObstacleLayer"}
+    - {name: keepout_layer, type: "coverage_nav::KeepOutLayer"}   # off until /coverage_area has a polygon
     - {name: inflation_layer, type: "costmap_2d::InflationLayer"}
   static_layer:
     map_topic: /map
     track_unknown_space: false
+  keepout_layer:             # cells outside the coverage polygon are lethal (inflated like walls)
+    topic: /coverage_area    # geometry_msgs/PolygonStamped, latched; empty polygon: layer off

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace coverage_nav {
 namespace nav {
@@ -31,6 +32,17 @@ bool insidePolygon(const Polygon& poly, double x, double y) {
     if ((a.y > y) != (b.y > y) && x < a.x + (y - a.y) * (b.x - a.x) / (b.y - a.y)) in = !in;
   }
   return in;
+}
+
+double signedDistanceInside(const Polygon& poly, double x, double y) {
+  double best = std::numeric_limits<double>::infinity();
+  for (size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
+    const double ax = poly[j].x, ay = poly[j].y, ex = poly[i].x - ax, ey = poly[i].y - ay;
+    const double len2 = ex * ex + ey * ey;
+    const double t = len2 > 0.0 ? std::clamp(((x - ax) * ex + (y - ay) * ey) / len2, 0.0, 1.0) : 0.0;
+    best = std::min(best, std::hypot(x - ax - t * ex, y - ay - t * ey));
+  }
+  return insidePolygon(poly, x, y) ? best : -best;
 }
 
 bool KeepOutLayer::setArea(const Polygon& area, std::string* why, double tolerance) {

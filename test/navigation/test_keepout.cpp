@@ -141,3 +141,16 @@ TEST(KeepOut, RollingWindowKeepsTheAreaFixedInTheWorld) {
     EXPECT_EQ(cm.worldCost(rx, 2.5), kFreeSpace);    // 1.5 m inside
   }
 }
+
+TEST(KeepOut, GoalCheckUsesTheDistanceToTheEdge) {
+  EXPECT_NEAR(signedDistanceInside(kL, 2.0, 2.0), 1.0, 1e-9);
+  EXPECT_NEAR(signedDistanceInside(kL, 3.5, 6.0), 0.5, 1e-9);    // 0.5 m left of the inner edge
+  EXPECT_NEAR(signedDistanceInside(kL, 6.0, 6.0), -2.0, 1e-9);   // in the notch, 2 m from (6, 4)
+  EXPECT_NEAR(signedDistanceInside(kL, 9.0, 5.0), -std::hypot(1.0, 1.0), 1e-9);
+  KeepOutLayer k;
+  EXPECT_FALSE(k.blocks(6.0, 6.0, 0.4)) << "off: blocks nothing";
+  ASSERT_TRUE(k.setArea(kL));
+  EXPECT_TRUE(k.blocks(6.0, 6.0, 0.4));
+  EXPECT_TRUE(k.blocks(3.7, 6.0, 0.42));   // inside, but the footprint would cross the edge
+  EXPECT_FALSE(k.blocks(3.5, 6.0, 0.42));
+}

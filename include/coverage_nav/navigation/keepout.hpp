@@ -18,6 +18,9 @@ std::string checkKeepOutArea(const Polygon& area);
 /** Even-odd point-in-polygon test (the rule the layer rasterizes with). */
 bool insidePolygon(const Polygon& poly, double x, double y);
 
+/** Distance (m) from (x, y) to the nearest edge of the polygon, negative outside it. */
+double signedDistanceInside(const Polygon& poly, double x, double y);
+
 class KeepOutLayer : public Layer {
  public:
   /**
@@ -30,6 +33,10 @@ class KeepOutLayer : public Layer {
   void clearArea();
   bool active() const { return !area_.empty(); }
   const Polygon& area() const { return area_; }
+  /** True when a disc of `radius` at (x, y) does not fit inside the area (false when off). */
+  bool blocks(double x, double y, double radius) const {
+    return active() && signedDistanceInside(area_, x, y) < radius;
+  }
 
   void matchSize(const Costmap2D& master) override;
   void shiftOrigin(const Costmap2D& master) override { matchSize(master); }

@@ -68,6 +68,12 @@ void CostmapROS::addLayers(ros::NodeHandle& nh) {
       map_sub_ = ros::NodeHandle().subscribe(param<std::string>(lnh, "map_topic", "map"), 1, &CostmapROS::onMap, this);
     } else if (type == "costmap_2d::ObstacleLayer" || type == "costmap_2d::VoxelLayer") {
       addObstacleLayer(lnh);
+    } else if (type == "coverage_nav::KeepOutLayer") {
+      if (keepout_) throw ConfigError(nh.getNamespace() + "/plugins: only one coverage_nav::KeepOutLayer");
+      keepout_ = std::make_shared<KeepOutLayer>();
+      layered_.addLayer(keepout_);
+      area_topic_ = param<std::string>(lnh, "topic", "/coverage_area");
+      area_sub_ = ros::NodeHandle().subscribe(area_topic_, 1, &CostmapROS::onArea, this);
     } else if (type == "costmap_2d::InflationLayer") {
       inflation_ = makeInflation(lnh, footprint_);
       layered_.addLayer(inflation_);
@@ -116,6 +122,47 @@ void CostmapROS::onMap(const nav_msgs::OccupancyGridConstPtr& msg) {
   if (!layered_.rollingWindow()) layered_.resize(info.width, info.height, info.resolution, ox, oy);
   static_->setMap(info.width, info.height, info.resolution, ox, oy, msg->data, map_pose);
   ROS_INFO("%s: map %ux%u at %.3f m", name_.c_str(), info.width, info.height, info.resolution);
+}
+
+void CostmapROS::onArea(const geometry_msgs::PolygonStampedConstPtr& msg) {
+  if (msg->polygon.points.empty()) {  // no area: the layer is off
+    if (!area_.empty()) ROS_INFO("%s: %s is empty: keep-out layer off", name_.c_str(), area_topic_.c_str());
+    area_.clear();
+    keepout_->clearArea();
+    return;
+  }
+  Polygon poly;
+  for (const auto& p : msg->polygon.points) poly.push_back({p.x, p.y});
+  const std::string why = checkKeepOutArea(poly);
+  if (!why.empty()) {
+    ROS_ERROR("%s: %s ignored: %s; %s", name_.c_str(), area_topic_.c_str(), why.c_str(),
+              keepout_->active() ? "keeping the previous area" : "keep-out layer stays off");
+    return;
+  }
+  area_ = poly;
+  area_frame_ = msg->header.frame_id.empty() ? "map" : msg->header.frame_id;
+  ROS_INFO("%s: keep-out area of %zu vertices in '%s'", name_.c_str(), area_.size(), area_frame_.c_str());
+  placeArea();
+}
+
+void CostmapROS::placeArea() {
+  if (!keepout_ || area_.empty()) return;
+  Pose2D t;
+  if (area_frame_ != global_frame_ && !lookup(global_frame_, area_frame_, ros::Time(0), t)) {
+    ROS_ERROR_THROTTLE(5.0, "%s: %s: no transform %s -> %s; %s", name_.c_str(), area_topic_.c_str(),
+                       area_frame_.c_str(), global_frame_.c_str(),
+                       keepout_->active() ? "keeping the last placed area" : "keep-out layer stays off");
+    return;
+  }
+  Polygon placed;
+  placed.reserve(area_.size());
+  for (const auto& p : area_) {
+    const Pose2D q = compose(t, {p.x, p.y, 0.0});
+    placed.push_back({q.x, q.y});
+  }
+  std::string why;
+  if (!keepout_->setArea(placed, &why))  // cannot happen for a checked polygon; never crash
+    ROS_ERROR_THROTTLE(5.0, "%s: keep-out area refused after transform: %s", name_.c_str(), why.c_str());
 }
 
 void CostmapROS::onScan(Source& src, const sensor_msgs::LaserScanConstPtr& msg) {
@@ -182,6 +229,7 @@ void CostmapROS::update() {
     Pose2D map_pose;
     if (lookup(global_frame_, map_frame_, ros::Time(0), map_pose)) static_->setMapPose(map_pose);
   }
+  placeArea();  // map -> odom moves with localization: the area moves in a local costmap
   if (robotPose(robot) || !layered_.rollingWindow()) layered_.update(robot.x, robot.y);
   last_update_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }

@@ -3,6 +3,7 @@
 // grid published as OccupancyGrid.
 #pragma once
 
+#include <geometry_msgs/PolygonStamped.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <ros/ros.h>
 #include <sensor_msgs/LaserScan.h>
@@ -13,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "coverage_nav/navigation/keepout.hpp"
 #include "coverage_nav/navigation/layers.hpp"
 
 namespace coverage_nav {
@@ -35,6 +37,10 @@ class CostmapROS {
   void resetLayers() { layered_.resetLayers(); }
   /** True when the map itself has a lethal cell within `radius` of (x, y) (global frame). */
   bool mapBlocked(double x, double y, double radius) const;
+  /** True when a disc of `radius` at (x, y) (global frame) leaves the keep-out area. */
+  bool keepOutBlocked(double x, double y, double radius) const {
+    return keepout_ && keepout_->blocks(x, y, radius);
+  }
 
   const Costmap2D& costmap() const { return layered_.costmap(); }
   bool ready() const { return layered_.costmap().sizeX() > 0; }
@@ -57,6 +63,9 @@ class CostmapROS {
   void addLayers(ros::NodeHandle& nh);
   void addObstacleLayer(ros::NodeHandle& layer_nh);
   void onMap(const nav_msgs::OccupancyGridConstPtr& msg);
+  void onArea(const geometry_msgs::PolygonStampedConstPtr& msg);
+  /** The last received area, transformed into the global frame, into the keep-out layer. */
+  void placeArea();
   void onScan(Source& src, const sensor_msgs::LaserScanConstPtr& msg);
   bool toObservation(const Source& src, const sensor_msgs::LaserScan& scan, Observation& obs) const;
   bool lookup(const std::string& target, const std::string& source, const ros::Time& t, Pose2D& out,
@@ -70,6 +79,10 @@ class CostmapROS {
   std::shared_ptr<StaticLayer> static_;
   std::vector<std::shared_ptr<ObstacleLayer>> obstacles_;
   std::shared_ptr<InflationLayer> inflation_;
+  std::shared_ptr<KeepOutLayer> keepout_;
+  std::string area_topic_, area_frame_;
+  Polygon area_;  // in area_frame_; empty: no area
+  ros::Subscriber area_sub_;
   std::vector<std::unique_ptr<Source>> sources_;
   std::string map_frame_;
   ros::Subscriber map_sub_;

@@ -63,6 +63,10 @@ NavBackend::PlanResult RosBackend::makePlan(const Pose2D& goal, Path2D& plan, st
         why = "the goal lies in a mapped obstacle or too close to one";
         return PlanResult::Invalid;
       }
+      if (global_->keepOutBlocked(goal.x, goal.y, inscribedRadius(global_->footprint()))) {
+        why = "the goal lies outside the coverage area (keep-out layer) or too close to its edge";
+        return PlanResult::Invalid;
+      }
       why = "the goal is blocked by an obstacle the sensors see";
       return PlanResult::Retry;
     default:
