@@ -12,7 +12,6 @@ namespace nav {
 namespace {
 
 constexpr float kUnreached = std::numeric_limits<float>::infinity();
-constexpr double kSmoothGoalDistance = 1.0;  // m, see goalDistance()
 constexpr double kClosingInTolerance = 0.3;  // of xy_goal_tolerance, see computeVelocity()
 constexpr double kHeadingLookahead = 1.0;    // m along the plan, see pathHeading()
 constexpr double kHeadingDone = 0.3;         // rad: a turn to the path heading hands over here
@@ -145,84 +144,14 @@ void DwaPlanner::prepareGrids(const Costmap2D& cm, const Pose2D& pose) {
   near_goal_ = distance(pose.x, pose.y, g.x, g.y) < params_.forward_point_distance;
 }
 
-double DwaPlanner::gridDistance(const std::vector<float>& grid, const Costmap2D& cm, double x,
-                                double y) const {
-  int mx, my;
-  if (!cm.worldToMap(x, y, mx, my)) return kUnreached;
-  return grid[cm.index(mx, my)];
-}
-
-double DwaPlanner::goalDistance(const Costmap2D& cm, double x, double y) const {
-  const double d = gridDistance(goal_dist_, cm, x, y);
-  // Close to the goal the 4-connected cell distance is too coarse to steer by (the robot
-  // stalls on a plateau short of it): use the straight-line distance there.
-  if (d < kSmoothGoalDistance) return std::min(d, distance(x, y, local_goal_.x, local_goal_.y));
-  return d;
-}
-
-void DwaPlanner::scoreTrajectory(const Costmap2D& cm, const Pose2D& pose, Trajectory& t) const {
-  const DwaParams& p = params_;
-  const double dt_lin = std::abs(t.cmd.v) > 1e-6 ? p.sim_granularity / std::abs(t.cmd.v) : 1e9;
-  const double dt_ang = std::abs(t.cmd.w) > 1e-6 ? p.angular_sim_granularity / std::abs(t.cmd.w) : 1e9;
-  const int steps = std::max(1, static_cast<int>(std::ceil(p.sim_time / std::min(dt_lin, dt_ang))));
-  const double dt = p.sim_time / steps;
-  t.poses.clear();
-  Pose2D s = pose;
-  const Pose2D& goal = plan_.back();
-  double reach_time = -1.0;
-  uint8_t worst = 0;
-  for (int k = 0; k < steps; ++k) {
-    s.x += t.cmd.v * std::cos(s.yaw) * dt;
-    s.y += t.cmd.v * std::sin(s.yaw) * dt;
-    s.yaw = wrapAngle(s.yaw + t.cmd.w * dt);
-    if (collides(cm, s)) {
-      t.cost = -1.0;
-      t.poses.clear();  // empty: it collided (see search())
-      return;
-    }
-    worst = std::max(worst, cm.worldCost(s.x, s.y));
-    t.poses.push_back(s);
-    // A rollout that reaches the goal ends there: otherwise only speeds that just get
-    // there at the horizon score well, and the approach slows down endlessly.
-    if (distance(s.x, s.y, goal.x, goal.y) < 0.5 * xyTolerance()) {
-      reach_time = (k + 1) * dt;
-      break;
-    }
-  }
-  const double path_d = gridDistance(path_dist_, cm, s.x, s.y);
-  const double goal_d = goalDistance(cm, s.x, s.y);
-  if (path_d == kUnreached || goal_d == kUnreached) {
-    t.cost = -1.0;
-    return;
-  }
-  if (reach_time >= 0.0) {
-    // Arrived: the point ahead no longer matters; sooner is better.
-    t.cost = p.path_distance_bias * path_d + p.goal_distance_bias * (goal_d + 0.1 * reach_time) +
-             p.occdist_scale * worst + p.reverse_penalty * std::max(0.0, -t.cmd.v);
-    return;
-  }
-  // A point ahead of the end pose rewards facing along the path and towards the goal.
-  // It never looks past the goal, else stopping short of the goal would score as well as
-  // reaching it.
-  const double ahead = std::min(p.forward_point_distance, distance(s.x, s.y, goal.x, goal.y));
-  const double fx = s.x + ahead * std::cos(s.yaw);
-  const double fy = s.y + ahead * std::sin(s.yaw);
-  const double far = cm.sizeXWorld() + cm.sizeYWorld();
-  double align_d = gridDistance(path_dist_, cm, fx, fy);
-  double front_d = goalDistance(cm, fx, fy);
-  if (align_d == kUnreached) align_d = far;
-  if (front_d == kUnreached) front_d = far;
-  const double align_scale = near_goal_ ? 0.0 : p.path_distance_bias;
-  t.cost = p.path_distance_bias * path_d + p.goal_distance_bias * goal_d +
-           align_scale * align_d + p.goal_distance_bias * front_d + p.occdist_scale * worst +
-           p.reverse_penalty * std::max(0.0, -t.cmd.v);
-}
-
 bool DwaPlanner::search(const Costmap2D& cm, const Pose2D& pose, const Twist2D& vel, double v_cap,
                         Twist2D& cmd) {
   const DwaParams& p = params_;
-  const double v_lo = std::max(p.min_vel_x, vel.v - p.acc_lim_x * p.sim_period);
-  const double v_hi = std::max(v_lo, std::min(v_cap, vel.v + p.acc_lim_x * p.sim_period));
+  // The goal cap may lie below the window: then it is the only forward speed sampled, and
+  // the base brakes at its own limit (stepping down one window from a lagging odometry
+  // speed brakes too softly: the robot rolls on past the goal).
+  const double v_hi = std::max(p.min_vel_x, std::min(v_cap, vel.v + p.acc_lim_x * p.sim_period));
+  const double v_lo = std::min(v_hi, std::max(p.min_vel_x, vel.v - p.acc_lim_x * p.sim_period));
   const double w_lo = std::max(-p.max_vel_theta, vel.w - p.acc_lim_theta * p.sim_period);
   const double w_hi = std::min(p.max_vel_theta, vel.w + p.acc_lim_theta * p.sim_period);
   std::vector<double> vs = samples(v_lo, v_hi, p.vx_samples);
@@ -351,6 +280,12 @@ DwaPlanner::Status DwaPlanner::computeVelocity(const Costmap2D& cm, const Pose2D
     failure_ = "no plan";
     return Status::NoPlan;
   }
+  // Already in the inflated band (an overshoot, a pushed robot): no rollout is valid, so
+  // drive out first, along the move that lowers the footprint's cost fastest.
+  if (collides(cm, pose)) {
+    if (escapeBand(cm, pose, cmd)) return Status::Ok;
+    cmd = {};
+  }
   const Pose2D& goal = plan_.back();
   const double goal_dist = distance(pose.x, pose.y, goal.x, goal.y);
   const double tol = xyTolerance();
@@ -391,7 +326,7 @@ DwaPlanner::Status DwaPlanner::computeVelocity(const Costmap2D& cm, const Pose2D
   }
   prepareGrids(cm, pose);
   // Never faster than a stop at the goal allows: no overshoot, no swing back (#147).
-  const double v_cap = std::min(params_.max_vel_x, std::sqrt(params_.acc_lim_x * goal_dist));
+  const double v_cap = std::min(params_.max_vel_x, goalSpeedCap(goal_dist));
   if (!search(cm, pose, vel, v_cap, cmd)) return Status::NoValidCommand;
   osc_.record(pose, cmd);
   return Status::Ok;

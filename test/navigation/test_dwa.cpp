@@ -3,7 +3,9 @@
 // touching anything and without swinging back and forth near it.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
+#include <cstdio>
 #include <cmath>
 #include <memory>
 
@@ -228,4 +230,112 @@ TEST(Dwa, DrivesOnToTheGoalWhenTheTurnThereIsBlockedAtTheToleranceEdge) {
       << dwa.failure() << " at " << pose.x << "," << pose.y << "," << pose.yaw;
   EXPECT_LT(std::abs(wrapAngle(pose.yaw - M_PI / 4)), 0.1);
   EXPECT_LT(distance(pose.x, pose.y, 5.0, 5.05), 0.15);
+}
+
+// ---------------------------------------------------------------- braking
+
+namespace {
+
+// A base as the simulator models it: velocity ramps to the command at the acceleration
+// limits (1 m/s^2, 2 rad/s^2), 10 ms steps; the planner sees the odometry velocity one
+// control cycle late. Returns the final status; `max_x` is the farthest x reached,
+// `clearance` the smallest gap (m) between the footprint's front and x = wall_x.
+struct Approach {
+  DwaPlanner::Status status = DwaPlanner::Status::Ok;
+  double max_x = -1e9, t = 0.0;
+  int collisions = 0, failures = 0;
+};
+
+Approach laggedLoop(DwaPlanner& dwa, const Costmap2D& cm, Pose2D pose, Twist2D vel, double t_max) {
+  Approach a;
+  Twist2D measured = vel, cmd;
+  for (; a.t < t_max && a.status != DwaPlanner::Status::GoalReached; a.t += 0.1) {
+    a.status = dwa.computeVelocity(cm, pose, measured, cmd);
+    if (a.status == DwaPlanner::Status::NoValidCommand) ++a.failures, cmd = {};
+    measured = vel;  // odometry of the last cycle
+    for (int k = 0; k < 10; ++k) {
+      vel.v += std::clamp(cmd.v - vel.v, -0.01, 0.01);
+      vel.w += std::clamp(cmd.w - vel.w, -0.02, 0.02);
+      pose.x += vel.v * std::cos(pose.yaw) * 0.01;
+      pose.y += vel.v * std::sin(pose.yaw) * 0.01;
+      pose.yaw = wrapAngle(pose.yaw + vel.w * 0.01);
+      a.max_x = std::max(a.max_x, pose.x);
+      if (dwa.collides(cm, pose)) ++a.collisions;
+    }
+  }
+  return a;
+}
+
+}  // namespace
+
+TEST(DwaBraking, StopsAtAGoalInFrontOfAWallWithoutOvershoot) {
+  // A virtual wall (lethal from x = 6.0 on) 0.55 m beyond the goal, as the mission's lane
+  // ends are; the robot comes at it from 4 m back at full speed, on the lagged base.
+  const Costmap2D cm = scene({{{6.0, 0.0, 10.0, 10.0}}});
+  DwaParams p;
+  p.xy_goal_tolerance = 0.1;  // the mission's
+  for (const double start_v : {0.0, 1.0}) {
+    DwaPlanner dwa = makePlanner();
+    dwa.setParams(p);
+    dwa.setPlan(line(1.45, 5.0, 5.45, 5.0, 0.0));
+    const Approach a = laggedLoop(dwa, cm, {1.45, 5.0, 0.0}, {start_v, 0.0}, 30.0);
+    std::printf("approach from %.1f m/s: stopped %.3f m past the goal after %.1f s\n", start_v,
+                a.max_x - 5.45, a.t);
+    EXPECT_EQ(a.status, DwaPlanner::Status::GoalReached);
+    EXPECT_EQ(a.collisions, 0);
+    EXPECT_LE(a.max_x - 5.45, 0.05) << "overshoot past the goal";
+    EXPECT_LT(a.t, 7.5) << "4 m: ideal 4.5 s from rest";
+  }
+}
+
+TEST(DwaBraking, NewGoalCloseAheadAtSpeedIsApproachedBraking) {
+  // The next goal 0.65 m ahead while the robot drives at 1 m/s (a goal sent mid-lane);
+  // 0.45 m behind the goal the wall begins. Stopping takes 0.5 m: the goal is reachable
+  // only braking at once, and the robot must not reach the wall.
+  const Costmap2D cm = scene({{{6.0, 0.0, 10.0, 10.0}}});
+  DwaParams p;
+  p.xy_goal_tolerance = 0.1;
+  DwaPlanner dwa = makePlanner();
+  dwa.setParams(p);
+  dwa.setPlan(line(4.9, 5.0, 5.55, 5.0, 0.0));
+  const Approach a = laggedLoop(dwa, cm, {4.9, 5.0, 0.0}, {1.0, 0.0}, 20.0);
+  std::printf("goal 0.65 m ahead at 1 m/s: stopped %.3f m past the goal\n", a.max_x - 5.55);
+  EXPECT_EQ(a.collisions, 0);
+  EXPECT_LE(a.max_x - 5.55, 0.05);
+  EXPECT_EQ(a.status, DwaPlanner::Status::GoalReached);
+}
+
+TEST(DwaBraking, NeverPicksACommandThatCannotStopBeforeAWall) {
+  // A wall across the path (a new obstacle): at 1 m/s the constant-speed rollout stops
+  // 0.4 m short of it after sim_time, but braking from there takes 0.5 m more.
+  const Costmap2D cm = scene({{{6.0, 0.0, 10.0, 10.0}}});
+  DwaPlanner dwa = makePlanner();
+  dwa.setPlan(line(3.5, 5.0, 9.0, 5.0, 0.0));
+  Twist2D cmd;
+  ASSERT_EQ(dwa.computeVelocity(cm, {3.5, 5.0, 0.0}, {1.0, 0.0}, cmd), DwaPlanner::Status::Ok);
+  const Pose2D end = dwa.best().poses.back();
+  const double stop_x = end.x + std::cos(end.yaw) * cmd.v * cmd.v / (2.0 * 1.0);
+  EXPECT_LE(stop_x + 0.40, 6.0 + 1e-6) << "front edge at the stop point must stay off the wall (v " << cmd.v << ")";
+  // Closed loop towards the wall: the robot stops in front of it, untouched.
+  const Approach a = laggedLoop(dwa, cm, {3.5, 5.0, 0.0}, {1.0, 0.0}, 6.0);
+  EXPECT_EQ(a.collisions, 0);
+  EXPECT_LE(a.max_x + 0.40, 6.0);
+}
+
+TEST(DwaBraking, GetsTheFootprintOutOfTheInflatedBand) {
+  // The robot overshot into the no-go band: its front edge lies 0.1 m inside a wall. Every
+  // rollout touches lethal cost at once; the planner must still drive it out (backwards).
+  const Costmap2D cm = scene({{{6.0, 0.0, 10.0, 10.0}}});
+  DwaPlanner dwa = makePlanner();
+  dwa.setPlan(line(5.7, 5.0, 3.0, 5.0, M_PI));
+  Pose2D pose{5.7, 5.0, 0.0};
+  ASSERT_TRUE(dwa.collides(cm, pose));
+  Twist2D cmd;
+  ASSERT_EQ(dwa.computeVelocity(cm, pose, {0.0, 0.0}, cmd), DwaPlanner::Status::Ok) << dwa.failure();
+  EXPECT_LT(cmd.v, 0.0) << "straight back out";
+  EXPECT_LT(std::abs(cmd.w), 0.05);
+  // Closed loop: out of the band within 1.5 s, then on to the goal.
+  const Approach a = laggedLoop(dwa, cm, pose, {0.0, 0.0}, 30.0);
+  EXPECT_EQ(a.status, DwaPlanner::Status::GoalReached);
+  EXPECT_LE(a.failures, 0);
 }

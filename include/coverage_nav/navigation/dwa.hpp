@@ -3,7 +3,11 @@
 // the window the acceleration limits allow in one control period, reverse included down
 // to min_vel_x; each sample rolled out at constant velocity for sim_time and scored by
 // distance to the plan and the local goal (at the end point and at a point ahead of it),
-// obstacle cost, an oscillation guard and a reverse penalty.
+// obstacle cost, an oscillation guard and a reverse penalty. Braking: the forward speed is
+// capped so that the robot can stop at the goal (the cap may lie below the dynamic window:
+// the base brakes at its own limit); every rollout must be able to brake to a stop from its
+// end without touching anything; a footprint already in the inflated band is driven out
+// along the move that lowers its cost fastest.
 #pragma once
 
 #include <string>
@@ -115,6 +119,14 @@ class DwaPlanner {
   bool turnInPlace(const Costmap2D& cm, const Pose2D& pose, const Twist2D& vel, double err,
                    Twist2D& cmd) const;
   void scoreTrajectory(const Costmap2D& cm, const Pose2D& pose, Trajectory& t) const;
+  /** Highest forward speed (m/s) from which the robot still stops within `d` (m) of the goal. */
+  double goalSpeedCap(double d) const;
+  /** True when braking from (v, w) at the acceleration limits, starting at `s`, touches nothing. */
+  bool brakingTailClear(const Costmap2D& cm, Pose2D s, double v, double w) const;
+  /** How deep the footprint at `pose` lies in obstacles (0: no cost under its outline). */
+  double footprintPenalty(const Costmap2D& cm, const Pose2D& pose) const;
+  /** The command that gets a colliding footprint out fastest; false when none helps. */
+  bool escapeBand(const Costmap2D& cm, const Pose2D& pose, Twist2D& cmd) const;
   double goalDistance(const Costmap2D& cm, double x, double y) const;
   double gridDistance(const std::vector<float>& grid, const Costmap2D& cm, double x, double y) const;
 
