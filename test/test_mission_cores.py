@@ -265,3 +265,28 @@ def test_unstick_drives_off_the_edge_the_way_the_robot_faces_then_stops():
     world.pose = (5.0, 5.0, 0.0)
     leaf.initialise()
     assert leaf.update() == Status.SUCCESS                                    # not stuck: nothing
+
+
+def _lanes(x0, x1, y0, y1, spacing):
+    """A back-and-forth trajectory (x, y, yaw) over a rectangle, samples 0.05 m apart."""
+    rows = []
+    for k, y in enumerate(np.arange(y0, y1 + 1e-9, spacing)):
+        xs = np.arange(x0, x1 + 1e-9, 0.05)
+        xs = xs if k % 2 == 0 else xs[::-1]
+        rows.append(np.c_[xs, np.full_like(xs, y), np.zeros_like(xs)])
+    return np.vstack(rows)
+
+
+def test_reachable_coverage_leaves_the_unmapped_box_out():
+    from coverage_nav.coordinator.report import reachable_coverage_percent, truth_grid
+    from coverage_nav.world import load_world
+    world = load_world(os.path.join(ROOT, "maps", "obstacle.world.yaml"))
+    grid = truth_grid(world)
+    box = grid.data[world.map.data < 50] >= 50          # cells the map lacks, now occupied
+    assert 2.0 <= box.sum() * grid.resolution ** 2 <= 2.6   # the 1.5 m x 1.5 m box
+    # Lanes over the whole square (through the box, as a sim would not allow) cover all of
+    # the reachable part; over the left half, about half of it.
+    whole = _lanes(0.45, 9.55, 0.45, 9.55, 0.9)
+    assert reachable_coverage_percent(world, world.area, whole, 0.40, 0.58) >= 99.5
+    half = _lanes(0.45, 4.4, 0.45, 9.55, 0.9)
+    assert 45.0 <= reachable_coverage_percent(world, world.area, half, 0.40, 0.58) <= 55.0

@@ -81,6 +81,50 @@ def physical_limit_min(grid, area, poses, start, robot_radius, coverage_radius,
             "physical_limit_min": (plen / max_vel_x + rot / max_vel_theta) / 60.0}
 
 
+def truth_grid(world):
+    """The world as it really is: its truth map with the obstacles the map lacks burnt in
+    as occupied cells (boxes as their rotated rectangles, cylinders as discs)."""
+    import cv2
+
+    from coverage_nav.gridmap import OCCUPIED
+    from coverage_nav.sim.collision import box_corners
+    grid = world.truth_map
+    data = grid.data.copy()
+    for obs in world.obstacles:
+        if obs.type == "box":
+            corners = box_corners(obs.x, obs.y, obs.yaw, obs.size[0], obs.size[1])
+            cols, rows = grid.world_to_cell(corners[:, 0], corners[:, 1])
+            cv2.fillPoly(data, [np.c_[cols, rows].astype(np.int32)], int(OCCUPIED))
+        else:
+            col, row = grid.world_to_cell(obs.x, obs.y)
+            cv2.circle(data, (int(col), int(row)), int(math.ceil(obs.radius / grid.resolution)),
+                       int(OCCUPIED), -1)
+    return grid.like(data)
+
+
+def reachable_coverage_percent(world, area, trajectory, robot_radius: float,
+                               coverage_radius: float) -> float | None:
+    """C_R over the area's coverable cells of the real world (DESIGN §7: free cells that
+    some collision-free placement of a robot of ``robot_radius`` reachable from the start
+    covers): what issue 8 asks 95 % of around an unmapped obstacle. None when the area
+    has no coverable cell."""
+    traj = np.asarray(trajectory, float).reshape(-1, 3)
+    if len(traj) == 0:
+        return None
+    grid = truth_grid(world)
+    try:
+        prep = common.prepare(CoverageProblem(grid=grid, area=np.asarray(area).tolist(),
+                                              start=tuple(traj[0]), robot_radius=robot_radius,
+                                              coverage_radius=coverage_radius))
+    except PlanningError:
+        return None
+    coverable = prep.coverable
+    if not coverable.any():
+        return None
+    covered = swept_coverage(grid, area, traj, coverage_radius).covered > 0
+    return 100.0 * float((covered & coverable).sum()) / float(coverable.sum())
+
+
 def git_commit() -> str:
     try:
         return subprocess.run(["git", "rev-parse", "HEAD"], cwd=ROOT, capture_output=True,
