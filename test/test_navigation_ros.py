@@ -40,6 +40,16 @@ def _cancel_and_time_the_stop(client, watch):
     return t_zero, t_cancel
 
 
+def _wait_log(ros, name, text, timeout=10.0):
+    deadline = time.time() + timeout
+    while time.time() < deadline:
+        if text in ros.log(name):
+            return True
+        time.sleep(0.1)
+    print(ros.log(name)[-1500:])
+    return False
+
+
 def _drive_then(client, watch, goal, after_s):
     import rospy
     client.send_goal(nav_stack.make_goal(*goal))
@@ -104,14 +114,20 @@ class TestCircuit:
 
     def test_keep_out_layer_keeps_the_footprint_inside_the_coverage_area(self, circuit):
         """An L-shaped /coverage_area: a goal in its notch is refused at once; a goal at the
-        other end of the L is reached around the corner, the footprint inside all the way."""
+        other end of the L is reached around the corner, the footprint inside all the way.
+        A NaN polygon or one in a frame without TF is refused with the reason."""
         import rospy
         ros, client, watch = circuit
         area = [(1.0, 1.0), (9.0, 1.0), (9.0, 3.5), (3.5, 3.5), (3.5, 9.0), (1.0, 9.0)]
         state, text, _ = nav_stack.drive(client, 2.25, 7.5, -math.pi / 2)  # top of the L, area off
         assert state == SUCCEEDED, text
-        nav_stack.publish_area(area)
         try:
+            # Bad input first: refused with the reason, the node runs on, the layer stays off.
+            nav_stack.publish_area([(1.0, 1.0), (float("nan"), 2.0), (3.0, 3.0)])
+            assert _wait_log(ros, "circuit_nav", "/coverage_area ignored: vertex 1 is not finite")
+            nav_stack.publish_area(area, frame="nowhere")
+            assert _wait_log(ros, "circuit_nav", "no transform nowhere -> map; keep-out layer stays off")
+            nav_stack.publish_area(area)
             time.sleep(1.0)  # both costmaps take the area in (update at 5 and 10 Hz, sim rtf 4)
             t0 = time.time()
             start = watch.truth
