@@ -24,12 +24,15 @@ mission:
   unstick_distance: 0.65       # m, a robot nearer the area edge after a failed pose is driven straight off it before the retry (its footprint touches the virtual wall: move_base finds no command there); 0: off
   unstick_speed: 0.2           # m/s, that drive
   unstick_time: 4.0            # s (sim), at most this long
-  robot_radius: 0.55           # m, planner's radius: lanes this far from the area edge (inscribed 0.42 + padding + cells; move_base refuses nearer poses)
+  robot_radius: 0.50           # m, planner's radius: lanes this far from the area edge (inscribed 0.42 + padding 0.02 + 1.5 cells; move_base refuses nearer poses)
   approach_distance: 1.5      # m, a pose nearer the edge than turn_clearance and farther than this from the robot is approached through a stop turn_clearance off the edge
   jog_tolerance: 0.08          # m, plan poses off the line of their neighbours by less are dropped (a planner's cell-sized jogs would each be a stop and two turns)
   rejoin_distance: 0.8         # m, a lane whose end turn moved off the edge goes back to the planned line this far from the turn (a lane along a wall stays on it)
   approach_angle: 0.4          # rad, a nearer pose at the edge gets the stop too when the way to it heads into the edge more steeply than this
   turn_clearance: 0.72         # m, poses where the robot turns in place move this far from the area edge (circumscribed 0.58 + padding + cells); 0: off
   coverage_radius: 0.58        # m, r_c (config/robot.yaml)
+  headland: true               # each sub-area first drives its piece of the area's outline, headland_offset inside it; the planner gets the rest
+  headland_offset: 0.50        # m, from the area edge (inscribed 0.42 + margin; the 0.58 coverage disc still reaches the edge)
+  headland_step: 1.0           # m, pose spacing along the headland
   planner_timeout: 120.0       # s (wall), a /plan_coverage call taking longer fails
   server_timeout: 10.0         # s (wall), wait this long for the navigation action server

@@ -27,7 +27,7 @@ def make(area=AREA, algorithm="boustrophedon", subarea_size=2.0, world_kw=None,
     # turn room a real robot's in-place turns need is tested in test_mission_cores).
     cfg = MissionConfig(**{"blocked_wait": 2.0, "pose_timeout": 20.0, "robot_radius": 0.42,
                            "pass_distance": 0.35, "drive_runs": False,
-                           "turn_clearance": 0.0, **config})
+                           "turn_clearance": 0.0, "headland": False, **config})
     mission = MissionState(MissionGoal(np.asarray(area, float), algorithm, "move_base", subarea_size),
                            grid, cfg, clock=clock)
     world = FakeWorld(grid, **(world_kw or {}))
@@ -72,6 +72,23 @@ def test_every_subarea_is_planned_driven_and_left_when_covered():
         assert (target & ~sub).sum() <= (target.sum() * 0.5)    # grown crumbs may cross
         assert (target & sub).sum() > 0.5 * sub.sum()
     assert mission.poses_skipped_failed == 0 and mission.poses_reached > 0
+
+
+def test_each_subarea_drives_its_headland_before_the_planner_plans_the_rest():
+    root, mission, world, planner, clock = make(headland=True, headland_offset=0.5)
+    assert run(root, world, clock) == Status.SUCCESS
+    kinds = [(p["subarea"], p.get("kind", "planner")) for p in mission.plans]
+    # Every sub-area of the 4 m square touches the outline: its headland comes first.
+    firsts = {}
+    for sub, kind in kinds:
+        firsts.setdefault(sub, kind)
+    assert firsts == {0: "headland", 1: "headland", 2: "headland", 3: "headland"}
+    heads = np.vstack([np.asarray(p["poses"]) for p in mission.plans if p.get("kind") == "headland"])
+    edge = np.minimum.reduce([heads[:, 0], heads[:, 1], 4.0 - heads[:, 0], 4.0 - heads[:, 1]])
+    assert np.all((edge >= 0.49) & (edge <= 0.51 + 1e-9))   # turn room is off in these tests
+    assert world.coverage.percent() > 99.0
+    # In 2 m tiles the headlands (discs reach 1.08 m in) leave the planner crumbs at most.
+    assert len(planner.requests) <= 4
 
 
 def test_what_an_obstacle_made_the_robot_miss_is_replanned():

@@ -24,7 +24,7 @@ import numpy as np
 import py_trees
 from py_trees.common import Status
 
-from coverage_nav.coordinator import gaps
+from coverage_nav.coordinator import edges, gaps
 from coverage_nav.coordinator.mission import MissionError, MissionState, check_goal
 
 NAV_ACTIVE, NAV_SUCCEEDED, NAV_FAILED, NAV_LOST = "active", "succeeded", "failed", "lost"
@@ -110,6 +110,33 @@ class ComputeTarget(MissionBehaviour):
             m.target = None
             return Status.FAILURE
         m.target = target
+        return Status.SUCCESS
+
+
+class PlanHeadland(MissionBehaviour):
+    """The sub-area's piece of the area's outline, ``headland_offset`` inside it, as the
+    plan (``coordinator.edges``); FAILURE (the planner's turn) when headlands are off,
+    this sub-area had its headland, or no piece of it runs here."""
+
+    def update(self) -> Status:
+        m, c = self.mission, self.mission.config
+        if not c.headland or m.subarea_index in m.headland_done:
+            return Status.FAILURE
+        m.headland_done.add(m.subarea_index)
+        pose = self.world.robot_pose() or (0.0, 0.0, 0.0)
+        pieces = edges.headland_pieces(m.goal.area, m.subareas[m.subarea_index].polygon,
+                                       c.headland_offset, c.headland_step)
+        poses = edges.order_pieces(pieces, pose)
+        poses = poses[m.clear_of_map_obstacles(poses[:, :2], c.headland_offset - 0.05)] if len(poses) else poses
+        if len(poses) == 0:
+            return Status.FAILURE
+        poses = m.turn_room(poses)
+        m.plans.append({"subarea": m.subarea_index, "replan": 0, "kind": "headland", "success": True,
+                        "message": f"{len(pieces)} headland piece(s)", "poses": poses.tolist(),
+                        "planning_time": 0.0, "expected_coverage": 0.0})
+        m.target = m.subarea_masks[m.subarea_index].copy()
+        m.set_plan(poses)
+        m.state = "headland"
         return Status.SUCCESS
 
 

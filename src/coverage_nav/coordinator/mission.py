@@ -38,8 +38,8 @@ class MissionConfig:
     #   is driven straight off it before the retry (move_base finds no command there); 0: off
     unstick_speed: float = 0.2              # m/s, that drive
     unstick_time: float = 4.0               # s (sim), at most this long
-    robot_radius: float = 0.55              # m, for the planner: lanes this far from the area edge
-    #   (inscribed 0.42 + footprint padding + a cell each way, so move_base takes the pose)
+    robot_radius: float = 0.50              # m, for the planner: lanes this far from the area edge
+    #   (inscribed 0.42 + footprint padding 0.02 + a cell and a half, so move_base takes the pose)
     approach_distance: float = 1.5          # m, a pose nearer the edge than turn_clearance and
     #   farther than this from the robot is approached through a stop turn_clearance off the edge
     jog_tolerance: float = 0.08             # m, poses off the line of their neighbours by less are
@@ -51,6 +51,11 @@ class MissionConfig:
     turn_clearance: float = 0.72            # m, poses where the robot turns in place are moved
     #   at least this far from the area edge (circumscribed 0.58 + padding + cells); 0: off
     coverage_radius: float = 0.58           # m, r_c (DESIGN §4)
+    headland: bool = True                   # each sub-area first drives its piece of the area's
+    #   outline, headland_offset inside it (coordinator.edges); the planner gets the rest
+    headland_offset: float = 0.50           # m, from the area edge (inscribed 0.42 + margin; the
+    #   coverage disc, 0.58, still reaches the edge)
+    headland_step: float = 1.0              # m, pose spacing along the headland
     planner_timeout: float = 120.0          # s (wall), a /plan_coverage call taking longer fails
     server_timeout: float = 10.0            # s (wall), wait for the navigation server
 
@@ -146,6 +151,8 @@ class MissionState:
     driven: list = field(default_factory=list)    # [(x, y, yaw)] poses the robot was sent to,
     #   in order, each once (the physical limit counts these, not the skipped ones)
     _driven_key: tuple | None = None
+    headland_done: set = field(default_factory=set)   # sub-areas whose headland was planned
+    _free_distance: np.ndarray | None = None      # m, map cell -> nearest non-free cell (lazy)
 
     def now(self) -> float:
         return float(self.clock()) if self.clock else 0.0
@@ -266,6 +273,21 @@ class MissionState:
         moved = keep_turn_room(poses, corner_flags(poses, self.config.corner_angle),
                                self.goal.area, self.config.turn_clearance)
         return rejoin_lanes(poses, moved, self.config.rejoin_distance)
+
+    def clear_of_map_obstacles(self, xy, distance: float) -> np.ndarray:
+        """Bool per point: at least ``distance`` m from every occupied or unknown map cell
+        (and on the map)."""
+        from scipy import ndimage
+        if self._free_distance is None:
+            free = self.grid.free_mask()
+            self._free_distance = ndimage.distance_transform_edt(free) * self.grid.resolution
+        xy = np.asarray(xy, float).reshape(-1, 2)
+        ix, iy = self.grid.world_to_cell(xy[:, 0], xy[:, 1])
+        h, w = self._free_distance.shape
+        inside = (ix >= 0) & (iy >= 0) & (ix < w) & (iy < h)
+        ok = np.zeros(len(xy), bool)
+        ok[inside] = self._free_distance[iy[inside], ix[inside]] >= distance
+        return ok
 
     def execution_time(self) -> float:
         return 0.0 if self.started_at is None else self.now() - self.started_at

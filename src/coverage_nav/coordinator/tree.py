@@ -7,6 +7,7 @@ function so that the node ticks it, the tests tick it and ``--render`` prints it
           AllSubAreasDone?                           -> the mission succeeds
           NextRound (success is running: loop)
             CoverSubArea (selector)
+              HeadlandFirst (sequence): PlanHeadland -> DrivePlan   (once per sub-area)
               PlanAndDrive (sequence)
                 ReplansLeft? -> ComputeTarget -> PlanCoverage -> DrivePlan
               NextSubArea                            (nothing left, no plan, no re-plans left)
@@ -14,7 +15,8 @@ function so that the node ticks it, the tests tick it and ``--render`` prints it
       ReachOrSkip (selector): PoseCovered? | DrivePose | (BlockedWait -> Unstick -> DrivePose) | SkipPose
       then NextPose
 
-Read it as the paper does: plan a sub-area, drive it, look at what is still uncovered and
+Read it as the paper does (with a headland pass first, our fix for its uncovered edges):
+plan a sub-area, drive it, look at what is still uncovered and
 re-plan that; when the planner has nothing more to plan, go to the next sub-area.
 """
 from __future__ import annotations
@@ -57,8 +59,10 @@ def create_root(mission: MissionState, planner, nav, world) -> py_trees.behaviou
         leaf(b.ComputeTarget, "ComputeTarget"),
         leaf(b.PlanCoverage, "PlanCoverage"),
         _drive_plan(leaf)])
+    headland_first = Sequence("HeadlandFirst", memory=True, children=[
+        leaf(b.PlanHeadland, "PlanHeadland"), _drive_plan(leaf)])
     cover_subarea = Selector("CoverSubArea", memory=True, children=[
-        plan_and_drive, leaf(b.NextSubArea, "NextSubArea")])
+        headland_first, plan_and_drive, leaf(b.NextSubArea, "NextSubArea")])
     loop = Selector("SubAreaLoop", memory=False, children=[
         leaf(b.AllSubAreasDone, "AllSubAreasDone?"),
         SuccessIsRunning("NextRound", cover_subarea)])
