@@ -1,0 +1,236 @@
+"""Moving-obstacle tracker (ROS-free): obstacle points in the map frame in, tracks of
+people and machines with position, velocity and radius out.
+
+Each ``update(points, stamp)``:
+  1. drops points on (or next to) occupied cells of the map: walls are not people;
+  2. clusters the rest on a fine grid (8-connected cells, a DBSCAN with eps ~ one cell
+     diagonal and min_samples 1, in linear time);
+  3. associates clusters to tracks, nearest predicted position first, inside a gate that
+     grows with the time since the track was last seen (a person hidden for a moment);
+  4. filters each track with a constant-velocity Kalman filter (x, y, vx, vy);
+  5. starts tracks from unmatched clusters and drops tracks not seen for ``max_age`` s.
+
+``moving()`` returns the confirmed tracks faster than ``min_speed``. The lidar sees only
+the near half of a person, so a cluster's centroid lies a little towards the sensor; the
+bias barely changes from scan to scan, so the velocity stays right.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy import ndimage
+from scipy.optimize import linear_sum_assignment
+
+from coverage_nav.gridmap import GridMap
+
+
+@dataclass
+class TrackerConfig:
+    """Tracker parameters (units in the comments)."""
+
+    cell: float = 0.15              # m, clustering grid; points in 8-connected cells join
+    min_points: int = 3             # points, smaller clusters are noise
+    max_extent: float = 2.5         # m, larger clusters (unmapped walls) are not tracked
+    map_clearance: float = 0.15     # m, points this near an occupied map cell are the map's
+    gate: float = 0.6               # m, a cluster farther than this from a track's prediction
+    gate_speed: float = 2.0         # m/s, ... plus this times the time since it was last seen
+    merge_margin: float = 0.2       # m, a track predicted this near a cluster's extent is in it
+    max_age: float = 0.6            # s, tracks not seen for longer are dropped
+    min_hits: int = 4               # updates before a track is reported (velocity settled)
+    min_speed: float = 0.25         # m/s, slower tracks are not moving
+    accel_noise: float = 2.0        # m/s², process noise of the constant-velocity model
+    meas_noise: float = 0.05        # m, std of a cluster centroid
+    init_speed_std: float = 1.5     # m/s, a new track's velocity uncertainty
+    min_radius: float = 0.15        # m, a track's radius is at least this
+    max_radius: float = 1.0         # m, ... and at most this
+
+
+@dataclass
+class Track:
+    id: int
+    x: np.ndarray                   # state (x, y, vx, vy) in the map frame
+    P: np.ndarray                   # 4 x 4 covariance
+    radius: float
+    stamp: float                    # s, last update
+    hits: int = 1
+    born: float = 0.0
+
+    @property
+    def position(self) -> np.ndarray:
+        return self.x[:2].copy()
+
+    @property
+    def velocity(self) -> np.ndarray:
+        return self.x[2:].copy()
+
+    @property
+    def speed(self) -> float:
+        return float(math.hypot(self.x[2], self.x[3]))
+
+
+@dataclass
+class Cluster:
+    centroid: np.ndarray
+    radius: float
+    n: int
+
+
+def _cv_matrices(dt: float, q: float):
+    """Transition and process noise of the constant-velocity model over ``dt``."""
+    F = np.eye(4)
+    F[0, 2] = F[1, 3] = dt
+    # Piecewise-constant white acceleration: the standard discrete CV noise.
+    g = np.array([0.5 * dt * dt, dt])
+    q1 = q * q * np.outer(g, g)
+    Q = np.zeros((4, 4))
+    Q[np.ix_([0, 2], [0, 2])] = q1
+    Q[np.ix_([1, 3], [1, 3])] = q1
+    return F, Q
+
+
+_H = np.array([[1.0, 0, 0, 0], [0, 1.0, 0, 0]])
+
+
+@dataclass
+class Tracker:
+    config: TrackerConfig = field(default_factory=TrackerConfig)
+    tracks: list = field(default_factory=list)
+    stamp: float | None = None
+    _next_id: int = 0
+    _map_mask: np.ndarray | None = None
+    _map: GridMap | None = None
+
+    # --- the map -----------------------------------------------------------------------
+    def set_map(self, grid: GridMap | None) -> None:
+        """Points near the map's occupied cells are ignored from now on (None: none are)."""
+        self._map = grid
+        if grid is None:
+            self._map_mask = None
+            return
+        occupied = grid.occupied_mask()
+        r = int(math.ceil(self.config.map_clearance / grid.resolution))
+        self._map_mask = ndimage.binary_dilation(occupied, iterations=r) if r > 0 and occupied.any() else occupied
+
+    def _off_map(self, points: np.ndarray) -> np.ndarray:
+        if self._map is None or len(points) == 0:
+            return points
+        g = self._map
+        ix, iy = g.world_to_cell(points[:, 0], points[:, 1])
+        ix, iy = np.asarray(ix), np.asarray(iy)
+        h, w = self._map_mask.shape
+        inside = (ix >= 0) & (iy >= 0) & (ix < w) & (iy < h)
+        mapped = np.zeros(len(points), bool)
+        mapped[inside] = self._map_mask[iy[inside], ix[inside]]
+        return points[~mapped]
+
+    # --- clusters ----------------------------------------------------------------------
+    def clusters(self, points: np.ndarray) -> list:
+        """Clusters of ``points`` (N, 2): 8-connected cells of a ``cell`` grid."""
+        c = self.config
+        if len(points) == 0:
+            return []
+        cells = np.floor(points / c.cell).astype(np.int64)
+        lo = cells.min(axis=0)
+        cells -= lo
+        shape = tuple(cells.max(axis=0) + 1)
+        if shape[0] * shape[1] > 4_000_000:          # scattered far returns: keep the near ones
+            return self.clusters(points[np.hypot(*(points - points.mean(0)).T) < 150 * c.cell])
+        occ = np.zeros(shape, bool)
+        occ[cells[:, 0], cells[:, 1]] = True
+        labels, n = ndimage.label(occ, structure=np.ones((3, 3), bool))
+        lab = labels[cells[:, 0], cells[:, 1]] - 1
+        out = []
+        order = np.argsort(lab, kind="stable")
+        splits = np.flatnonzero(np.diff(lab[order])) + 1
+        for idx in np.split(order, splits):
+            pts = points[idx]
+            if len(pts) < c.min_points:
+                continue
+            extent = np.ptp(pts, axis=0)
+            if max(extent) > c.max_extent:
+                continue
+            centroid = pts.mean(axis=0)
+            radius = float(np.max(np.hypot(*(pts - centroid).T)))
+            out.append(Cluster(centroid, float(np.clip(radius, c.min_radius, c.max_radius)), len(pts)))
+        return out
+
+    # --- one scan ----------------------------------------------------------------------
+    def update(self, points, stamp: float) -> None:
+        """Feed obstacle points (N, 2 or more; x, y in the map frame) seen at ``stamp`` s."""
+        pts = np.asarray(points, float)
+        pts = np.zeros((0, 2)) if pts.size == 0 else pts.reshape(len(pts), -1)[:, :2]
+        pts = pts[np.isfinite(pts).all(axis=1)]
+        clusters = self.clusters(self._off_map(pts))
+        self._predict(stamp)
+        matched = self._associate(clusters, stamp)
+        for k, cl in enumerate(clusters):
+            if k not in matched:
+                self._start(cl, stamp)
+        self.tracks = [t for t in self.tracks if stamp - t.stamp <= self.config.max_age]
+        self.stamp = stamp
+
+    def _predict(self, stamp: float) -> None:
+        if self.stamp is None:
+            return
+        dt = stamp - self.stamp
+        if dt <= 0:
+            return
+        F, Q = _cv_matrices(dt, self.config.accel_noise)
+        for t in self.tracks:
+            t.x = F @ t.x
+            t.P = F @ t.P @ F.T + Q
+
+    def _associate(self, clusters: list, stamp: float) -> set:
+        """Kalman-updates tracks with their clusters; returns the matched cluster indices."""
+        c = self.config
+        if not clusters or not self.tracks:
+            return set()
+        pred = np.array([t.x[:2] for t in self.tracks])
+        cent = np.array([cl.centroid for cl in clusters])
+        cost = np.hypot(*(pred[:, None, :] - cent[None, :, :]).transpose(2, 0, 1))
+        gate = np.array([c.gate + c.gate_speed * max(stamp - t.stamp, 0.0) for t in self.tracks])
+        big = 1e6
+        rows, cols = linear_sum_assignment(np.where(cost <= gate[:, None], cost, big))
+        # Two people close together make one cluster: every track predicted inside it
+        # coasts on its own velocity (kept alive, not corrected) until they part again;
+        # the merged centroid would drag both to the middle.
+        inside = cost <= np.array([cl.radius for cl in clusters])[None, :] + c.merge_margin
+        shared = inside.sum(axis=0) >= 2
+        matched = set()
+        for r, k in zip(rows, cols):
+            if cost[r, k] > gate[r]:
+                continue
+            matched.add(int(k))
+            if not shared[k]:
+                self._correct(self.tracks[r], clusters[k], stamp)
+        for r, t in enumerate(self.tracks):
+            if inside[r].any() and shared[np.flatnonzero(inside[r])].any():
+                t.stamp = stamp
+        return matched
+
+    def _correct(self, t: Track, cl: Cluster, stamp: float) -> None:
+        R = (self.config.meas_noise ** 2) * np.eye(2)
+        S = _H @ t.P @ _H.T + R
+        K = t.P @ _H.T @ np.linalg.inv(S)
+        t.x = t.x + K @ (cl.centroid - _H @ t.x)
+        t.P = (np.eye(4) - K @ _H) @ t.P
+        # The radius follows the cluster slowly (a half-seen person shows a varying arc).
+        t.radius = 0.7 * t.radius + 0.3 * cl.radius
+        t.stamp = stamp
+        t.hits += 1
+
+    def _start(self, cl: Cluster, stamp: float) -> None:
+        c = self.config
+        P = np.diag([c.meas_noise ** 2, c.meas_noise ** 2, c.init_speed_std ** 2, c.init_speed_std ** 2])
+        self.tracks.append(Track(self._next_id, np.r_[cl.centroid, 0.0, 0.0], P, cl.radius, stamp, born=stamp))
+        self._next_id += 1
+
+    # --- answers -----------------------------------------------------------------------
+    def confirmed(self) -> list:
+        return [t for t in self.tracks if t.hits >= self.config.min_hits]
+
+    def moving(self) -> list:
+        """Confirmed tracks faster than ``min_speed``."""
+        return [t for t in self.confirmed() if t.speed > self.config.min_speed]

@@ -1,0 +1,147 @@
+"""The moving-obstacle tracker on synthetic lidar returns: the near half of a walking
+person (as a lidar sees it), a static box, two people crossing, walls of the map."""
+import math
+
+import numpy as np
+
+from coverage_nav.coordinator.tracks import Tracker, TrackerConfig
+from coverage_nav.gridmap import GridMap
+
+DT = 0.1
+SENSOR = np.array([0.0, 0.0])
+
+
+def person_points(center, radius=0.3, sensor=SENSOR, rng=None, step=0.03, noise=0.01):
+    """Returns of a cylinder seen from ``sensor``: the arc facing it, with range noise."""
+    rng = rng or np.random.default_rng(0)
+    c = np.asarray(center, float)
+    facing = math.atan2(*(sensor - c)[::-1])
+    n = max(3, int(math.pi * radius / step))
+    a = facing + np.linspace(-math.pi / 2, math.pi / 2, n)
+    pts = c + radius * np.c_[np.cos(a), np.sin(a)]
+    return pts + rng.normal(0.0, noise, pts.shape)
+
+
+def box_points(center, size=1.0, sensor=SENSOR, rng=None, step=0.03, noise=0.01):
+    """Returns of the two faces of an axis-aligned square box that face ``sensor``."""
+    rng = rng or np.random.default_rng(0)
+    c = np.asarray(center, float)
+    h = size / 2
+    s = np.arange(-h, h + 1e-9, step)
+    sx = math.copysign(h, sensor[0] - c[0])
+    sy = math.copysign(h, sensor[1] - c[1])
+    pts = np.vstack([np.c_[np.full_like(s, sx), s], np.c_[s, np.full_like(s, sy)]]) + c
+    return pts + rng.normal(0.0, noise, pts.shape)
+
+
+def walk(tracker, frames, seconds, rng):
+    """``frames(t) -> points`` fed every DT for ``seconds``."""
+    for k in range(int(round(seconds / DT))):
+        t = k * DT
+        tracker.update(frames(t, rng), t)
+
+
+def test_a_walking_person_is_tracked_to_within_0_15_m_per_s():
+    rng = np.random.default_rng(1)
+    tr = Tracker()
+    start, vel = np.array([-1.5, 5.0]), np.array([1.0, 0.0])
+    walk(tr, lambda t, r: person_points(start + vel * t, sensor=np.array([4.0, 2.0]), rng=r), 6.0, rng)
+    moving = tr.moving()
+    assert len(moving) == 1
+    m = moving[0]
+    assert np.linalg.norm(m.velocity - vel) < 0.15
+    truth = start + vel * (6.0 - DT)
+    # The centroid of the near arc lies ~2r/pi towards the sensor: within a radius.
+    assert np.linalg.norm(m.position - truth) < 0.3
+    assert 0.2 <= m.radius <= 0.45
+
+
+def test_velocity_settles_within_a_second_after_first_sight():
+    rng = np.random.default_rng(2)
+    tr = Tracker()
+    vel = np.array([0.0, -1.0])
+    walk(tr, lambda t, r: person_points(np.array([3.0, 8.0]) + vel * t, rng=r), 1.0, rng)
+    assert len(tr.moving()) == 1
+    assert np.linalg.norm(tr.moving()[0].velocity - vel) < 0.25
+
+
+def test_a_static_box_is_not_moving_while_the_robot_drives_past():
+    rng = np.random.default_rng(3)
+    tr = Tracker()
+    box = np.array([5.0, 3.0])
+    # The sensor drives past at 1 m/s: the visible faces and so the centroid change.
+    walk(tr, lambda t, r: box_points(box, sensor=np.array([1.0 + t, 1.5]), rng=r), 8.0, rng)
+    assert tr.moving() == []
+    assert len(tr.confirmed()) == 1
+    assert tr.confirmed()[0].speed < 0.2
+
+
+def test_a_standing_person_is_not_moving():
+    rng = np.random.default_rng(4)
+    tr = Tracker()
+    walk(tr, lambda t, r: person_points([2.0, 2.0], rng=r, noise=0.02), 5.0, rng)
+    assert tr.moving() == [] and len(tr.confirmed()) == 1
+
+
+def test_two_people_crossing_keep_their_tracks_and_velocities():
+    rng = np.random.default_rng(5)
+    tr = Tracker()
+    sensor = np.array([5.0, 0.0])
+    va, vb = np.array([1.0, 0.0]), np.array([0.0, 1.0])
+    a0, b0 = np.array([2.0, 5.0]), np.array([5.0, 2.2])      # cross near (5, 5), 0.2 s apart
+
+    def frames(t, r):
+        return np.vstack([person_points(a0 + va * t, sensor=sensor, rng=r),
+                          person_points(b0 + vb * t, sensor=sensor, rng=r)])
+
+    walk(tr, frames, 2.0, rng)
+    before = {tuple(np.round(t.velocity)): t.id for t in tr.moving()}
+    assert len(before) == 2
+    walk_from(tr, frames, 2.0, 6.0, rng)
+    moving = tr.moving()
+    assert len(moving) == 2
+    for t in moving:
+        true = va if t.velocity[0] > t.velocity[1] else vb
+        assert np.linalg.norm(t.velocity - true) < 0.15
+        # The same track (id) as before the crossing.
+        assert before[tuple(np.round(true))] == t.id
+
+
+def walk_from(tracker, frames, t0, t1, rng):
+    for k in range(int(round((t1 - t0) / DT))):
+        t = t0 + k * DT
+        tracker.update(frames(t, rng), t)
+
+
+def test_points_on_mapped_walls_are_ignored():
+    data = np.zeros((100, 100), np.int8)
+    data[:, 60] = 100                                   # a wall at x = 3.0 m
+    tr = Tracker()
+    tr.set_map(GridMap(data, 0.05, (0.0, 0.0)))
+    wall = np.c_[np.full(40, 3.02), np.linspace(1.0, 3.0, 40)]
+    rng = np.random.default_rng(6)
+    walk(tr, lambda t, r: np.vstack([wall + r.normal(0, 0.01, wall.shape),
+                                     person_points([1.0, 1.0 + t], rng=r)]), 3.0, rng)
+    assert len(tr.confirmed()) == 1
+    assert abs(tr.confirmed()[0].velocity[1] - 1.0) < 0.15
+
+
+def test_tracks_unseen_for_max_age_are_dropped():
+    rng = np.random.default_rng(7)
+    tr = Tracker(TrackerConfig(max_age=0.5))
+    walk(tr, lambda t, r: person_points([2.0 + t, 2.0], rng=r), 2.0, rng)
+    assert len(tr.moving()) == 1
+    for k in range(4):
+        tr.update(np.zeros((0, 2)), 2.0 + k * DT)
+    assert len(tr.moving()) == 1                       # hidden 0.3 s: kept (coasting)
+    for k in range(4, 8):
+        tr.update(np.zeros((0, 2)), 2.0 + k * DT)
+    assert tr.tracks == []
+
+
+def test_noise_and_large_walls_make_no_tracks():
+    rng = np.random.default_rng(8)
+    tr = Tracker()
+    wall = np.c_[np.linspace(0.0, 6.0, 200), np.full(200, 4.0)]   # an unmapped wall, 6 m long
+    walk(tr, lambda t, r: np.vstack([wall, r.uniform(-10, 10, (2, 2))]), 2.0, rng)
+    assert tr.confirmed() == []
