@@ -17,6 +17,7 @@ kld_z: 0.99                   # 1, upper standard-normal quantile of the KLD bou
 resample_interval: 1          # filter updates per low-variance resampling
 recovery_alpha_slow: 0.001    # 1, rate of the long-term likelihood average (0 disables recovery)
 recovery_alpha_fast: 0.1      # 1, rate of the short-term likelihood average
+recovery_candidates: 10       # free-space poses scored against the scan per injected particle (0: uniform, as amcl)
 min_effective_fraction: 0.05  # 1, adaptive tempering keeps this share of particles effective (0: off)
 seed: 0                       # random seed (runs are reproducible)
 

@@ -9,6 +9,7 @@ add_library(cn_localizer_core STATIC
   ${CN_LOC_DIR}/pf/kld.cpp
   ${CN_LOC_DIR}/pf/particle_filter.cpp
   ${CN_LOC_DIR}/pf/clustering.cpp
+  ${CN_LOC_DIR}/pf/injection.cpp
   ${CN_LOC_DIR}/map/likelihood_field.cpp
   ${CN_LOC_DIR}/sensors/odom_motion_model.cpp
   ${CN_LOC_DIR}/sensors/laser_model.cpp
@@ -30,7 +31,7 @@ if(DEFINED CATKIN_DEVEL_PREFIX)
 endif()
 
 if(CATKIN_ENABLE_TESTING)
-  foreach(part likelihood_field motion_model laser_model particle_filter convergence)
+  foreach(part likelihood_field motion_model laser_model particle_filter injection convergence)
     catkin_add_gtest(test_localizer_${part} ${CN_LOC_TEST_DIR}/test_${part}.cpp)
     if(TARGET test_localizer_${part})
       target_link_libraries(test_localizer_${part} cn_localizer_testing gtest_main)

@@ -67,8 +67,7 @@ void Localizer::moveParticles(const OdomDelta& delta) {
   });
 }
 
-bool Localizer::weighParticles(const RangeScan& scan) {
-  const std::vector<Point2> endpoints = laser_.selectEndpoints(scan);
+bool Localizer::weighParticles(const std::vector<Point2>& endpoints) {
   if (endpoints.empty()) return false;
   const std::vector<Particle>& particles = filter_.particles();
   std::vector<double> log_lik(particles.size());
@@ -76,6 +75,24 @@ bool Localizer::weighParticles(const RangeScan& scan) {
     log_lik[i] = laser_.logLikelihood(particles[i].pose, endpoints);
   filter_.weigh(log_lik, static_cast<double>(endpoints.size()));
   return true;
+}
+
+void Localizer::resampleParticles(const std::vector<Point2>& endpoints) {
+  // At most p_random * max_particles particles are injected; the pool holds
+  // recovery_candidates scored candidates for each of them, but no more than
+  // max_particles (scoring the pool then costs at most one more full-size update).
+  const int max_n = filter_.params().max_particles;
+  const double expected = filter_.recoveryProbability() * max_n;
+  const int candidates =
+      expected > 0.0 ? std::min<int>(max_n, std::ceil(expected * params_.recovery_candidates)) : 0;
+  injection_.build(
+      candidates, expected, [this](ParticleFilter::Rng& rng) { return randomFreePose(rng); },
+      [&](const Pose2D& p) { return laser_.logLikelihood(p, endpoints); },
+      filter_.rng());
+  if (injection_.empty())
+    filter_.resample([this](ParticleFilter::Rng& rng) { return randomFreePose(rng); });
+  else
+    filter_.resample([this](ParticleFilter::Rng& rng) { return injection_.draw(rng); });
 }
 
 bool Localizer::processScan(const Pose2D& odom, const RangeScan& scan) {
@@ -89,8 +106,9 @@ bool Localizer::processScan(const Pose2D& odom, const RangeScan& scan) {
   moveParticles(delta);
   odom_last_ = odom;
   // Without usable beams the belief is carried by the motion alone.
-  if (weighParticles(scan) && ++updates_ % params_.resample_interval == 0)
-    filter_.resample([this](ParticleFilter::Rng& rng) { return randomFreePose(rng); });
+  const std::vector<Point2> endpoints = laser_.selectEndpoints(scan);
+  if (weighParticles(endpoints) && ++updates_ % params_.resample_interval == 0)
+    resampleParticles(endpoints);
   const PoseEstimate e = filter_.estimate();
   force_update_ = false;
   if (!e.mean.isFinite() || !e.covariance.allFinite()) return false;  // never report NaN

@@ -105,6 +105,23 @@ TEST(ParticleFilter, RecoveryProbabilityRisesWhenLikelihoodDrops) {
   EXPECT_GT(far, 0.4 * pf.particles().size());
 }
 
+TEST(ParticleFilter, RecoveryAveragesStartAsRunningMeansAfterAReset) {
+  // A belief that has just converged fits poorly at first (e^-3 per beam), then well (1).
+  // The long-term average must rise to the good fit within tens of updates, not the
+  // ~1/alpha_slow = 1000 an exponential average started on the poor value would take,
+  // or a later drop (a kidnap) could not trigger recovery.
+  ParticleFilter pf(smallFilter(), 6);
+  pf.initGaussian(Pose2D{1, 1, 0}, Eigen::Matrix3d::Identity() * 0.01);
+  const size_t n = pf.particles().size();
+  pf.resetRecoveryAverages();
+  pf.weigh(std::vector<double>(n, -3.0), 1.0);
+  for (int i = 0; i < 40; ++i) pf.weigh(std::vector<double>(n, 0.0), 1.0);
+  EXPECT_DOUBLE_EQ(pf.recoveryProbability(), 0.0);
+  // The fit falls to half of what it was: within 5 updates, recovery asks for particles.
+  for (int i = 0; i < 5; ++i) pf.weigh(std::vector<double>(n, std::log(0.5)), 1.0);
+  EXPECT_GT(pf.recoveryProbability(), 0.1);
+}
+
 TEST(ParticleFilter, EstimateIsTheHeaviestClusterNotTheAverage) {
   ParticleFilter pf(smallFilter(), 5);
   pf.initFrom([](ParticleFilter::Rng& rng) {

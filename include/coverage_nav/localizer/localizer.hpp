@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "coverage_nav/localizer/map/likelihood_field.hpp"
+#include "coverage_nav/localizer/pf/injection.hpp"
 #include "coverage_nav/localizer/pf/particle_filter.hpp"
 #include "coverage_nav/localizer/sensors/laser_model.hpp"
 #include "coverage_nav/localizer/sensors/odom_motion_model.hpp"
@@ -24,6 +25,9 @@ struct LocalizerParams {
   double update_min_d = 0.1;               ///< m of odometry travel between filter updates
   double update_min_a = 0.1;               ///< rad of odometry rotation between filter updates
   int resample_interval = 1;               ///< filter updates per resampling
+  /// Uniform free-space candidates scored against the scan per injected recovery particle
+  /// (recovery_candidates; see pf/injection.hpp). 0: uniform injection, as amcl.
+  int recovery_candidates = 10;
   uint64_t seed = 0;                       ///< random seed (runs are reproducible)
 };
 
@@ -57,19 +61,23 @@ class Localizer {
   bool hasEstimate() const { return has_estimate_; }
 
   const ParticleFilter& filter() const { return filter_; }
+  /// Candidates of the last recovery injection (empty when none was injected).
+  const InjectionPool& injectionPool() const { return injection_; }
   /// Uniformly random pose in a free cell (what global localization and recovery draw).
   Pose2D randomFreePose(ParticleFilter::Rng& rng) const;
 
  private:
   bool movedEnough(const OdomDelta& delta) const;
   void moveParticles(const OdomDelta& delta);
-  bool weighParticles(const RangeScan& scan);
+  bool weighParticles(const std::vector<Point2>& endpoints);
+  void resampleParticles(const std::vector<Point2>& endpoints);
 
   LocalizerParams params_;
   ParticleFilter filter_;
   OdomMotionModel motion_;
   LikelihoodFieldLaserModel laser_;
   std::unique_ptr<LikelihoodField> field_;
+  InjectionPool injection_;     // where this update's recovery particles come from
   PoseEstimate estimate_;
   Pose2D odom_at_estimate_;
   Pose2D odom_last_;            // odometry at the last filter update

@@ -28,9 +28,11 @@ struct Options {
   int laps = 2;
   int seed = 1;
   bool json = false;
+  double trace = 0.0;        // > 0: print the belief every this many seconds
   bool global = false;       // start from a uniform spread (adaptive count up to max_particles)
   int max_particles = 5000;
   double min_ess = -1.0;     // < 0: the default min_effective_fraction
+  int candidates = -1;       // < 0: the default recovery_candidates
 };
 
 bool parse(int argc, char** argv, Options& o) {
@@ -39,8 +41,10 @@ bool parse(int argc, char** argv, Options& o) {
     const bool has_value = i + 1 < argc;
     if (a == "--json") o.json = true;
     else if (a == "--global") o.global = true;
+    else if (a == "--trace" && has_value) o.trace = std::atof(argv[++i]);
     else if (a == "--max-particles" && has_value) o.max_particles = std::atoi(argv[++i]);
     else if (a == "--min-ess" && has_value) o.min_ess = std::atof(argv[++i]);
+    else if (a == "--candidates" && has_value) o.candidates = std::atoi(argv[++i]);
     else if (a == "--map" && has_value) o.map_file = argv[++i];
     else if (a == "--waypoints" && has_value) o.waypoints = argv[++i];
     else if (a == "--particles" && has_value) o.particles = std::atoi(argv[++i]);
@@ -109,13 +113,25 @@ int main(int argc, char** argv) {
     params.filter.min_particles = params.filter.max_particles = opt.particles;
   }
   if (opt.min_ess >= 0.0) params.filter.min_effective_fraction = opt.min_ess;
+  if (opt.candidates >= 0) params.recovery_candidates = opt.candidates;
   params.laser.max_beams = opt.beams;
   params.seed = opt.seed;
   Localizer loc(params);
   loc.setMap(map.geometry, map.occupancy);
   if (opt.global) loc.globalLocalization();
   else loc.setPose(drive.truth.front(), Eigen::Vector3d(0.01, 0.01, 0.003).asDiagonal());
-  const DriveLog log = replayDrive(loc, map, drive, SensorSetup{}, opt.seed);
+  double next_trace = 0.0;
+  const ScanObserver trace = [&](double t, const Pose2D& truth, const Localizer& l) {
+    if (opt.trace <= 0.0 || t < next_trace) return;
+    next_trace = t + opt.trace;
+    const PoseEstimate& e = l.estimate();
+    const ParticleFilter& f = l.filter();
+    std::printf("t %6.1f truth %6.2f %6.2f %5.2f est %6.2f %6.2f %5.2f w %.2f n %4zu "
+                "temp %.3f p_random %.3f\n", t, truth.x, truth.y, truth.yaw, e.mean.x, e.mean.y,
+                e.mean.yaw, e.weight, f.particles().size(), f.lastTemperature(),
+                f.recoveryProbability());
+  };
+  const DriveLog log = replayDrive(loc, map, drive, SensorSetup{}, opt.seed, trace);
 
   double settled = NAN;  // s after which the error stays within 0.25 m / 0.25 rad
   for (size_t i = log.t.size(); i-- > 0;) {
@@ -135,11 +151,14 @@ int main(int argc, char** argv) {
   std::printf("update: %.3f ms median\n", median(log.update_ms));
   std::printf("error: mean %.4f m, mean yaw %.3f deg, max %.4f m; odometry at the end %.3f m\n",
               sum_pos / n, sum_yaw / n * 180.0 / M_PI, max_pos, log.odom_error.back());
+  char settled_text[32] = "null";  // JSON has no NaN: never settled
+  if (std::isfinite(settled)) std::snprintf(settled_text, sizeof settled_text, "%.2f", settled);
   if (opt.json)
     std::printf("{\"update_ms\": %.4f, \"mean_error_m\": %.4f, \"mean_yaw_error_deg\": %.4f, "
                 "\"max_error_m\": %.4f, \"final_odom_error_m\": %.4f, \"particles\": %d, "
-                "\"beams\": %d, \"updates\": %zu, \"settled_s\": %.2f}\n",
+                "\"beams\": %d, \"updates\": %zu, \"settled_s\": %s}\n",
                 median(log.update_ms), sum_pos / n, sum_yaw / n * 180.0 / M_PI, max_pos,
-                log.odom_error.back(), opt.particles, opt.beams, log.update_ms.size(), settled);
+                log.odom_error.back(), opt.particles, opt.beams, log.update_ms.size(),
+                settled_text);
   return 0;
 }

@@ -31,7 +31,7 @@ void ParticleFilter::initFrom(const PoseSampler& sampler) {
   particles_.assign(n, Particle{});
   for (Particle& p : particles_) p = Particle{sampler(rng_), 1.0 / n};
   // A new belief starts its likelihood history afresh.
-  w_slow_ = w_fast_ = 0.0;
+  resetRecoveryAverages();
 }
 
 namespace {
@@ -84,12 +84,13 @@ void ParticleFilter::weigh(const std::vector<double>& log_likelihood, double per
   // Shifting by the best log-weight keeps exp() in range for any number of beams.
   for (size_t i = 0; i < lw.size(); ++i) total += (particles_[i].weight = std::exp(lw[i] - best));
   for (Particle& p : particles_) p.weight /= total;
-  if (w_slow_ <= 0.0) {
-    w_slow_ = w_fast_ = avg;
-  } else {
-    w_slow_ += params_.alpha_slow * (avg - w_slow_);
-    w_fast_ += params_.alpha_fast * (avg - w_fast_);
-  }
+  // Running means until the averages are older than their time constants (a bias-
+  // corrected start): a long-term average that began on one poor fit (a belief that had
+  // just converged, still misaligned) would otherwise stay below the tracking fit for
+  // ~1/alpha_slow updates, and recovery could not trigger in that time.
+  const double n = ++averaged_;
+  w_slow_ += std::max(params_.alpha_slow, 1.0 / n) * (avg - w_slow_);
+  w_fast_ += std::max(params_.alpha_fast, 1.0 / n) * (avg - w_fast_);
 }
 
 double ParticleFilter::recoveryProbability() const {

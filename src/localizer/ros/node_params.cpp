@@ -36,6 +36,7 @@ NodeParams loadNodeParams(const ros::NodeHandle& nh) {
   read(nh, "update_min_d", f.update_min_d);
   read(nh, "update_min_a", f.update_min_a);
   read(nh, "resample_interval", f.resample_interval);
+  read(nh, "recovery_candidates", f.recovery_candidates);
   int seed = static_cast<int>(f.seed);
   read(nh, "seed", seed);
   f.seed = static_cast<uint64_t>(seed);

@@ -133,7 +133,7 @@ std::vector<Pose2D> driveWaypoints(const std::vector<Pose2D>& waypoints, double 
 }
 
 DriveLog replayDrive(Localizer& localizer, const GridMap& map, const Drive& drive,
-                     const SensorSetup& sensor, uint64_t seed) {
+                     const SensorSetup& sensor, uint64_t seed, const ScanObserver& observer) {
   DriftingOdometry odom(sensor.odom_scale_error, sensor.odom_yaw_scale_error,
                         sensor.odom_trans_noise, sensor.odom_yaw_noise, seed);
   std::mt19937_64 rng(seed + 1);
@@ -159,6 +159,7 @@ DriveLog replayDrive(Localizer& localizer, const GridMap& map, const Drive& driv
     log.pos_error.push_back(known ? std::hypot(est.x - truth.x, est.y - truth.y) : NAN);
     log.yaw_error.push_back(known ? std::fabs(angleDiff(est.yaw, truth.yaw)) : NAN);
     log.odom_error.push_back(std::hypot(dead.x - truth.x, dead.y - truth.y));
+    if (observer) observer(log.t.back(), truth, localizer);
   }
   return log;
 }

@@ -82,7 +82,10 @@ class ParticleFilter {
   double recoveryProbability() const;
 
   /// Restarts the recovery averages from the next update's likelihood.
-  void resetRecoveryAverages() { w_slow_ = w_fast_ = 0.0; }
+  void resetRecoveryAverages() {
+    w_slow_ = w_fast_ = 0.0;
+    averaged_ = 0;
+  }
 
   /// Effective sample size 1 / sum(w²).
   double effectiveSampleSize() const;
@@ -96,6 +99,7 @@ class ParticleFilter {
   std::vector<Particle> particles_;
   double w_slow_ = 0.0;
   double w_fast_ = 0.0;
+  long averaged_ = 0;  // updates the averages have seen since their reset
   double last_temperature_ = 1.0;
 };
 

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <random>
 #include <vector>
 
@@ -87,9 +88,13 @@ struct DriveLog {
   std::vector<double> update_ms;    ///< wall time of each filter update that ran
 };
 
+/// Called after each scan with its time (s) and the true pose (e.g. to trace the belief).
+using ScanObserver = std::function<void(double t, const Pose2D& truth, const Localizer&)>;
+
 /// Runs the localizer over a drive in `map`; the localizer must already be initialised.
 DriveLog replayDrive(Localizer& localizer, const GridMap& map, const Drive& drive,
-                     const SensorSetup& sensor, uint64_t seed);
+                     const SensorSetup& sensor, uint64_t seed,
+                     const ScanObserver& observer = {});
 
 }  // namespace synthetic
 }  // namespace localizer
