@@ -1,10 +1,12 @@
 """Scripted stand-ins for the coordinator's collaborators (test doubles, no ROS):
 a clock, a planner answering from a script, and a kinematic navigation + world that
-moves the robot towards each goal and sweeps the real CoverageGrid behind it."""
+moves the robot towards each goal and sweeps the real CoverageGrid behind it, with
+optional walking people (coverage_nav.world.Actor) that avoid nothing, as in the sim."""
 from __future__ import annotations
 
 import math
 from concurrent.futures import Future
+from types import SimpleNamespace
 
 import numpy as np
 
@@ -12,6 +14,7 @@ from coverage_nav.coordinator.behaviours import (NAV_ACTIVE, NAV_FAILED, NAV_LOS
                                                  NAV_SUCCEEDED, PlanAnswer)
 from coverage_nav.coverage import CoverageFootprint, CoverageGrid
 from coverage_nav.geometry import rasterize_polygon
+from coverage_nav.sim.collision import box_corners, polygon_disc_overlap
 from coverage_nav.gridmap import GridMap
 
 RES = 0.05
@@ -75,10 +78,14 @@ class FakeWorld:
 
     ``fail(pose, attempt) -> bool`` scripts goals the navigation aborts at once;
     ``stuck(pose) -> bool`` goals it never reaches (the robot stays put);
-    ``parked``: bool grid of cells a parked machine keeps from being covered."""
+    ``parked``: bool grid of cells a parked machine keeps from being covered;
+    ``actors``: walking people (``coverage_nav.world.Actor``); ``moving_obstacles()``
+    reports them as a tracker would, ``collisions`` counts new contacts with the
+    0.80 x 0.84 m footprint; ``nudge(v, w)`` drives the robot directly (0.5 s watchdog),
+    only when ``drivable`` (default: when there are actors)."""
 
     def __init__(self, grid: GridMap, area=AREA, start=(0.5, 0.5, 0.0), speed=1.0,
-                 fail=None, stuck=None, parked=None):
+                 fail=None, stuck=None, parked=None, actors=(), drivable=None):
         self.grid = grid
         mask = rasterize_polygon(grid, area) & grid.free_mask()
         self.coverage = CoverageGrid(grid, mask, CoverageFootprint(radius=0.58))
@@ -89,6 +96,14 @@ class FakeWorld:
         self.sent, self.cancels, self.attempts = [], 0, {}
         self.server_up, self.lost = True, False
         self.parked = parked
+        self.actors, self.t = list(actors), 0.0
+        self.collisions, self.collision_log, self._contact = 0, [], False
+        self.cmd, self.cmd_t, self.nudges = (0.0, 0.0), -1.0, 0
+        if not (bool(actors) if drivable is None else drivable):
+            # A navigation that cannot be driven directly (Unstick and GiveWay then do
+            # nothing): the tree tests of the other branches stay as they were.
+            self.nudge = None
+        self.min_clearance = math.inf       # m, nearest footprint-to-person distance seen
 
     # nav
     def available(self) -> bool:
@@ -122,7 +137,44 @@ class FakeWorld:
     def obstacles(self):
         return None
 
+    def nudge(self, v: float, w: float) -> None:
+        self.cmd, self.cmd_t = (float(v), float(w)), self.t
+        self.nudges += bool(v or w)
+
+    def moving_obstacles(self):
+        out = []
+        for i, a in enumerate(self.actors):
+            p0, p1 = np.array(a.position(self.t - 0.05)), np.array(a.position(self.t + 0.05))
+            out.append(SimpleNamespace(id=i, position=np.array(a.position(self.t)),
+                                       velocity=(p1 - p0) / 0.1, radius=a.radius))
+        return [o for o in out if math.hypot(*o.velocity) > 0.25]
+
     def step(self, dt: float) -> None:
+        self.t += dt
+        self._drive(dt)
+        self._check_contacts()
+
+    def _check_contacts(self) -> None:
+        poly = box_corners(self.pose[0], self.pose[1], self.pose[2], 0.80, 0.84)   # ccw
+        touching = False
+        for a in self.actors:
+            x, y = a.position(self.t)
+            touching |= polygon_disc_overlap(poly, x, y, a.radius)
+            gap = _polygon_distance(poly, (x, y)) - a.radius
+            self.min_clearance = min(self.min_clearance, gap)
+        if touching and not self._contact:
+            self.collisions += 1
+            self.collision_log.append((self.t, *self.pose))
+        self._contact = touching
+
+    def _drive(self, dt: float) -> None:
+        if (self.goal is None or self.state != NAV_ACTIVE) and self.t - self.cmd_t <= 0.5:
+            v, w = self.cmd
+            self.pose[2] += w * dt
+            self.pose[0] += v * dt * math.cos(self.pose[2])
+            self.pose[1] += v * dt * math.sin(self.pose[2])
+            self.coverage.add_pose(*self.pose)
+            return
         if self.goal is None or self.state != NAV_ACTIVE or (self.stuck and self.stuck(self.goal)):
             return
         dx, dy = self.goal[0] - self.pose[0], self.goal[1] - self.pose[1]
@@ -138,3 +190,13 @@ class FakeWorld:
         if d - move < 1e-6:
             self.pose[2] = self.goal[2]
             self.state = NAV_SUCCEEDED
+
+
+def _polygon_distance(poly: np.ndarray, xy) -> float:
+    """Distance from ``xy`` to the convex polygon's boundary (0 inside)."""
+    p, q = poly, np.roll(poly, -1, axis=0)
+    e, w = q - p, np.asarray(xy, float) - p
+    if np.all(e[:, 0] * w[:, 1] - e[:, 1] * w[:, 0] >= 0):
+        return 0.0
+    t = np.clip((w * e).sum(1) / (e * e).sum(1), 0.0, 1.0)
+    return float(np.sqrt(((p + t[:, None] * e - xy) ** 2).sum(1).min()))

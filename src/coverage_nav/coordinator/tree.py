@@ -11,9 +11,16 @@ function so that the node ticks it, the tests tick it and ``--render`` prints it
               PlanAndDrive (sequence)
                 ReplansLeft? -> ComputeTarget -> PlanCoverage -> DrivePlan
               NextSubArea                            (nothing left, no plan, no re-plans left)
-    DrivePlan (selector): AllPosesDone? | loop over VisitPose:
-      ReachOrSkip (selector): PoseCovered? | DrivePose | (BlockedWait -> Unstick -> DrivePose) | SkipPose
-      then NextPose
+    DrivePlan (selector, no memory: re-evaluated from its first child every tick)
+      GiveWay          RUNNING while a moving person or machine would reach the robot: goal
+                       cancelled, robot off the person's path, waiting until it has passed
+      AllPosesDone?
+      loop over VisitPose:
+        ReachOrSkip (selector): PoseCovered? | DrivePose | (BlockedWait -> Unstick -> DrivePose) | SkipPose
+        then NextPose
+
+A RUNNING GiveWay pre-empts the pose being driven (DrivePose.terminate cancels its goal);
+when it fails again (no threat) VisitPose starts over: the same pose is driven again.
 
 Read it as the paper does (with a headland pass first, our fix for its uncovered edges):
 plan a sub-area, drive it, look at what is still uncovered and
@@ -26,6 +33,7 @@ from py_trees.composites import Selector, Sequence
 from py_trees.decorators import EternalGuard, SuccessIsRunning
 
 from coverage_nav.coordinator import behaviours as b
+from coverage_nav.coordinator.give_way import GiveWay
 from coverage_nav.coordinator.mission import MissionState
 
 
@@ -40,6 +48,7 @@ def _drive_plan(leaf) -> py_trees.behaviour.Behaviour:
         leaf(b.SkipPose, "SkipPose")])
     visit = Sequence("VisitPose", memory=True, children=[reach_or_skip, leaf(b.NextPose, "NextPose")])
     return Selector("DrivePlan", memory=False, children=[
+        leaf(GiveWay, "GiveWay"),
         leaf(b.AllPosesDone, "AllPosesDone?"),
         SuccessIsRunning("EveryPose", visit)])
 

@@ -1,0 +1,349 @@
+"""GiveWay: the robot gets out of a moving person's (or machine's) way.
+
+move_base sees a person as a static obstacle: it plans around where the person is, and
+the person (who avoids nothing) walks into the robot. Each tick GiveWay predicts every
+moving track (``world.moving_obstacles()``: objects with ``id``, ``position``,
+``velocity``, ``radius``, see ``coordinator.tracks``) over ``give_way_horizon`` s at
+constant velocity, against the robot standing still and the robot going on along its
+heading at its current speed. When some track comes within the robot's circumradius +
+its radius + ``give_way_margin`` it RUNS:
+
+  * cancels the navigation goal;
+  * when the track would hit the robot even standing still, or the robot stands on the
+    path line of a track nearer than ``give_way_near`` past the contact distance (it may
+    turn round), drives (``nav.nudge``,
+    straight to /cmd_vel) across the track's path line to its own side (the side with
+    room when it is on the line), ``give_way_clearance`` past the contact distance, never
+    with the footprint more than ``give_way_edge_limit`` outside the area nor near a map
+    obstacle; else it stops (stopping is out of the way: the threat was the robot going on);
+  * waits until the track has passed (moving away from the robot) and nothing threatens.
+
+FAILURE when there is no threat, so the tree goes on (it is the first child of DrivePlan:
+the pose driven before is driven again afterwards).
+
+Parameters are read from the mission config when it has them (``give_way``, ...), else
+the defaults of ``GiveWayConfig``.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, fields
+
+import numpy as np
+from py_trees.common import Status
+
+from coverage_nav.coordinator.behaviours import MissionBehaviour
+
+
+@dataclass
+class GiveWayConfig:
+    give_way: bool = True                # on/off
+    give_way_horizon: float = 4.0        # s, tracks and robot predicted this far ahead
+    give_way_margin: float = 0.25        # m, added to circumradius + track radius for a threat
+    give_way_clearance: float = 0.25     # m, the robot drives this far past the threat distance off the path line
+    give_way_near: float = 1.2           # m, a track nearer than the threat distance + this, with the robot on
+    #   its path line, is a threat whichever way it walks (it may turn round: a person at the
+    #   end of a walk does, faster than its velocity estimate follows)
+    give_way_speed: float = 0.7          # m/s, largest speed of that drive
+    give_way_turn_speed: float = 1.0     # rad/s, largest turn rate of that drive
+    give_way_edge_limit: float = 0.05    # m, the footprint never leaves the area by more (the mission's bound: 0.1)
+    give_way_obstacle_clearance: float = 0.45  # m, the robot's centre stays this far from map obstacles
+    give_way_timeout: float = 30.0       # s (sim), a track waited for longer is ignored from then on
+    robot_circumradius: float = 0.58     # m, config/robot.yaml's footprint, circumscribed
+    robot_half_length: float = 0.40      # m, footprint half size along x (config/robot.yaml)
+    robot_half_width: float = 0.42       # m, ... along y
+
+    @classmethod
+    def of(cls, mission_config) -> "GiveWayConfig":
+        """The mission config's values where it declares them, else the defaults."""
+        return cls(**{f.name: getattr(mission_config, f.name) for f in fields(cls)
+                      if hasattr(mission_config, f.name)})
+
+
+# --- geometry (pure functions) ---------------------------------------------------------
+def first_contact(rel_p, rel_v, distance: float, horizon: float) -> float | None:
+    """Earliest t in [0, horizon] with |rel_p + rel_v t| <= distance, else None. Already
+    that near but moving apart is no contact: the threat is over."""
+    rel_p, rel_v = np.asarray(rel_p, float), np.asarray(rel_v, float)
+    c = float(rel_p @ rel_p) - distance * distance
+    a, b = float(rel_v @ rel_v), 2.0 * float(rel_p @ rel_v)
+    if c <= 0.0:
+        return 0.0 if b < 0.0 or a < 1e-12 else None
+    disc = b * b - 4.0 * a * c
+    if a < 1e-12 or b >= 0.0 or disc < 0.0:
+        return None                                      # never nearer, or moving apart
+    t = (-b - math.sqrt(disc)) / (2.0 * a)
+    return t if t <= horizon else None
+
+
+def going_contact(rel_p, track_v, robot_v, t_go: float, distance: float, horizon: float) -> float | None:
+    """First contact with a robot that goes on at ``robot_v`` for ``t_go`` s, then stands."""
+    rel_p, track_v, robot_v = (np.asarray(a, float) for a in (rel_p, track_v, robot_v))
+    t_go = min(t_go, horizon)
+    t = first_contact(rel_p, track_v - robot_v, distance, t_go)
+    if t is not None or t_go >= horizon:
+        return t
+    t = first_contact(rel_p + (track_v - robot_v) * t_go, track_v, distance, horizon - t_go)
+    return None if t is None else t_go + t
+
+
+def lateral_offset(robot_xy, track_pos, track_vel) -> tuple:
+    """(signed distance of the robot from the track's path line, left positive; the
+    line's unit left normal)."""
+    v = np.asarray(track_vel, float)
+    u = v / max(float(np.hypot(*v)), 1e-9)
+    n = np.array([-u[1], u[0]])
+    return float((np.asarray(robot_xy, float) - track_pos) @ n), n
+
+
+def footprint_corners(x: float, y: float, yaw: float, half_length: float, half_width: float) -> np.ndarray:
+    c, s = math.cos(yaw), math.sin(yaw)
+    local = np.array([[half_length, half_width], [-half_length, half_width],
+                      [-half_length, -half_width], [half_length, -half_width]])
+    return local @ np.array([[c, s], [-s, c]]) + (x, y)
+
+
+class AreaCheck:
+    """How far a footprint pokes out of the area polygon (0 inside)."""
+
+    def __init__(self, area):
+        from shapely.geometry import Polygon
+        self.poly = Polygon(np.asarray(area, float).reshape(-1, 2))
+
+    def outside_by(self, corners) -> float:
+        from shapely.geometry import Point
+        worst = 0.0
+        for x, y in corners:
+            p = Point(float(x), float(y))
+            if not self.poly.covers(p):
+                worst = max(worst, self.poly.exterior.distance(p))
+        return worst
+
+
+# --- the behaviour ---------------------------------------------------------------------
+@dataclass
+class Threat:
+    track: object
+    t_still: float | None                # contact time with the robot standing still
+    t_going: float | None                # ... going on along its heading
+    near: bool = False                   # near, with the robot on its path line
+    horizon: float = math.inf
+
+    @property
+    def t(self) -> float:
+        ts = [t for t in (self.t_still, self.t_going) if t is not None]
+        return min(ts) if ts else self.horizon
+
+    @property
+    def off_the_line(self) -> bool:
+        """The robot must get off the track's path line (stopping is not enough)."""
+        return self.t_still is not None or self.near
+
+
+class GiveWay(MissionBehaviour):
+    """See the module's docstring."""
+
+    def __init__(self, name, mission, planner=None, nav=None, world=None):
+        super().__init__(name, mission, planner=planner, nav=nav, world=world)
+        self.p = GiveWayConfig.of(mission.config)
+        self.events = 0                  # give-way manoeuvres started (for tests and logs)
+        self.ignored = set()             # track ids waited for longer than the timeout
+        self._area = None
+        self._last = None                # (t, x, y) of the last tick: the robot's speed
+        self.track_id = self.side = self.reverse = None
+        self.driving = False
+
+    # threats -------------------------------------------------------------------------
+    def _robot_speed(self, pose) -> float:
+        now = self.mission.now()
+        last, self._last = self._last, (now, pose[0], pose[1])
+        if last is None or now - last[0] <= 1e-6 or now - last[0] > 1.0:
+            return 0.0
+        d = np.array([pose[0] - last[1], pose[1] - last[2]])
+        return float(d @ (math.cos(pose[2]), math.sin(pose[2]))) / (now - last[0])
+
+    def _distance(self, track) -> float:
+        return self.p.robot_circumradius + float(track.radius) + self.p.give_way_margin
+
+    def _going_for(self, pose, speed: float) -> float:
+        """How long the robot goes on at ``speed``: until its navigation goal (it stops
+        there), at most the horizon."""
+        h, goal = self.p.give_way_horizon, self.mission.nav_goal
+        if goal is None or abs(speed) < 0.05:
+            return h
+        return min(h, float(np.hypot(goal[0] - pose[0], goal[1] - pose[1])) / abs(speed))
+
+    def _threats(self, pose, speed) -> list:
+        xy = np.asarray(pose[:2], float)
+        going = speed * np.array([math.cos(pose[2]), math.sin(pose[2])])
+        t_go = self._going_for(pose, speed)
+        out = []
+        for tr in self._tracks():
+            rel = np.asarray(tr.position, float) - xy
+            v = np.asarray(tr.velocity, float)
+            d, h = self._distance(tr), self.p.give_way_horizon
+            t_still = first_contact(rel, v, d, h)
+            # Going on matters only towards a track that comes nearer: one walking away
+            # is, to the robot behind it, an obstacle ahead, which move_base keeps off.
+            t_going = going_contact(rel, v, going, t_go, d, h) if float(rel @ v) < 0.0 else None
+            near = (float(np.hypot(*rel)) < d + self.p.give_way_near
+                    and abs(lateral_offset(xy, tr.position, v)[0]) < d)
+            if t_still is not None or t_going is not None or near:
+                out.append(Threat(tr, t_still, t_going, near, h))
+        return sorted(out, key=lambda th: th.t)
+
+    def _tracks(self) -> list:
+        get = getattr(self.world, "moving_obstacles", None)
+        tracks = (get() or []) if get is not None else []
+        return [t for t in tracks if t.id not in self.ignored]
+
+    # the tick ------------------------------------------------------------------------
+    def update(self) -> Status:
+        m, p = self.mission, self.p
+        pose = self.world.robot_pose()
+        if not p.give_way or pose is None or getattr(self.nav, "nudge", None) is None:
+            return Status.FAILURE
+        threats = self._threats(pose, self._robot_speed(pose))
+        if self.status != Status.RUNNING:
+            if not threats:
+                return Status.FAILURE
+            self._start(threats[0], pose)
+        elif self._done(threats, pose):
+            return Status.FAILURE
+        # The most urgent threat that wants the robot off its line decides where to go.
+        still = [th for th in threats if th.off_the_line]
+        if still and still[0].track.id != self.track_id:
+            self._follow(still[0].track, pose)
+        if still:
+            self._escape(still[0].track, pose)
+        else:
+            self._stop()
+        return Status.RUNNING
+
+    def _start(self, threat: Threat, pose) -> None:
+        m = self.mission
+        self.events += 1
+        self.since = m.now()
+        self.nav.cancel()
+        m.nav_goal = None
+        m.state = "giving way"
+        tr = threat.track
+        why = "standing" if threat.t_still is not None else "going on" if threat.t_going is not None else "near"
+        m.log(f"give way: track {tr.id} at ({tr.position[0]:.2f}, {tr.position[1]:.2f}) "
+              f"{np.hypot(*tr.velocity):.2f} m/s, contact in {threat.t:.1f} s ({why})")
+        self._follow(tr, pose)
+
+    def _follow(self, track, pose) -> None:
+        self.track_id, self.side, self.reverse = track.id, None, None
+
+    def _done(self, threats, pose) -> bool:
+        """No threat left and the track waited for has passed (or is gone); or timed out."""
+        m = self.mission
+        if m.now() - self.since > self.p.give_way_timeout:
+            m.log(f"give way: track {self.track_id} still near after {self.p.give_way_timeout:.0f} s, ignored")
+            self.ignored.add(self.track_id)
+            self._stop()
+            return True
+        if threats:
+            return False
+        mine = [t for t in self._tracks() if t.id == self.track_id]
+        if mine:
+            rel = np.asarray(pose[:2], float) - np.asarray(mine[0].position, float)
+            if float(rel @ np.asarray(mine[0].velocity, float)) > 0.0:
+                return False                             # still coming towards the robot
+            # Back on its line the robot would be near it again (a threat: it may turn).
+            if float(np.hypot(*rel)) < self._distance(mine[0]) + self.p.give_way_near:
+                return False
+        m.log(f"give way: track {self.track_id} passed after {m.now() - self.since:.1f} s")
+        self._stop()
+        return True
+
+    # driving -------------------------------------------------------------------------
+    def _escape(self, track, pose) -> None:
+        """One command towards the robot's side of the track's path line."""
+        p = self.p
+        s, n = lateral_offset(pose[:2], track.position, track.velocity)
+        want = self._distance(track) + p.give_way_clearance
+        if self.side is None:
+            self.side = self._pick_side(pose, s, n, want, track)
+        if (self.side * s >= want - 0.5 * p.give_way_clearance
+                or self._reach(pose, self.side * n, 0.1) < 0.05):
+            self._stop()                     # far enough off the line, or no room: wait there
+            return
+        heading = math.atan2(self.side * n[1], self.side * n[0])
+        if self.reverse is None:                        # forward or backward: the smaller turn
+            self.reverse = abs(_wrap(heading - pose[2])) > math.pi / 2
+        err = _wrap(heading + (math.pi if self.reverse else 0.0) - pose[2])
+        w = float(np.clip(2.0 * err, -p.give_way_turn_speed, p.give_way_turn_speed))
+        gap = want - self.side * s
+        v = p.give_way_speed * max(0.0, math.cos(err)) ** 2 * min(1.0, gap / 0.3) if abs(err) < 1.0 else 0.0
+        v = -v if self.reverse else v
+        if not self._room(pose, v, w):
+            v, w = (0.0, w) if self._room(pose, 0.0, w) else (0.0, 0.0)
+        self._cmd(v, w)
+
+    def _pick_side(self, pose, s: float, n, want: float, track) -> float:
+        """The robot's side of the line, where it gets at least clear of the track's
+        body (circumradius + radius + 5 cm: no contact whatever its heading); crossing
+        the line in front of the track is the last resort. On the line, the side where
+        it gets farther off."""
+        reach = {side: self._reach(pose, side * n, max(0.0, want - side * s)) for side in (1.0, -1.0)}
+        own = 1.0 if s >= 0 else -1.0
+        clear = min(want, self.p.robot_circumradius + float(track.radius) + 0.05)
+        if abs(s) > 0.15 and abs(s) + reach[own] >= clear - 1e-6:
+            return own
+        return max(reach, key=lambda side: side * s + reach[side])
+
+    def _reach(self, pose, direction, need: float) -> float:
+        """How far (<= need) the robot can go along ``direction`` keeping in the area."""
+        yaw = math.atan2(direction[1], direction[0])
+        xy0 = np.asarray(pose[:2], float)
+        allowed = self._allowed_out(xy0, yaw)
+        ok = 0.0
+        for d in np.arange(0.05, need + 0.05, 0.05):
+            if not self._fits(xy0 + d * np.asarray(direction), yaw, allowed):
+                break
+            ok = float(d)
+        return ok
+
+    def _room(self, pose, v: float, w: float) -> bool:
+        """Whether the pose 0.3 s ahead at (v, w) keeps the footprint in the area (a
+        turn in place near the edge sweeps the corners out) and off the map's obstacles."""
+        yaw = pose[2] + 0.3 * w
+        xy = np.asarray(pose[:2], float) + 0.3 * v * np.array([math.cos(yaw), math.sin(yaw)])
+        return self._fits(xy, yaw, self._allowed_out(pose[:2], pose[2]))
+
+    def _allowed_out(self, xy, yaw: float) -> float:
+        """How far the footprint may poke out: the limit, or where it is already (a move
+        that makes it no worse is allowed)."""
+        return max(self.p.give_way_edge_limit, self._outside(xy, yaw) + 1e-6)
+
+    def _outside(self, xy, yaw: float) -> float:
+        if self._area is None:
+            self._area = AreaCheck(self.mission.goal.area)
+        p = self.p
+        return self._area.outside_by(footprint_corners(xy[0], xy[1], yaw, p.robot_half_length, p.robot_half_width))
+
+    def _fits(self, xy, yaw: float, allowed: float) -> bool:
+        if self._outside(xy, yaw) > allowed:
+            return False
+        return bool(self.mission.clear_of_map_obstacles(np.asarray(xy).reshape(1, 2),
+                                                        self.p.give_way_obstacle_clearance)[0])
+
+    def _cmd(self, v: float, w: float) -> None:
+        self.nav.nudge(v, w)
+        self.driving = True
+
+    def _stop(self) -> None:
+        # Zero while waiting too: the base must hold still, and /cmd_vel keeps its watchdog fed.
+        self.nav.nudge(0.0, 0.0)
+        self.driving = False
+
+    def terminate(self, new_status: Status) -> None:
+        if self.driving and getattr(self.nav, "nudge", None) is not None:
+            self.nav.nudge(0.0, 0.0)
+        self.driving = False
+
+
+def _wrap(a: float) -> float:
+    return math.remainder(a, 2.0 * math.pi)

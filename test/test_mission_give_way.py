@@ -1,0 +1,149 @@
+"""GiveWay in the mission tree, with the kinematic fakes and people who avoid nothing:
+the robot gets off a person's path and finishes its lane afterwards; without a person
+GiveWay never runs; the footprint stays in the area."""
+import math
+import os
+import sys
+
+import numpy as np
+import pytest
+from py_trees.common import Status
+
+sys.path.insert(0, os.path.dirname(__file__))
+from coordinator_fakes import Clock, FakePlanner, FakeWorld, free_grid, lanes  # noqa: E402
+
+from coverage_nav.coordinator.behaviours import PlanAnswer  # noqa: E402
+
+from coverage_nav.coordinator.give_way import (AreaCheck, GiveWay, first_contact,  # noqa: E402
+                                               footprint_corners, lateral_offset)
+from coverage_nav.coordinator.mission import MissionConfig, MissionGoal, MissionState  # noqa: E402
+from coverage_nav.coordinator.tree import create_root  # noqa: E402
+from coverage_nav.geometry import rasterize_polygon  # noqa: E402
+from coverage_nav.world import Actor  # noqa: E402
+
+DT = 0.1
+AREA = [[0.0, 0.0], [4.0, 0.0], [4.0, 4.0], [0.0, 4.0]]
+INNER = [[0.5, 0.5], [3.5, 0.5], [3.5, 3.5], [0.5, 3.5]]     # lanes 0.5 m off the edge, as planned
+
+
+def person(a, b, start_time=0.0, speed=1.0):
+    """A person walking back and forth between a and b, as in maps/dynamic.world.yaml."""
+    return Actor("person", 0.3, 1.8, speed, False, start_time, np.array([a, b], float))
+
+
+def make(actors=(), give_way=True, start=(0.5, 0.5, 0.0)):
+    grid = free_grid(9.0, origin=(-2.5, -2.5))
+    clock = Clock()
+    cfg = MissionConfig(blocked_wait=2.0, pose_timeout=30.0, robot_radius=0.42, pass_distance=0.35,
+                        drive_runs=False, turn_clearance=0.0, headland=False)
+    cfg.give_way = give_way                    # a GiveWay parameter the mission config may carry
+    mission = MissionState(MissionGoal(np.asarray(AREA, float), "boustrophedon", "move_base", 4.0),
+                           grid, cfg, clock=clock)
+    world = FakeWorld(grid, area=AREA, start=start, actors=actors, drivable=True)
+    inner = rasterize_polygon(grid, INNER)
+    # Lanes at y = 0.825, 1.725, 2.625, 3.475, x from 0.525 to 3.475.
+    planner = FakePlanner(grid, lambda target, n: PlanAnswer(True, lanes(target & inner, grid), "lanes"))
+    root = create_root(mission, planner, world, world)
+    return root, mission, world, clock
+
+
+def run(root, world, clock, max_ticks=6000):
+    """Ticks to the end; returns (status, largest footprint excursion out of the area, m)."""
+    area, out = AreaCheck(AREA), 0.0
+    for _ in range(max_ticks):
+        root.tick_once()
+        if root.status != Status.RUNNING:
+            return root.status, out
+        world.step(DT)
+        clock.t += DT
+        out = max(out, area.outside_by(footprint_corners(*world.pose, 0.40, 0.42)))
+    raise AssertionError("the mission did not end")
+
+
+def baseline_coverage() -> float:
+    """C% of the same mission with nobody walking."""
+    root, mission, world, clock = make()
+    assert run(root, world, clock)[0] == Status.SUCCESS
+    return world.coverage.percent()
+
+
+def give_ways(root) -> list:
+    return [n for n in root.iterate() if isinstance(n, GiveWay)]
+
+
+# --- geometry ------------------------------------------------------------------------
+def test_first_contact_head_on_behind_and_alongside():
+    # Head-on at 2 m/s closing from 5 m, contact distance 1 m: 2 s.
+    assert first_contact([5.0, 0.0], [-2.0, 0.0], 1.0, 4.0) == pytest.approx(2.0)
+    assert first_contact([5.0, 0.0], [-2.0, 0.0], 1.0, 1.5) is None          # beyond the horizon
+    assert first_contact([-3.0, 0.0], [-1.0, 0.0], 1.0, 10.0) is None        # walking away
+    assert first_contact([5.0, 1.5], [-1.0, 0.0], 1.0, 10.0) is None         # passes 1.5 m beside
+    assert first_contact([0.5, 0.0], [0.0, 0.0], 1.0, 4.0) == 0.0            # already inside
+    assert first_contact([0.5, 0.0], [-1.0, 0.0], 1.0, 4.0) == 0.0           # ... and coming
+    assert first_contact([0.5, 0.0], [1.0, 0.0], 1.0, 4.0) is None           # ... and leaving
+    s, n = lateral_offset([2.0, 1.0], np.array([0.0, 0.0]), np.array([1.0, 0.0]))
+    assert s == pytest.approx(1.0) and np.allclose(n, [0.0, 1.0])
+
+
+# --- in the tree ---------------------------------------------------------------------
+# Along the lane at y = 2.625, turning 1.5 m beyond the area's edge (as in the dynamic
+# world).
+LANE_WALKER = ([-1.5, 2.6], [5.5, 2.6])
+
+
+def test_a_person_walking_along_a_lane_makes_the_robot_give_way_and_the_lane_is_finished():
+    root, mission, world, clock = make([person(*LANE_WALKER)])
+    status, out = run(root, world, clock)
+    assert status == Status.SUCCESS
+    assert world.collisions == 0
+    assert world.min_clearance > 0.1            # m between footprint and person, at worst
+    assert sum(g.events for g in give_ways(root)) >= 2
+    assert any("give way" in text and "passed" in text for _, text in mission.events)
+    assert world.coverage.percent() >= baseline_coverage() - 1.0
+    assert mission.poses_skipped_failed == 0
+    assert out <= 0.1
+
+
+def test_without_give_way_the_same_person_walks_into_the_robot():
+    root, mission, world, clock = make([person(*LANE_WALKER)], give_way=False)
+    assert run(root, world, clock)[0] == Status.SUCCESS
+    assert world.collisions >= 1                 # the scenario is a real test of GiveWay
+
+
+def test_a_person_crossing_the_lanes_is_given_way_to():
+    root, mission, world, clock = make([person([2.0, -1.5], [2.0, 5.5], start_time=1.0)])
+    status, out = run(root, world, clock)
+    assert status == Status.SUCCESS
+    assert world.collisions == 0 and world.min_clearance > 0.05
+    assert sum(g.events for g in give_ways(root)) >= 1
+    assert world.coverage.percent() >= baseline_coverage() - 1.0 and out <= 0.1
+
+
+def test_a_person_along_the_edge_lane_the_robot_never_leaves_the_area():
+    # The bottom lane (y = 0.825) is the person's path: the robot has no room below it.
+    root, mission, world, clock = make([person([-1.5, 0.9], [5.5, 0.9], start_time=3.0)])
+    status, out = run(root, world, clock)
+    assert status == Status.SUCCESS
+    assert out <= 0.1
+    assert world.collisions == 0
+
+
+def test_no_person_no_give_way():
+    root, mission, world, clock = make()
+    assert run(root, world, clock)[0] == Status.SUCCESS
+    assert sum(g.events for g in give_ways(root)) == 0
+    assert world.nudges == 0 and world.cancels == 0
+    assert not any("give way" in text for _, text in mission.events)
+
+
+def test_a_person_far_off_the_lanes_is_ignored():
+    root, mission, world, clock = make([person([-1.5, 7.0], [5.5, 7.0])])
+    assert run(root, world, clock)[0] == Status.SUCCESS
+    assert sum(g.events for g in give_ways(root)) == 0
+
+
+def test_give_way_is_the_first_child_of_every_drive_plan():
+    root, *_ = make()
+    plans = [n for n in root.iterate() if n.name == "DrivePlan"]
+    assert plans and all(isinstance(p.children[0], GiveWay) for p in plans)
+    assert all(not p.memory for p in plans)
