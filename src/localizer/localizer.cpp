@@ -79,14 +79,18 @@ bool Localizer::weighParticles(const std::vector<Point2>& endpoints) {
 
 void Localizer::resampleParticles(const std::vector<Point2>& endpoints) {
   // At most p_random * max_particles particles are injected; the pool holds
-  // recovery_candidates scored candidates for each of them, but no more than
-  // max_particles (scoring the pool then costs at most one more full-size update).
+  // recovery_candidates scored candidates for each of them, but no more than twice
+  // max_particles (scoring the pool then costs at most two more full-size updates), and
+  // its weights keep one in recovery_candidates of it effective (selective, yet spread).
   const int max_n = filter_.params().max_particles;
   const double expected = filter_.recoveryProbability() * max_n;
-  const int candidates =
-      expected > 0.0 ? std::min<int>(max_n, std::ceil(expected * params_.recovery_candidates)) : 0;
+  const int k = std::max(1, params_.recovery_candidates);
+  const int candidates = expected > 0.0 && params_.recovery_candidates > 0
+                             ? std::min<int>(2 * max_n, std::ceil(expected * k))
+                             : 0;
   injection_.build(
-      candidates, expected, [this](ParticleFilter::Rng& rng) { return randomFreePose(rng); },
+      candidates, static_cast<double>(candidates) / k,
+      [this](ParticleFilter::Rng& rng) { return randomFreePose(rng); },
       [&](const Pose2D& p) { return laser_.logLikelihood(p, endpoints); },
       filter_.rng());
   if (injection_.empty())

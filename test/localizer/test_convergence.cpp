@@ -91,6 +91,41 @@ TEST(LocalizerConvergence, GlobalLocalizationConvergesWhileDriving) {
   EXPECT_LE(settledAfter(log, 0.0, 0.25, 0.25), 30.0);
 }
 
+// 20 x 16 m, point-symmetric about its centre but for one thin wall near the right side
+// (as maps/circuit): a uniform spread settles on the true pose or its mirror image by
+// chance, and the mirror must be given up once the thin wall comes into view.
+GridMap makeNearSymmetricHall() {
+  GridMap m = makeRoom(20.0, 16.0, 0.05);
+  m.occupancy.assign(m.occupancy.size(), 0);
+  m.fillBox(0, 0, 20, 0.2, 100);
+  m.fillBox(0, 15.8, 20, 16, 100);
+  m.fillBox(0, 0, 0.2, 16, 100);
+  m.fillBox(19.8, 0, 20, 16, 100);
+  m.fillBox(8.0, 6.0, 12.0, 10.0, 100);   // central block
+  m.fillBox(0.2, 12.5, 2.5, 15.8, 100);   // corner blocks, point mirrors of each other
+  m.fillBox(17.5, 0.2, 19.8, 3.5, 100);
+  m.fillBox(18.0, 8.5, 18.2, 14.0, 100);  // the thin wall: the only asymmetry
+  return m;
+}
+
+TEST(LocalizerConvergence, GlobalLocalizationGivesUpTheMirrorModeOfANearSymmetricHall) {
+  const GridMap map = makeNearSymmetricHall();
+  Drive drive;
+  drive.truth = driveWaypoints({{4.0, 2.5, 0}, {4.0, 13.5, 0}, {16.0, 13.5, 0}, {16.0, 2.5, 0}},
+                               1.0, 1.0, drive.dt);
+  drive.truth.resize(static_cast<size_t>(45.0 / drive.dt));
+  // Seeds whose spread settles on the mirror first (measured: settled after 24.6, 21.5 and
+  // 25.7 s; the thin wall comes into view at about 19 s).
+  for (uint64_t seed : {2, 3, 4}) {
+    LocalizerParams params = testParams();
+    params.seed = seed;
+    Localizer loc = makeLocalizer(map, params);
+    ASSERT_TRUE(loc.globalLocalization());
+    const DriveLog log = replayDrive(loc, map, drive, SensorSetup{}, seed);
+    EXPECT_LE(settledAfter(log, 0.0, 0.25, 0.25), 30.0) << "seed " << seed;
+  }
+}
+
 TEST(LocalizerConvergence, RecoversFromAKidnap) {
   const GridMap map = makeRoom(12.0, 10.0, 0.05);
   Drive drive = roomDrive();
