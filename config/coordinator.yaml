@@ -17,6 +17,8 @@ mission:
   pose_timeout: 60.0           # s (sim), a pose not reached by then fails
   drive_runs: true             # a pass pose's goal is the end of its straight run (the next corner): the robot drives runs at speed
   pass_distance: 0.5           # m, a pose on a straight run counts as reached this near
+  line_tolerance: 0.08         # m, a robot farther than this off the run a pass pose starts is steered onto it first (the pose is the goal, reached join_distance near)
+  join_distance: 0.15          # m, that nearness
   corner_angle: 0.5            # rad, poses where the path turns more are driven to exactly
   skip_new_fraction: 0.03      # 1, a pose adding less than this of its disc is skipped
   min_gap_cells: 12            # cells, smaller uncovered crumbs are not re-planned

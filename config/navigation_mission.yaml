@@ -21,5 +21,5 @@ DWAPlannerROS:
 # checks the footprint on, keeps its own inflation.
 global_costmap:
   inflation_layer:
-    inflation_radius: 0.55   # m, cost 0 from 0.55 m off an obstacle cell (lanes run 0.50 off the edge)
+    inflation_radius: 0.50   # m, cost 0 from 0.50 m off an obstacle cell (lanes run 0.50 off the edge)
     cost_scaling_factor: 10.0

@@ -87,8 +87,9 @@ def test_each_subarea_drives_its_headland_before_the_planner_plans_the_rest():
     edge = np.minimum.reduce([heads[:, 0], heads[:, 1], 4.0 - heads[:, 0], 4.0 - heads[:, 1]])
     assert np.all((edge >= 0.49) & (edge <= 0.51 + 1e-9))   # turn room is off in these tests
     assert world.coverage.percent() > 99.0
-    # In 2 m tiles the headlands (discs reach 1.08 m in) leave the planner crumbs at most.
-    assert len(planner.requests) <= 4
+    # In 2 m tiles the headlands (discs reach 1.08 m in) leave the planner crumbs: at most
+    # one plan and a re-plan of them per sub-area.
+    assert len(planner.requests) <= 8 and mission.replans <= 4
 
 
 def test_what_an_obstacle_made_the_robot_miss_is_replanned():

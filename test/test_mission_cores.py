@@ -290,3 +290,15 @@ def test_reachable_coverage_leaves_the_unmapped_box_out():
     assert reachable_coverage_percent(world, world.area, whole, 0.40, 0.58) >= 99.5
     half = _lanes(0.45, 4.4, 0.45, 9.55, 0.9)
     assert 45.0 <= reachable_coverage_percent(world, world.area, half, 0.40, 0.58) <= 55.0
+
+
+def test_a_robot_off_the_line_of_a_run_joins_it_at_its_first_pose():
+    from coverage_nav.coordinator.mission import MissionGoal, MissionState
+    area = np.array([[0.0, 0.0], [10.0, 0.0], [10.0, 10.0], [0.0, 10.0]])
+    m = MissionState(MissionGoal(area, "boustrophedon", "move_base", 5.0), None, MissionConfig())
+    # A wall pass down x = 0.5 after a turn at (0.72, 5.0).
+    m.set_plan(np.array([[0.72, 5.0, -1.57], [0.5, 4.2, -1.57], [0.5, 2.0, -1.57], [0.5, 1.3, -1.57],
+                         [0.72, 0.72, 0.0]]))
+    assert not m.corners[1] and m.run_end(1, (0.6, 4.5))[1] == 1.3
+    assert m.off_run(1, (0.70, 4.6, -1.57))        # 0.2 m off x = 0.5
+    assert not m.off_run(1, (0.55, 4.6, -1.57))    # 0.05 m off

@@ -238,7 +238,9 @@ class DrivePose(MissionBehaviour):
         robot = self.world.robot_pose()
         self.approach = m.approach_pose(self.pose, robot)
         goal = self.pose if self.approach is None else self.approach
-        if not self.corner and self.approach is None:
+        # Off the line of the run this pose starts, the robot first joins it at the pose.
+        self.joining = not self.corner and self.approach is None and m.off_run(m.pose_index, robot)
+        if not self.corner and self.approach is None and not self.joining:
             # On a straight run the goal is the run's end (the next corner): the robot
             # drives the run at speed instead of slowing for every pose on it; the poses
             # on the way still count as each is passed.
@@ -259,8 +261,9 @@ class DrivePose(MissionBehaviour):
         if self.corner or self.approach is not None:
             return False
         pose = self.world.robot_pose()
-        return pose is not None and math.hypot(pose[0] - self.pose[0],
-                                               pose[1] - self.pose[1]) <= self.mission.config.pass_distance
+        c = self.mission.config
+        near = c.join_distance if self.joining else c.pass_distance
+        return pose is not None and math.hypot(pose[0] - self.pose[0], pose[1] - self.pose[1]) <= near
 
     def update(self) -> Status:
         m = self.mission

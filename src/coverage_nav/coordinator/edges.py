@@ -84,16 +84,24 @@ def order_pieces(pieces: list, start) -> np.ndarray:
     """Poses (x, y, yaw) over all ``pieces``: from ``start``, the piece with the nearest
     end next, driven from that end; each pose heads for the next point of its piece."""
     left = [np.asarray(p, float) for p in pieces if len(p) >= 2]
-    pos = np.asarray(start, float)[:2]
+    start = np.asarray(start, float).reshape(-1)
+    pos = start[:2]
+    heading = np.array([math.cos(start[2]), math.sin(start[2])]) if len(start) > 2 else np.zeros(2)
     out = []
+
+    def cost(point) -> float:
+        # Distance, ties (a robot in a tile's corner) broken for the end ahead of the robot.
+        way = point - pos
+        return math.hypot(*way) - 0.1 * float(np.dot(way, heading)) / max(math.hypot(*way), 1e-9)
+
     while left:
-        ends = [(min(math.hypot(*(p[0] - pos)), math.hypot(*(p[-1] - pos))), k) for k, p in enumerate(left)]
+        ends = [(min(cost(p[0]), cost(p[-1])), k) for k, p in enumerate(left)]
         _, k = min(ends)
         piece = left.pop(k)
-        if math.hypot(*(piece[-1] - pos)) < math.hypot(*(piece[0] - pos)):
+        if cost(piece[-1]) < cost(piece[0]):
             piece = piece[::-1]
         d = np.diff(piece, axis=0)
         yaw = np.arctan2(d[:, 1], d[:, 0])
         out.append(np.c_[piece, np.r_[yaw, yaw[-1:]]])
-        pos = piece[-1]
+        pos, heading = piece[-1], np.zeros(2)
     return np.vstack(out) if out else np.zeros((0, 3))

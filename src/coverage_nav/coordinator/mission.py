@@ -30,6 +30,9 @@ class MissionConfig:
     pose_timeout: float = 60.0              # s (sim), a pose not reached by then fails
     drive_runs: bool = True                 # a pass pose's goal is the end of its straight run
     pass_distance: float = 0.5              # m, a pose on a straight run counts once this near
+    line_tolerance: float = 0.08            # m, a robot farther than this off the run a pass pose
+    #   starts is steered onto it first: the pose is the goal and counts only join_distance near
+    join_distance: float = 0.15             # m, that nearness
     corner_angle: float = 0.5               # rad, turns sharper than this are driven to exactly
     skip_new_fraction: float = 0.03         # 1, a pose adding less of its disc is skipped
     min_gap_cells: int = 12                 # cells, smaller uncovered crumbs are not re-planned
@@ -239,6 +242,21 @@ class MissionState:
                     break
             j += 1
         return self.poses[j]
+
+    def off_run(self, index: int, robot) -> bool:
+        """True when ``robot`` is more than ``line_tolerance`` off the line of the straight
+        run that pass pose ``index`` starts (driven to its end from there, the robot would
+        cut across the line the run was planned on: a wall pass 0.2 m off its wall)."""
+        if robot is None or self.config.line_tolerance <= 0:
+            return False
+        pose = self.poses[index, :2]
+        end = self.run_end(index, (pose[0], pose[1]))[:2]
+        run = end - pose
+        length = math.hypot(*run)
+        if length < 0.3:
+            return False
+        rel = np.asarray(robot[:2], float) - pose
+        return abs(run[0] * rel[1] - run[1] * rel[0]) / length > self.config.line_tolerance
 
     def approach_pose(self, pose, robot) -> np.ndarray | None:
         """The stop before ``pose`` when the robot (x, y, yaw) is farther than
