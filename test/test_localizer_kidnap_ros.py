@@ -20,10 +20,12 @@ import localizer_bags as lb
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 RTF = 3.0              # sim speed (x real time)
 TRACKED_BEFORE = 0.10  # m: the localizer tracks the robot before the kidnap
-# Carried from the top leg of the loop (x >= KIDNAP_FROM_X, heading +x) to the right leg,
-# beside the thin wall that breaks the map's point symmetry, heading down the leg.
-KIDNAP_FROM_X = 7.0
-KIDNAP_TO = (16.0, 10.5, -math.pi / 2)
+# Carried from the left leg of the loop (x = 4, y >= KIDNAP_FROM_Y, heading +y) 10 m away
+# to the bottom leg, turned by 90° (heading -x, along the leg). Not to the right leg: the
+# belief would then sit near the point mirror of the truth (circuit is near-symmetric),
+# and the loop's corner at (16, 2.5) is where the footprint touches the corner block.
+KIDNAP_FROM_Y = 8.0
+KIDNAP_TO = (13.0, 2.5, math.pi)
 RECOVER_WITHIN = 30.0  # s sim time
 WATCH_AFTER = 40.0     # s sim time watched after the kidnap
 
@@ -112,7 +114,7 @@ def test_recovers_from_a_kidnap_in_the_live_simulator_within_30_s(ros):
         kidnap_t, tracked, wall_end = None, None, time.time() + 300
         while time.time() < wall_end:
             x, y, yaw = rec.truth[-1][1:]
-            if kidnap_t is None and x >= KIDNAP_FROM_X and abs(y - 13.5) < 0.3:
+            if kidnap_t is None and y >= KIDNAP_FROM_Y and abs(x - 4.0) < 0.3:
                 tracked = last_error(rec)
                 res = teleport(*KIDNAP_TO)
                 assert res.success, res.message
@@ -144,7 +146,9 @@ def test_recovers_from_a_kidnap_in_the_live_simulator_within_30_s(ros):
     assert len(bad) < len(ok) and (len(bad) == 0 or bad[-1] + 1 < len(ok)), "never recovered"
     settled = after[bad[-1] + 1 if len(bad) else 0, 0] - kidnap_t
     trace = " ".join(f"{t - kidnap_t:.1f}:{p:.2f}/{a:.2f}" for t, p, a in
-                     zip(after[::5, 0], pos[::5], yaw[::5]))
+                     zip(after[::10, 0], pos[::10], yaw[::10]))
+    trace += (f"; truth at the end {np.round(truth[-1, 1:], 2).tolist()}, waypoint "
+              f"{follower.index}/{len(follower.waypoints)}")
     print(f"kidnap: recovered {settled:.1f} s sim after the teleport "
           f"(tracking error before {tracked[0]:.3f} m); error m/rad: {trace}")
     assert settled <= RECOVER_WITHIN, f"recovered after {settled:.1f} s; {trace}"

@@ -70,10 +70,10 @@ void Localizer::moveParticles(const OdomDelta& delta) {
 bool Localizer::weighParticles(const std::vector<Point2>& endpoints) {
   if (endpoints.empty()) return false;
   const std::vector<Particle>& particles = filter_.particles();
-  std::vector<double> log_lik(particles.size());
+  log_lik_.resize(particles.size());
   for (size_t i = 0; i < particles.size(); ++i)
-    log_lik[i] = laser_.logLikelihood(particles[i].pose, endpoints);
-  filter_.weigh(log_lik, static_cast<double>(endpoints.size()));
+    log_lik_[i] = laser_.logLikelihood(particles[i].pose, endpoints);
+  filter_.weigh(log_lik_, static_cast<double>(endpoints.size()));
   return true;
 }
 
@@ -82,8 +82,16 @@ void Localizer::resampleParticles(const std::vector<Point2>& endpoints) {
   // recovery_candidates scored candidates for each of them, but no more than twice
   // max_particles (scoring the pool then costs at most two more full-size updates), and
   // its weights keep one in recovery_candidates of it effective (selective, yet spread).
+  double p_random = filter_.recoveryProbability();
+  // The short-term average forgets a bad stretch only over ~1/alpha_fast updates. Once the
+  // cluster the filter reports fits the scan as well as the belief did in the long run,
+  // recovery has found the pose: more particles drawn where the scan fits would only
+  // plant rivals in the mirror places of a near-symmetric map.
+  if (p_random > 0.0 && filter_.heaviestClusterFit(log_lik_, endpoints.size()) >=
+                            filter_.longTermLikelihood())
+    p_random = 0.0;
   const int max_n = filter_.params().max_particles;
-  const double expected = filter_.recoveryProbability() * max_n;
+  const double expected = p_random * max_n;
   const int k = std::max(1, params_.recovery_candidates);
   const int candidates = expected > 0.0 && params_.recovery_candidates > 0
                              ? std::min<int>(2 * max_n, std::ceil(expected * k))
@@ -94,9 +102,9 @@ void Localizer::resampleParticles(const std::vector<Point2>& endpoints) {
       [&](const Pose2D& p) { return laser_.logLikelihood(p, endpoints); },
       filter_.rng());
   if (injection_.empty())
-    filter_.resample([this](ParticleFilter::Rng& rng) { return randomFreePose(rng); });
+    filter_.resample([this](ParticleFilter::Rng& rng) { return randomFreePose(rng); }, p_random);
   else
-    filter_.resample([this](ParticleFilter::Rng& rng) { return injection_.draw(rng); });
+    filter_.resample([this](ParticleFilter::Rng& rng) { return injection_.draw(rng); }, p_random);
 }
 
 bool Localizer::processScan(const Pose2D& odom, const RangeScan& scan) {

@@ -114,8 +114,8 @@ TEST(LocalizerConvergence, GlobalLocalizationGivesUpTheMirrorModeOfANearSymmetri
   drive.truth = driveWaypoints({{4.0, 2.5, 0}, {4.0, 13.5, 0}, {16.0, 13.5, 0}, {16.0, 2.5, 0}},
                                1.0, 1.0, drive.dt);
   drive.truth.resize(static_cast<size_t>(45.0 / drive.dt));
-  // Seeds whose spread settles on the mirror first (measured: settled after 24.6, 21.5 and
-  // 25.7 s; the thin wall comes into view at about 19 s).
+  // Seeds whose spread settles on the mirror first (measured: settled after 27.2, 13.3 and
+  // 23.9 s; the thin wall comes into view at about 19 s).
   for (uint64_t seed : {2, 3, 4}) {
     LocalizerParams params = testParams();
     params.seed = seed;

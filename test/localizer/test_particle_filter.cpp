@@ -141,6 +141,23 @@ TEST(ParticleFilter, EstimateIsTheHeaviestClusterNotTheAverage) {
   EXPECT_TRUE(e.covariance.allFinite());
 }
 
+TEST(ParticleFilter, HeaviestClusterFitIsTheFitOfTheReportedCluster) {
+  // Two clusters: the one at (2, 2) fits e^-1 per beam and gets 2/3 of the weight (with
+  // 10 beams); the other fits e^-1.1. The fit reported is the heavy one's, not the mean.
+  ParticleFilter pf(smallFilter(), 8);
+  pf.initFrom([](ParticleFilter::Rng& rng) {
+    std::normal_distribution<double> n(0.0, 0.05);
+    const bool a = std::uniform_int_distribution<int>(0, 1)(rng);
+    return a ? Pose2D{2 + n(rng), 2 + n(rng), 0.0} : Pose2D{8 + n(rng), 8 + n(rng), 0.0};
+  });
+  std::vector<double> ll;
+  for (const Particle& p : pf.particles()) ll.push_back(p.pose.x < 5 ? -10.0 : -11.0);
+  pf.weigh(ll, 10.0);
+  EXPECT_NEAR(pf.heaviestClusterFit(ll, 10.0), std::exp(-1.0), 1e-9);
+  EXPECT_GT(pf.estimate().weight, 0.6);
+  EXPECT_DOUBLE_EQ(pf.heaviestClusterFit(std::vector<double>(3, 0.0), 10.0), 0.0);  // mismatch
+}
+
 TEST(ParticleFilter, ClusteringJoinsAcrossTheYawWrap) {
   std::vector<Particle> ps = {{Pose2D{0.1, 0.1, M_PI - 0.01}, 0.5}, {Pose2D{0.1, 0.1, -M_PI + 0.01}, 0.5}};
   EXPECT_EQ(clusterParticles(ps, PoseBinning{}).size(), 1u);

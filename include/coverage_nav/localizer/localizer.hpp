@@ -78,6 +78,7 @@ class Localizer {
   LikelihoodFieldLaserModel laser_;
   std::unique_ptr<LikelihoodField> field_;
   InjectionPool injection_;     // where this update's recovery particles come from
+  std::vector<double> log_lik_; // the last update's log-likelihood per particle
   PoseEstimate estimate_;
   Pose2D odom_at_estimate_;
   Pose2D odom_last_;            // odometry at the last filter update

@@ -104,7 +104,26 @@ double ParticleFilter::effectiveSampleSize() const {
   return sq > 0.0 ? 1.0 / sq : 0.0;
 }
 
-void ParticleFilter::resample(const PoseSampler& random_pose) {
+double ParticleFilter::heaviestClusterFit(const std::vector<double>& log_likelihood,
+                                          double per_beam_scale) const {
+  if (log_likelihood.size() != particles_.size()) return 0.0;
+  const double scale = per_beam_scale > 0.0 ? per_beam_scale : 1.0;
+  double best_weight = 0.0, best_fit = 0.0;
+  for (const std::vector<int>& cluster : clusterParticles(particles_, params_.binning)) {
+    double w = 0.0, fit = 0.0;
+    for (int i : cluster) {
+      w += particles_[i].weight;
+      fit += particles_[i].weight * std::exp(log_likelihood[i] / scale);
+    }
+    if (w > best_weight) {
+      best_weight = w;
+      best_fit = fit / w;
+    }
+  }
+  return best_fit;
+}
+
+void ParticleFilter::resample(const PoseSampler& random_pose, double p_random) {
   if (particles_.empty()) return;
   const int m = params_.max_particles;
   // 1. Low-variance (systematic) resampling to max_particles: one random offset, then
@@ -120,7 +139,6 @@ void ParticleFilter::resample(const PoseSampler& random_pose) {
   }
   // 2. KLD-sampling keeps a uniformly random prefix of that set (a partial shuffle), so the
   //    kept samples follow the weights however many of them the bound asks for.
-  const double p_random = recoveryProbability();
   BinCounter bins(params_.binning);
   std::vector<Particle> next;
   next.reserve(m);

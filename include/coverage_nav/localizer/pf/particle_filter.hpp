@@ -73,13 +73,22 @@ class ParticleFilter {
 
   /// Draws a new set: low-variance resampling, KLD-sized, with random particles from
   /// `random_pose` in the proportion recoveryProbability().
-  void resample(const PoseSampler& random_pose);
+  void resample(const PoseSampler& random_pose) { resample(random_pose, recoveryProbability()); }
+  /// The same with the share of random particles given.
+  void resample(const PoseSampler& random_pose, double p_random);
 
   /// The tempering exponent the last weigh() used (1: the full likelihood).
   double lastTemperature() const { return last_temperature_; }
 
   /// max(0, 1 - w_fast / w_slow): the share of random particles the next resample injects.
   double recoveryProbability() const;
+
+  /// The long-term average likelihood per beam (w_slow; 0 before the first update).
+  double longTermLikelihood() const { return w_slow_; }
+
+  /// Weighted mean of exp(log_likelihood[i] / per_beam_scale) (the per-beam fit) over the
+  /// heaviest cluster of the current weights: how well the belief the filter reports fits.
+  double heaviestClusterFit(const std::vector<double>& log_likelihood, double per_beam_scale) const;
 
   /// Restarts the recovery averages from the next update's likelihood.
   void resetRecoveryAverages() {
