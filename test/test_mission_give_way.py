@@ -86,9 +86,11 @@ def test_first_contact_head_on_behind_and_alongside():
 
 
 # --- in the tree ---------------------------------------------------------------------
-# Along the lane at y = 2.625, turning 1.5 m beyond the area's edge (as in the dynamic
-# world).
-LANE_WALKER = ([-1.5, 2.6], [5.5, 2.6])
+# Along the lane at y = 2.625, back and forth through the area every 16 s (in the dynamic
+# world every 13 s through a 10 m square: here the square is 4 m, so the walk goes on
+# farther beyond it, or the robot would have no time between two passes).
+# Starting from the right, 5 s in, the person meets the robot head-on on that lane.
+LANE_WALKER = ([10.0, 2.6], [-6.0, 2.6], 5.0)
 
 
 def test_a_person_walking_along_a_lane_makes_the_robot_give_way_and_the_lane_is_finished():
@@ -111,7 +113,7 @@ def test_without_give_way_the_same_person_walks_into_the_robot():
 
 
 def test_a_person_crossing_the_lanes_is_given_way_to():
-    root, mission, world, clock = make([person([2.0, -1.5], [2.0, 5.5], start_time=1.0)])
+    root, mission, world, clock = make([person([2.0, -6.0], [2.0, 10.0], start_time=1.0)])
     status, out = run(root, world, clock)
     assert status == Status.SUCCESS
     assert world.collisions == 0 and world.min_clearance > 0.05
@@ -121,7 +123,7 @@ def test_a_person_crossing_the_lanes_is_given_way_to():
 
 def test_a_person_along_the_edge_lane_the_robot_never_leaves_the_area():
     # The bottom lane (y = 0.825) is the person's path: the robot has no room below it.
-    root, mission, world, clock = make([person([-1.5, 0.9], [5.5, 0.9], start_time=3.0)])
+    root, mission, world, clock = make([person([-6.0, 0.9], [10.0, 0.9], start_time=3.0)])
     status, out = run(root, world, clock)
     assert status == Status.SUCCESS
     assert out <= 0.1
@@ -137,7 +139,7 @@ def test_no_person_no_give_way():
 
 
 def test_a_person_far_off_the_lanes_is_ignored():
-    root, mission, world, clock = make([person([-1.5, 7.0], [5.5, 7.0])])
+    root, mission, world, clock = make([person([-6.0, 7.0], [10.0, 7.0])])
     assert run(root, world, clock)[0] == Status.SUCCESS
     assert sum(g.events for g in give_ways(root)) == 0
 

@@ -145,3 +145,15 @@ def test_noise_and_large_walls_make_no_tracks():
     wall = np.c_[np.linspace(0.0, 6.0, 200), np.full(200, 4.0)]   # an unmapped wall, 6 m long
     walk(tr, lambda t, r: np.vstack([wall, r.uniform(-10, 10, (2, 2))]), 2.0, rng)
     assert tr.confirmed() == []
+
+
+def test_the_ros_feed_reads_x_y_of_a_flat_cloud():
+    from coverage_nav.ros.conversions import array_to_pointcloud2
+    from coverage_nav.ros.moving_obstacles import cloud_xy
+    import rospy
+    arr = np.zeros(3, dtype=[("x", "<f4"), ("y", "<f4"), ("z", "<f4"), ("intensity", "<f4")])
+    arr["x"], arr["y"] = [1.0, np.nan, 3.0], [2.0, 0.0, -1.5]
+    xy = cloud_xy(array_to_pointcloud2(arr, rospy.Time(0), "base_link"))
+    assert np.allclose(xy, [[1.0, 2.0], [3.0, -1.5]])
+    empty = array_to_pointcloud2(arr[:0], rospy.Time(0), "base_link")
+    assert cloud_xy(empty).shape == (0, 2)

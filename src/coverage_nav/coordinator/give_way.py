@@ -10,8 +10,8 @@ its radius + ``give_way_margin`` it RUNS:
 
   * cancels the navigation goal;
   * when the track would hit the robot even standing still, or the robot stands on the
-    path line of a track nearer than ``give_way_near`` past the contact distance (it may
-    turn round), drives (``nav.nudge``,
+    path line of a track that, turned round, would reach it within ``give_way_turn_time``,
+    drives (``nav.nudge``,
     straight to /cmd_vel) across the track's path line to its own side (the side with
     room when it is on the line), ``give_way_clearance`` past the contact distance, never
     with the footprint more than ``give_way_edge_limit`` outside the area nor near a map
@@ -33,6 +33,7 @@ import numpy as np
 from py_trees.common import Status
 
 from coverage_nav.coordinator.behaviours import MissionBehaviour
+from coverage_nav.coordinator.escape import Limits, best_heading, command
 
 
 @dataclass
@@ -41,10 +42,10 @@ class GiveWayConfig:
     give_way_horizon: float = 4.0        # s, tracks and robot predicted this far ahead
     give_way_margin: float = 0.25        # m, added to circumradius + track radius for a threat
     give_way_clearance: float = 0.25     # m, the robot drives this far past the threat distance off the path line
-    give_way_near: float = 1.2           # m, a track nearer than the threat distance + this, with the robot on
-    #   its path line, is a threat whichever way it walks (it may turn round: a person at the
-    #   end of a walk does, faster than its velocity estimate follows)
-    give_way_speed: float = 0.7          # m/s, largest speed of that drive
+    give_way_turn_time: float = 2.0      # s, with the robot on a track's path line, the track is a threat
+    #   whichever way it walks while, turned round, it would reach the robot within this long
+    #   (a person at the end of a walk turns, faster than its velocity estimate follows)
+    give_way_speed: float = 0.9          # m/s, largest speed of that drive (running ahead of a 1 m/s person)
     give_way_turn_speed: float = 1.0     # rad/s, largest turn rate of that drive
     give_way_edge_limit: float = 0.05    # m, the footprint never leaves the area by more (the mission's bound: 0.1)
     give_way_obstacle_clearance: float = 0.45  # m, the robot's centre stays this far from map obstacles
@@ -150,7 +151,8 @@ class GiveWay(MissionBehaviour):
         self.ignored = set()             # track ids waited for longer than the timeout
         self._area = None
         self._last = None                # (t, x, y) of the last tick: the robot's speed
-        self.track_id = self.side = self.reverse = None
+        self.track_id = self.side = None
+        self.speed = 0.0                 # m/s along the heading, from the last two ticks
         self.driving = False
 
     # threats -------------------------------------------------------------------------
@@ -164,6 +166,10 @@ class GiveWay(MissionBehaviour):
 
     def _distance(self, track) -> float:
         return self.p.robot_circumradius + float(track.radius) + self.p.give_way_margin
+
+    def _turn_distance(self, track) -> float:
+        """Nearer than this, the track turned round reaches the robot within turn_time."""
+        return self._distance(track) + float(np.hypot(*track.velocity)) * self.p.give_way_turn_time
 
     def _going_for(self, pose, speed: float) -> float:
         """How long the robot goes on at ``speed``: until its navigation goal (it stops
@@ -186,7 +192,7 @@ class GiveWay(MissionBehaviour):
             # Going on matters only towards a track that comes nearer: one walking away
             # is, to the robot behind it, an obstacle ahead, which move_base keeps off.
             t_going = going_contact(rel, v, going, t_go, d, h) if float(rel @ v) < 0.0 else None
-            near = (float(np.hypot(*rel)) < d + self.p.give_way_near
+            near = (float(np.hypot(*rel)) < self._turn_distance(tr)
                     and abs(lateral_offset(xy, tr.position, v)[0]) < d)
             if t_still is not None or t_going is not None or near:
                 out.append(Threat(tr, t_still, t_going, near, h))
@@ -203,7 +209,8 @@ class GiveWay(MissionBehaviour):
         pose = self.world.robot_pose()
         if not p.give_way or pose is None or getattr(self.nav, "nudge", None) is None:
             return Status.FAILURE
-        threats = self._threats(pose, self._robot_speed(pose))
+        self.speed = self._robot_speed(pose)
+        threats = self._threats(pose, self.speed)
         if self.status != Status.RUNNING:
             if not threats:
                 return Status.FAILURE
@@ -234,7 +241,7 @@ class GiveWay(MissionBehaviour):
         self._follow(tr, pose)
 
     def _follow(self, track, pose) -> None:
-        self.track_id, self.side, self.reverse = track.id, None, None
+        self.track_id, self.side = track.id, None
 
     def _done(self, threats, pose) -> bool:
         """No threat left and the track waited for has passed (or is gone); or timed out."""
@@ -252,7 +259,7 @@ class GiveWay(MissionBehaviour):
             if float(rel @ np.asarray(mine[0].velocity, float)) > 0.0:
                 return False                             # still coming towards the robot
             # Back on its line the robot would be near it again (a threat: it may turn).
-            if float(np.hypot(*rel)) < self._distance(mine[0]) + self.p.give_way_near:
+            if float(np.hypot(*rel)) < self._turn_distance(mine[0]) + 0.3:
                 return False
         m.log(f"give way: track {self.track_id} passed after {m.now() - self.since:.1f} s")
         self._stop()
@@ -270,14 +277,15 @@ class GiveWay(MissionBehaviour):
                 or self._reach(pose, self.side * n, 0.1) < 0.05):
             self._stop()                     # far enough off the line, or no room: wait there
             return
-        heading = math.atan2(self.side * n[1], self.side * n[0])
-        if self.reverse is None:                        # forward or backward: the smaller turn
-            self.reverse = abs(_wrap(heading - pose[2])) > math.pi / 2
-        err = _wrap(heading + (math.pi if self.reverse else 0.0) - pose[2])
-        w = float(np.clip(2.0 * err, -p.give_way_turn_speed, p.give_way_turn_speed))
+        # Straight across, or running ahead of the track while veering off: whichever
+        # keeps the robot farthest from it (coordinator.escape).
+        allowed = self._allowed_out(pose[:2], pose[2])
+        lim = Limits(v=p.give_way_speed, w=p.give_way_turn_speed, duration=min(3.0, p.give_way_horizon))
+        heading, reverse = best_heading(pose, self.speed, self.side * n, track.position, track.velocity, lim,
+                                        lambda xy, yaw: self._fits(xy, yaw, allowed))
+        v, w = command(pose[2], heading, reverse, lim)
         gap = want - self.side * s
-        v = p.give_way_speed * max(0.0, math.cos(err)) ** 2 * min(1.0, gap / 0.3) if abs(err) < 1.0 else 0.0
-        v = -v if self.reverse else v
+        v *= min(1.0, gap / 0.3)
         if not self._room(pose, v, w):
             v, w = (0.0, w) if self._room(pose, 0.0, w) else (0.0, 0.0)
         self._cmd(v, w)

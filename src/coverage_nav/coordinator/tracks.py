@@ -40,7 +40,7 @@ class TrackerConfig:
     max_age: float = 0.6            # s, tracks not seen for longer are dropped
     min_hits: int = 4               # updates before a track is reported (velocity settled)
     min_speed: float = 0.25         # m/s, slower tracks are not moving
-    accel_noise: float = 2.0        # m/s², process noise of the constant-velocity model
+    accel_noise: float = 3.0        # m/s², process noise of the constant-velocity model
     meas_noise: float = 0.05        # m, std of a cluster centroid
     init_speed_std: float = 1.5     # m/s, a new track's velocity uncertainty
     min_radius: float = 0.15        # m, a track's radius is at least this

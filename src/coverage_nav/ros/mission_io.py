@@ -1,7 +1,8 @@
 """The coordinator's ROS collaborators (see coverage_nav.coordinator.behaviours): the
 MoveBase action client, the /plan_coverage client, and the world as the robot knows it
-(TF pose, /coverage/grid, the costmap's obstacles), plus what simulation offers for the
-report (ground truth, collisions) and the mission bag.
+(TF pose, /coverage/grid, the costmap's obstacles, moving obstacles tracked in the
+obstacle cloud), plus what simulation offers for the report (ground truth, collisions)
+and the mission bag.
 """
 from __future__ import annotations
 
@@ -23,6 +24,7 @@ from coverage_nav.coordinator.gaps import plan_polygon, target_parts
 from coverage_nav.coordinator.behaviours import (NAV_ACTIVE, NAV_FAILED, NAV_LOST,
                                                  NAV_SUCCEEDED, PlanAnswer)
 from coverage_nav.ros.grid_msgs import gridmap_to_msg, msg_to_gridmap, quaternion_to_yaw, yaw_to_quaternion
+from coverage_nav.ros.moving_obstacles import MovingObstacleFeed
 
 _ACTIVE = (GoalStatus.PENDING, GoalStatus.ACTIVE)
 
@@ -155,12 +157,16 @@ def polygon_msg(points, frame: str) -> PolygonStamped:
 
 
 class RosWorld:
-    """The robot's pose (TF), the believed coverage, the costmap's obstacles and, in
+    """The robot's pose (TF), the believed coverage, the costmap's obstacles, the moving
+    obstacles (people, machines: ``moving_obstacles()``, for GiveWay) and, in
     simulation, the ground truth for the report."""
 
     def __init__(self, map_frame: str, base_frame: str, obstacle_topic: str):
         self.map_frame, self.base_frame = map_frame, base_frame
         self.lock = threading.Lock()
+        self.tf = tf2_ros.Buffer(rospy.Duration(10.0))
+        self.tf_listener = tf2_ros.TransformListener(self.tf)
+        self.moving = MovingObstacleFeed(self.tf, map_frame)
         self.grid = None               # the mission's GridMap, set by the node
         self.coverage_msg = None
         self.coverage_stamp = None
@@ -169,8 +175,6 @@ class RosWorld:
         self.true_percent = None
         self.collisions = None
         self.believed_percent = None
-        self.tf = tf2_ros.Buffer(rospy.Duration(10.0))
-        self.tf_listener = tf2_ros.TransformListener(self.tf)
         self.subs = [rospy.Subscriber("/coverage/grid", OccupancyGrid, self._on_cov, queue_size=1),
                      rospy.Subscriber("/coverage/percent", Float32, self._set, "believed_percent"),
                      rospy.Subscriber("/ground_truth/odom", Odometry, self._on_truth, queue_size=5),
@@ -178,6 +182,20 @@ class RosWorld:
                      rospy.Subscriber("/sim/collisions", UInt32, self._set, "collisions")]
         if obstacle_topic:
             self.subs.append(rospy.Subscriber(obstacle_topic, OccupancyGrid, self._on_obstacles, queue_size=1))
+
+    @property
+    def grid(self):
+        return self._grid
+
+    @grid.setter
+    def grid(self, grid) -> None:
+        # The tracker ignores returns from the map's walls: a new mission map, new walls.
+        self._grid = grid
+        self.moving.set_map(grid)
+
+    def moving_obstacles(self) -> list:
+        """Tracks faster than the tracker's min_speed; [] when the cloud is stale."""
+        return self.moving.moving()
 
     def _set(self, msg, name):
         setattr(self, name, msg.data)
@@ -240,6 +258,7 @@ class RosWorld:
     def close(self):
         for s in self.subs:
             s.unregister()
+        self.moving.close()
 
 
 def stop_robot(pub, times: int = 3) -> None:

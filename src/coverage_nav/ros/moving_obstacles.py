@@ -1,0 +1,85 @@
+"""The coordinator's moving-obstacle feed: the cloud_filter's flat obstacle cloud
+(/points_2d: /points_obstacles flattened on a 5 cm grid, in base_link), moved into the
+map frame by TF at the cloud's stamp, into ``coordinator.tracks.Tracker``.
+
+``moving()`` gives the tracks, predicted to now, for GiveWay. No cloud for more than
+``stale_after`` s: a throttled warning and no tracks (move_base already stops on a stale
+scan; a made-up threat would only make the robot dodge nothing).
+"""
+from __future__ import annotations
+
+import math
+import threading
+from types import SimpleNamespace
+
+import numpy as np
+import rospy
+import tf2_ros
+from sensor_msgs.msg import PointCloud2
+
+from coverage_nav.coordinator.tracks import Tracker, TrackerConfig
+from coverage_nav.ros.conversions import pointcloud2_to_array
+from coverage_nav.ros.grid_msgs import quaternion_to_yaw
+
+CLOUD_TOPIC = "/points_2d"      # flat obstacle points in base_link (cloud_filter)
+STALE_AFTER = 0.5               # s (sim), older clouds: no tracks
+MAX_RANGE = 15.0                # m, farther points are left out (no threat within the horizon; saves CPU)
+
+
+class MovingObstacleFeed:
+    def __init__(self, tf_buffer, map_frame: str = "map", topic: str = CLOUD_TOPIC,
+                 stale_after: float = STALE_AFTER, max_range: float = MAX_RANGE,
+                 config: TrackerConfig | None = None):
+        self.tf, self.map_frame = tf_buffer, map_frame
+        self.stale_after, self.max_range = stale_after, max_range
+        self.tracker = Tracker(config or TrackerConfig())
+        self.lock = threading.Lock()
+        self.received = None            # sim time of the last cloud fed
+        self.sub = rospy.Subscriber(topic, PointCloud2, self._on_cloud, queue_size=1, buff_size=2 ** 22)
+
+    def set_map(self, grid) -> None:
+        with self.lock:
+            self.tracker.set_map(grid)
+
+    def _on_cloud(self, msg: PointCloud2) -> None:
+        try:
+            t = self.tf.lookup_transform(self.map_frame, msg.header.frame_id, msg.header.stamp,
+                                         rospy.Duration(0.1))
+        except (tf2_ros.LookupException, tf2_ros.ConnectivityException, tf2_ros.ExtrapolationException):
+            return
+        pts = cloud_xy(msg)
+        pts = pts[np.hypot(pts[:, 0], pts[:, 1]) <= self.max_range]
+        tr = t.transform
+        yaw = quaternion_to_yaw(tr.rotation)
+        c, s = math.cos(yaw), math.sin(yaw)
+        world = pts @ np.array([[c, s], [-s, c]]) + (tr.translation.x, tr.translation.y)
+        stamp = msg.header.stamp.to_sec()
+        with self.lock:
+            if self.tracker.stamp is not None and stamp <= self.tracker.stamp:
+                return                   # a cloud out of order, or the clock jumped back
+            self.tracker.update(world, stamp)
+            self.received = stamp
+
+    def moving(self) -> list:
+        """Moving tracks (id, position, velocity, radius; position predicted to now)."""
+        now = rospy.get_time()
+        with self.lock:
+            if self.received is None or now - self.received > self.stale_after:
+                rospy.logwarn_throttle(10.0, "coordinator: no obstacle cloud for %.1f s: no moving-obstacle "
+                                       "tracks" % (now - (self.received or 0.0)))
+                return []
+            dt = max(0.0, now - self.tracker.stamp)
+            return [SimpleNamespace(id=t.id, position=t.position + t.velocity * dt, velocity=t.velocity,
+                                    radius=t.radius) for t in self.tracker.moving()]
+
+    def close(self) -> None:
+        self.sub.unregister()
+
+
+def cloud_xy(msg: PointCloud2) -> np.ndarray:
+    """(N, 2) x, y of a PointCloud2's finite points."""
+    if msg.width * msg.height == 0:
+        return np.zeros((0, 2))
+    arr = pointcloud2_to_array(msg).reshape(-1)
+    xy = np.c_[arr["x"].astype(float), arr["y"].astype(float)]
+    return xy[np.isfinite(xy).all(axis=1)]
