@@ -1,9 +1,9 @@
 """GiveWay in the mission tree, with the kinematic fakes and people who avoid nothing:
 the robot gets off a person's path and finishes its lane afterwards; without a person
 GiveWay never runs; the footprint stays in the area."""
-import math
 import os
 import sys
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -149,3 +149,44 @@ def test_give_way_is_the_first_child_of_every_drive_plan():
     plans = [n for n in root.iterate() if n.name == "DrivePlan"]
     assert plans and all(isinstance(p.children[0], GiveWay) for p in plans)
     assert all(not p.memory for p in plans)
+
+
+# --- the behaviour alone -------------------------------------------------------------
+def alone(actors, start, tracks=None):
+    """GiveWay ticked by itself over a FakeWorld (``tracks``: a fixed moving_obstacles())."""
+    root, mission, world, clock = make(actors, start=start)
+    if tracks is not None:
+        world.moving_obstacles = lambda: tracks
+    gw = GiveWay("GiveWay", mission, nav=world, world=world)
+    return gw, mission, world, clock
+
+
+def tick(gw, world, clock, seconds):
+    statuses = []
+    for _ in range(int(round(seconds / DT))):
+        gw.tick_once()
+        statuses.append(gw.status)
+        world.step(DT)
+        clock.t += DT
+    return statuses
+
+
+def test_the_robot_leaves_the_line_on_its_own_side_and_goes_on_once_passed():
+    # The robot stands 0.2 m below the person's line; the person comes from 5 m.
+    gw, mission, world, clock = alone([person([7.0, 2.2], [-6.0, 2.2])], start=(2.0, 2.0, 0.0))
+    statuses = tick(gw, world, clock, 12.0)
+    assert Status.RUNNING in statuses and statuses[-1] == Status.FAILURE
+    assert world.collisions == 0 and world.min_clearance > 0.15
+    assert gw.events == 1
+    # Off below the line, by the contact distance at least, and back in the area.
+    assert 2.2 - world.pose[1] >= 0.58 + 0.3 + 0.25 - 0.01
+    assert world.pose[1] > 0.42
+
+
+def test_a_track_that_never_passes_is_ignored_after_the_timeout():
+    stuck = [SimpleNamespace(id=7, position=np.array([3.5, 2.0]), velocity=np.array([-1.0, 0.0]), radius=0.3)]
+    gw, mission, world, clock = alone([], start=(1.5, 2.0, 0.0), tracks=stuck)
+    statuses = tick(gw, world, clock, 40.0)
+    assert statuses[0] == Status.RUNNING and statuses[-1] == Status.FAILURE
+    assert 29.0 <= DT * statuses.index(Status.FAILURE) <= 31.5
+    assert any("ignored" in text for _, text in mission.events)

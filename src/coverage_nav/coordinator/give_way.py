@@ -49,7 +49,8 @@ class GiveWayConfig:
     give_way_turn_speed: float = 1.0     # rad/s, largest turn rate of that drive
     give_way_edge_limit: float = 0.05    # m, the footprint never leaves the area by more (the mission's bound: 0.1)
     give_way_obstacle_clearance: float = 0.45  # m, the robot's centre stays this far from map obstacles
-    give_way_timeout: float = 30.0       # s (sim), a track waited for longer is ignored from then on
+    give_way_timeout: float = 30.0       # s (sim), a track waited for longer is ignored as long again
+    #   (one that never passes, e.g. walking round the robot, must not stop the mission)
     robot_circumradius: float = 0.58     # m, config/robot.yaml's footprint, circumscribed
     robot_half_length: float = 0.40      # m, footprint half size along x (config/robot.yaml)
     robot_half_width: float = 0.42       # m, ... along y
@@ -148,7 +149,7 @@ class GiveWay(MissionBehaviour):
         super().__init__(name, mission, planner=planner, nav=nav, world=world)
         self.p = GiveWayConfig.of(mission.config)
         self.events = 0                  # give-way manoeuvres started (for tests and logs)
-        self.ignored = set()             # track ids waited for longer than the timeout
+        self.ignored = {}                # track id -> until when it is ignored (waited for too long)
         self._area = None
         self._last = None                # (t, x, y) of the last tick: the robot's speed
         self.track_id = self.side = None
@@ -201,7 +202,8 @@ class GiveWay(MissionBehaviour):
     def _tracks(self) -> list:
         get = getattr(self.world, "moving_obstacles", None)
         tracks = (get() or []) if get is not None else []
-        return [t for t in tracks if t.id not in self.ignored]
+        now = self.mission.now()
+        return [t for t in tracks if self.ignored.get(t.id, -math.inf) < now]
 
     # the tick ------------------------------------------------------------------------
     def update(self) -> Status:
@@ -248,7 +250,7 @@ class GiveWay(MissionBehaviour):
         m = self.mission
         if m.now() - self.since > self.p.give_way_timeout:
             m.log(f"give way: track {self.track_id} still near after {self.p.give_way_timeout:.0f} s, ignored")
-            self.ignored.add(self.track_id)
+            self.ignored[self.track_id] = m.now() + self.p.give_way_timeout
             self._stop()
             return True
         if threats:
