@@ -1,7 +1,8 @@
 // localizer_bench: time per filter update and accuracy of the localizer core on a
 // synthetic drive (ray-cast 512-beam scans, drifting skid-steer odometry).
 //   localizer_bench [--map FILE --waypoints "x,y;x,y;..."] [--particles 500] [--beams 60]
-//                   [--laps 2] [--seed 1] [--global [--max-particles 5000]] [--json]
+//                   [--laps 2] [--seed 1] [--global [--max-particles 5000]]
+//                   [--candidates N] [--min-ess F] [--trace SECONDS] [--json]
 // FILE: "width height resolution origin_x origin_y\n" then width*height int8 cells
 // (scripts/bench_localizer writes it from a map_server YAML). Without --map: a 12 x 10 m room.
 #include <algorithm>
