@@ -302,3 +302,6 @@ def test_a_robot_off_the_line_of_a_run_joins_it_at_its_first_pose():
     assert not m.corners[1] and m.run_end(1, (0.6, 4.5))[1] == 1.3
     assert m.off_run(1, (0.70, 4.6, -1.57))        # 0.2 m off x = 0.5
     assert not m.off_run(1, (0.55, 4.6, -1.57))    # 0.05 m off
+    # Joined: near the pose, on the line before it, or past it; not 0.2 m off before it.
+    assert m.joined_run(1, (0.60, 4.3)) and m.joined_run(1, (0.53, 4.6)) and m.joined_run(1, (0.7, 4.1))
+    assert not m.joined_run(1, (0.72, 4.4))

@@ -261,9 +261,12 @@ class DrivePose(MissionBehaviour):
         if self.corner or self.approach is not None:
             return False
         pose = self.world.robot_pose()
-        c = self.mission.config
-        near = c.join_distance if self.joining else c.pass_distance
-        return pose is not None and math.hypot(pose[0] - self.pose[0], pose[1] - self.pose[1]) <= near
+        if pose is None:
+            return False
+        m = self.mission
+        if self.joining:
+            return m.joined_run(m.pose_index, pose)
+        return math.hypot(pose[0] - self.pose[0], pose[1] - self.pose[1]) <= m.config.pass_distance
 
     def update(self) -> Status:
         m = self.mission
@@ -273,6 +276,9 @@ class DrivePose(MissionBehaviour):
             return Status.FAILURE
         if status == NAV_SUCCEEDED and self.approach is not None:
             self.approach = None                     # at the approach stop: now the pose
+            # The stop is turn_clearance off the edge: a run along the edge starts with
+            # joining its line, not with passing the pose at pass_distance from 0.2 m away.
+            self.joining = not self.corner and m.off_run(m.pose_index, self.world.robot_pose())
             self._send(self.pose)
             return Status.RUNNING
         if status == NAV_SUCCEEDED or self._passed():

@@ -243,20 +243,41 @@ class MissionState:
             j += 1
         return self.poses[j]
 
+    def _run_frame(self, index: int, robot):
+        """(along, lateral) of ``robot`` in the frame of the straight run that pose
+        ``index`` starts (its end: ``run_end``); None for a run shorter than 0.3 m."""
+        pose = self.poses[index, :2]
+        end = self.run_end(index, (pose[0], pose[1]))[:2]
+        run = end - pose
+        length = math.hypot(*run)
+        if length < 0.3:
+            return None
+        u = run / length
+        rel = np.asarray(robot[:2], float) - pose
+        return float(np.dot(rel, u)), abs(float(u[0] * rel[1] - u[1] * rel[0]))
+
     def off_run(self, index: int, robot) -> bool:
         """True when ``robot`` is more than ``line_tolerance`` off the line of the straight
         run that pass pose ``index`` starts (driven to its end from there, the robot would
         cut across the line the run was planned on: a wall pass 0.2 m off its wall)."""
         if robot is None or self.config.line_tolerance <= 0:
             return False
+        frame = self._run_frame(index, robot)
+        return frame is not None and frame[1] > self.config.line_tolerance
+
+    def joined_run(self, index: int, robot) -> bool:
+        """A robot joining the run of pose ``index`` is done: within ``join_distance`` of
+        the pose, on the line (``line_tolerance``) within ``pass_distance`` before it, or
+        past it already (it does not turn back for it)."""
+        c = self.config
         pose = self.poses[index, :2]
-        end = self.run_end(index, (pose[0], pose[1]))[:2]
-        run = end - pose
-        length = math.hypot(*run)
-        if length < 0.3:
+        if math.hypot(robot[0] - pose[0], robot[1] - pose[1]) <= c.join_distance:
+            return True
+        frame = self._run_frame(index, robot)
+        if frame is None:
             return False
-        rel = np.asarray(robot[:2], float) - pose
-        return abs(run[0] * rel[1] - run[1] * rel[0]) / length > self.config.line_tolerance
+        along, lateral = frame
+        return along >= 0.0 or (along >= -c.pass_distance and lateral <= c.line_tolerance)
 
     def approach_pose(self, pose, robot) -> np.ndarray | None:
         """The stop before ``pose`` when the robot (x, y, yaw) is farther than
