@@ -15,6 +15,7 @@ constexpr float kUnreached = std::numeric_limits<float>::infinity();
 constexpr double kSmoothGoalDistance = 1.0;  // m, see goalDistance()
 constexpr double kEscapeHorizon = 1.0;       // s, how far an escape command is rolled out
 constexpr double kEscapeStep = 0.05;         // s
+constexpr double kEscapeSlack = 0.5;         // penalty (~ one cell's full soft cost) per step
 
 }  // namespace
 
@@ -45,10 +46,11 @@ bool DwaPlanner::brakingTailClear(const Costmap2D& cm, Pose2D s, double v, doubl
   return true;
 }
 
-double DwaPlanner::footprintPenalty(const Costmap2D& cm, const Pose2D& pose) const {
+double DwaPlanner::footprintPenalty(const Costmap2D& cm, const Pose2D& pose, int* lethal) const {
   // Lethal (or unknown) cells under the outline weigh 10 each; lower costs add their share,
   // so that moving away from the obstacle lowers the penalty even inside the band.
   double penalty = 0.0;
+  int hits = 0;
   const Polygon fp = placeFootprint(footprint_, pose);
   for (size_t i = 0; i < fp.size(); ++i) {
     int x0, y0, x1, y1;
@@ -56,25 +58,29 @@ double DwaPlanner::footprintPenalty(const Costmap2D& cm, const Pose2D& pose) con
     cm.worldToMap(fp[(i + 1) % fp.size()].x, fp[(i + 1) % fp.size()].y, x1, y1);
     walkLine(x0, y0, x1, y1, [&](int x, int y) {
       const uint8_t c = cm.inside(x, y) ? cm.cost(x, y) : kNoInformation;
+      hits += c >= kLethal;
       penalty += c >= kLethal ? 10.0 : c / 254.0;
       return true;
     });
   }
   const uint8_t centre = cm.worldCost(pose.x, pose.y);
-  if (centre >= kInscribed) penalty += 10.0;
+  if (centre >= kInscribed) penalty += 10.0, ++hits;
+  if (lethal) *lethal = hits;
   return penalty;
 }
 
 bool DwaPlanner::escapeBand(const Costmap2D& cm, const Pose2D& pose, Twist2D& cmd) const {
   // Straight and gently curved moves, backwards and forwards, rolled out for
-  // kEscapeHorizon with the footprint penalty never rising on the way: the one that gets
+  // kEscapeHorizon with no more lethal cells under the footprint at any step than at the
+  // step before (the soft part of the penalty may wobble by kEscapeSlack): the one that gets
   // the footprint clear soonest (a straight one unless a curve is two steps sooner), else the
   // one that lowers the penalty most.
   const DwaParams& p = params_;
   const double speed = p.min_vel_x < 0.0 ? std::min(-p.min_vel_x, p.max_vel_x) : 0.3 * p.max_vel_x;
   std::vector<double> vs{speed, 0.5 * speed};
   if (p.min_vel_x < 0.0) vs.insert(vs.begin(), {-speed, -0.5 * speed});
-  const double start = footprintPenalty(cm, pose);
+  int start_hits = 0;
+  const double start = footprintPenalty(cm, pose, &start_hits);
   const int steps = static_cast<int>(std::lround(kEscapeHorizon / kEscapeStep));
   double best_key = 1e18, best_pen = start;
   bool found = false;
@@ -82,15 +88,18 @@ bool DwaPlanner::escapeBand(const Costmap2D& cm, const Pose2D& pose, Twist2D& cm
     for (double w : {0.0, 0.3 * p.max_vel_theta, -0.3 * p.max_vel_theta}) {
       Pose2D s = pose;
       double last = start;
+      int last_hits = start_hits;
       int exit_step = -1;
       bool monotone = true;
       for (int k = 1; k <= steps && monotone && exit_step < 0; ++k) {
         s.x += v * std::cos(s.yaw) * kEscapeStep;
         s.y += v * std::sin(s.yaw) * kEscapeStep;
         s.yaw = wrapAngle(s.yaw + w * kEscapeStep);
-        const double pen = footprintPenalty(cm, s);
-        monotone = pen <= last + 1e-9;
+        int hits = 0;
+        const double pen = footprintPenalty(cm, s, &hits);
+        monotone = hits <= last_hits && pen <= last + kEscapeSlack;
         last = pen;
+        last_hits = hits;
         if (!collides(cm, s)) exit_step = k;  // out: the normal search takes over from here
       }
       if (!monotone || last >= start - 1e-9) continue;

@@ -339,3 +339,19 @@ TEST(DwaBraking, GetsTheFootprintOutOfTheInflatedBand) {
   EXPECT_EQ(a.status, DwaPlanner::Status::GoalReached);
   EXPECT_LE(a.failures, 0);
 }
+
+TEST(DwaBraking, GetsAnAskewFootprintOutOfAWallCorner) {
+  // Askew into the corner of two walls (x >= 6 and y >= 6.1), a corner of the footprint in
+  // each: the way out is backwards, past the cells of both walls' bands.
+  const Costmap2D cm = scene({{{6.0, 0.0, 10.0, 10.0}}, {{0.0, 6.1, 10.0, 10.0}}});
+  DwaPlanner dwa = makePlanner();
+  dwa.setPlan(line(5.55, 5.55, 3.0, 4.0, M_PI));
+  const Pose2D pose{5.55, 5.55, 0.6};
+  ASSERT_TRUE(dwa.collides(cm, pose));
+  Twist2D cmd;
+  ASSERT_EQ(dwa.computeVelocity(cm, pose, {0.0, 0.0}, cmd), DwaPlanner::Status::Ok) << dwa.failure();
+  EXPECT_LT(cmd.v, 0.0);
+  const Approach a = laggedLoop(dwa, cm, pose, {0.0, 0.0}, 40.0);
+  EXPECT_EQ(a.status, DwaPlanner::Status::GoalReached);
+  EXPECT_LE(a.failures, 2);
+}

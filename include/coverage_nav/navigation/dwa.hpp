@@ -123,8 +123,12 @@ class DwaPlanner {
   double goalSpeedCap(double d) const;
   /** True when braking from (v, w) at the acceleration limits, starting at `s`, touches nothing. */
   bool brakingTailClear(const Costmap2D& cm, Pose2D s, double v, double w) const;
-  /** How deep the footprint at `pose` lies in obstacles (0: no cost under its outline). */
-  double footprintPenalty(const Costmap2D& cm, const Pose2D& pose) const;
+  /**
+   * How deep the footprint at `pose` lies in obstacles (0: no cost under its outline):
+   * 10 per lethal or unknown outline cell (and for a centre within the inscribed radius),
+   * plus cost / 254 per other outline cell. `lethal`: the number of those 10s.
+   */
+  double footprintPenalty(const Costmap2D& cm, const Pose2D& pose, int* lethal = nullptr) const;
   /** The command that gets a colliding footprint out fastest; false when none helps. */
   bool escapeBand(const Costmap2D& cm, const Pose2D& pose, Twist2D& cmd) const;
   double goalDistance(const Costmap2D& cm, double x, double y) const;
