@@ -3,6 +3,7 @@ the robot gets off a person's path and finishes its lane afterwards; without a p
 GiveWay never runs; the footprint stays in the area."""
 import os
 import sys
+from concurrent.futures import Future
 from types import SimpleNamespace
 
 import numpy as np
@@ -190,3 +191,37 @@ def test_a_track_that_never_passes_is_ignored_after_the_timeout():
     assert statuses[0] == Status.RUNNING and statuses[-1] == Status.FAILURE
     assert 29.0 <= DT * statuses.index(Status.FAILURE) <= 31.5
     assert any("ignored" in text for _, text in mission.events)
+
+
+class SlowFuture(Future):
+    """A planner answer that comes after ``polls`` looks (the planner working meanwhile)."""
+
+    def __init__(self, answer, polls):
+        super().__init__()
+        self.set_result(answer)
+        self.left = polls
+
+    def done(self):
+        self.left -= 1
+        return self.left < 0
+
+
+def test_the_robot_gives_way_while_the_planner_works():
+    # The robot waits 20 s for its first plan, standing on the person's path.
+    for give_way in (True, False):
+        root, mission, world, clock = make([person(*LANE_WALKER)], give_way=give_way, start=(0.8, 2.6, 0.0))
+        fake = [n for n in root.iterate() if n.name == "PlanCoverage"][0].planner
+        first = fake.request
+
+        def slow_first(target, start, obstacles, first=first, fake=fake):
+            polls = 200 if not fake.requests else 0
+            return SlowFuture(first(target, start, obstacles).result(), polls)
+        fake.request = slow_first
+        status, out = run(root, world, clock)
+        assert status == Status.SUCCESS
+        if give_way:
+            assert world.collisions == 0 and out <= 0.1
+            assert any("give way" in text for t, text in mission.events if t < 20.0)
+            assert mission.plans and mission.plans[0]["success"]
+        else:
+            assert world.collisions >= 1

@@ -9,7 +9,7 @@ function so that the node ticks it, the tests tick it and ``--render`` prints it
             CoverSubArea (selector)
               HeadlandFirst (sequence): PlanHeadland -> DrivePlan   (once per sub-area)
               PlanAndDrive (sequence)
-                ReplansLeft? -> ComputeTarget -> PlanCoverage -> DrivePlan
+                ReplansLeft? -> ComputeTarget -> PlanWatching -> DrivePlan
               NextSubArea                            (nothing left, no plan, no re-plans left)
     DrivePlan (selector, no memory: re-evaluated from its first child every tick)
       GiveWay          RUNNING while a moving person or machine would reach the robot: goal
@@ -19,8 +19,12 @@ function so that the node ticks it, the tests tick it and ``--render`` prints it
         ReachOrSkip (selector): PoseCovered? | DrivePose | (BlockedWait -> Unstick -> DrivePose) | SkipPose
         then NextPose
 
+    PlanWatching (parallel, done when PlanCoverage is): PlanCoverage || GiveWay (never fails)
+
 A RUNNING GiveWay pre-empts the pose being driven (DrivePose.terminate cancels its goal);
 when it fails again (no threat) VisitPose starts over: the same pose is driven again.
+While the planner works the robot stands, often at the end of a lane; the GiveWay
+beside PlanCoverage gets it out of a person's way meanwhile.
 
 Read it as the paper does (with a headland pass first, our fix for its uncovered edges):
 plan a sub-area, drive it, look at what is still uncovered and
@@ -29,8 +33,9 @@ re-plan that; when the planner has nothing more to plan, go to the next sub-area
 from __future__ import annotations
 
 import py_trees
-from py_trees.composites import Selector, Sequence
-from py_trees.decorators import EternalGuard, SuccessIsRunning
+from py_trees.common import ParallelPolicy
+from py_trees.composites import Parallel, Selector, Sequence
+from py_trees.decorators import EternalGuard, FailureIsRunning, SuccessIsRunning
 
 from coverage_nav.coordinator import behaviours as b
 from coverage_nav.coordinator.give_way import GiveWay
@@ -53,6 +58,15 @@ def _drive_plan(leaf) -> py_trees.behaviour.Behaviour:
         SuccessIsRunning("EveryPose", visit)])
 
 
+def _watching(leaf, name: str, work) -> py_trees.behaviour.Behaviour:
+    """``work`` (a slow leaf: the planner call) with a GiveWay beside it: the robot stands
+    still meanwhile, often at a lane's end, and must still get out of a person's way.
+    Ends when ``work`` ends, with its status; the GiveWay never fails it."""
+    watch = FailureIsRunning(name + "Watch", leaf(GiveWay, "GiveWay"))
+    return Parallel(name, policy=ParallelPolicy.SuccessOnSelected([work], synchronise=False),
+                    children=[work, watch])
+
+
 def create_root(mission: MissionState, planner, nav, world) -> py_trees.behaviour.Behaviour:
     """The mission tree over ``mission`` with its collaborators (see ``behaviours``).
 
@@ -66,7 +80,7 @@ def create_root(mission: MissionState, planner, nav, world) -> py_trees.behaviou
     plan_and_drive = Sequence("PlanAndDrive", memory=True, children=[
         leaf(b.ReplansLeft, "ReplansLeft?"),
         leaf(b.ComputeTarget, "ComputeTarget"),
-        leaf(b.PlanCoverage, "PlanCoverage"),
+        _watching(leaf, "PlanWatching", leaf(b.PlanCoverage, "PlanCoverage")),
         _drive_plan(leaf)])
     headland_first = Sequence("HeadlandFirst", memory=True, children=[
         leaf(b.PlanHeadland, "PlanHeadland"), _drive_plan(leaf)])
