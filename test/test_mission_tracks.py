@@ -157,3 +157,25 @@ def test_the_ros_feed_reads_x_y_of_a_flat_cloud():
     assert np.allclose(xy, [[1.0, 2.0], [3.0, -1.5]])
     empty = array_to_pointcloud2(arr[:0], rospy.Time(0), "base_link")
     assert cloud_xy(empty).shape == (0, 2)
+
+
+def test_a_person_turning_round_stays_a_moving_track():
+    rng = np.random.default_rng(9)
+    tr = Tracker()
+
+    def at(t):                       # +x at 1 m/s to x = 3 (t = 3 s), then back
+        return np.array([min(t, 6.0 - t), 2.0])
+    ids, slowest = set(), np.inf
+    for k in range(60):
+        t = k * DT
+        tr.update(person_points(at(t), sensor=np.array([1.0, -2.0]), rng=rng), t)
+        if t > 1.0:
+            moving = tr.moving()
+            assert len(moving) == 1, t           # never dropped while it turns
+            ids.add(moving[0].id)
+            slowest = min(slowest, moving[0].speed)
+            assert moving[0].peak_speed > 0.8
+    assert len(ids) == 1 and slowest < 0.5        # it slowed down nearly to a stop
+    m = tr.moving()[0]
+    assert np.linalg.norm(m.velocity - [-1.0, 0.0]) < 0.2
+    assert m.direction[0] < -0.9

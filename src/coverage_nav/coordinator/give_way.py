@@ -169,8 +169,10 @@ class GiveWay(MissionBehaviour):
         return self.p.robot_circumradius + float(track.radius) + self.p.give_way_margin
 
     def _turn_distance(self, track) -> float:
-        """Nearer than this, the track turned round reaches the robot within turn_time."""
-        return self._distance(track) + float(np.hypot(*track.velocity)) * self.p.give_way_turn_time
+        """Nearer than this, the track turned round reaches the robot within turn_time
+        (at its walking speed: one turning round right now slows through zero)."""
+        speed = max(float(np.hypot(*track.velocity)), float(getattr(track, "peak_speed", 0.0)))
+        return self._distance(track) + speed * self.p.give_way_turn_time
 
     def _going_for(self, pose, speed: float) -> float:
         """How long the robot goes on at ``speed``: until its navigation goal (it stops
@@ -194,7 +196,7 @@ class GiveWay(MissionBehaviour):
             # is, to the robot behind it, an obstacle ahead, which move_base keeps off.
             t_going = going_contact(rel, v, going, t_go, d, h) if float(rel @ v) < 0.0 else None
             near = (float(np.hypot(*rel)) < self._turn_distance(tr)
-                    and abs(lateral_offset(xy, tr.position, v)[0]) < d)
+                    and abs(lateral_offset(xy, tr.position, _direction(tr))[0]) < d)
             if t_still is not None or t_going is not None or near:
                 out.append(Threat(tr, t_still, t_going, near, h))
         return sorted(out, key=lambda th: th.t)
@@ -271,7 +273,7 @@ class GiveWay(MissionBehaviour):
     def _escape(self, track, pose) -> None:
         """One command towards the robot's side of the track's path line."""
         p = self.p
-        s, n = lateral_offset(pose[:2], track.position, track.velocity)
+        s, n = lateral_offset(pose[:2], track.position, _direction(track))
         want = self._distance(track) + p.give_way_clearance
         if self.side is None:
             self.side = self._pick_side(pose, s, n, want, track)
@@ -353,6 +355,16 @@ class GiveWay(MissionBehaviour):
         if self.driving and getattr(self.nav, "nudge", None) is not None:
             self.nav.nudge(0.0, 0.0)
         self.driving = False
+
+
+def _direction(track) -> np.ndarray:
+    """The way the track walks: its velocity, or (tracker tracks) the direction of its
+    last move while it turns round and its velocity is near zero."""
+    v = np.asarray(track.velocity, float)
+    last = getattr(track, "direction", None)
+    if last is not None and np.hypot(*last) > 0.5 and np.hypot(*v) < 0.5:
+        return np.asarray(last, float)
+    return v
 
 
 def _wrap(a: float) -> float:

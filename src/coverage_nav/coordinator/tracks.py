@@ -39,7 +39,9 @@ class TrackerConfig:
     merge_margin: float = 0.2       # m, a track predicted this near a cluster's extent is in it
     max_age: float = 0.6            # s, tracks not seen for longer are dropped
     min_hits: int = 4               # updates before a track is reported (velocity settled)
-    min_speed: float = 0.25         # m/s, slower tracks are not moving
+    min_speed: float = 0.25         # m/s, slower tracks are not moving ...
+    moving_memory: float = 3.0      # s, ... unless they were within this long (a person turning
+    #   round slows through zero: it is still the person who walks there)
     accel_noise: float = 3.0        # m/s², process noise of the constant-velocity model
     meas_noise: float = 0.05        # m, std of a cluster centroid
     init_speed_std: float = 1.5     # m/s, a new track's velocity uncertainty
@@ -56,6 +58,9 @@ class Track:
     stamp: float                    # s, last update
     hits: int = 1
     born: float = 0.0
+    moved_at: float = -math.inf     # s, last update faster than min_speed
+    direction: np.ndarray = field(default_factory=lambda: np.zeros(2))   # unit, of the last such update
+    peak_speed: float = 0.0         # m/s, fastest since it last stopped moving
 
     @property
     def position(self) -> np.ndarray:
@@ -220,6 +225,17 @@ class Tracker:
         t.radius = 0.7 * t.radius + 0.3 * cl.radius
         t.stamp = stamp
         t.hits += 1
+        self._note_motion(t, stamp)
+
+    def _note_motion(self, t: Track, stamp: float) -> None:
+        if t.hits < self.config.min_hits:
+            return
+        if t.speed > self.config.min_speed:
+            if stamp - t.moved_at > self.config.moving_memory:
+                t.peak_speed = 0.0
+            t.moved_at = stamp
+            t.direction = t.velocity / t.speed
+            t.peak_speed = max(t.peak_speed, t.speed)
 
     def _start(self, cl: Cluster, stamp: float) -> None:
         c = self.config
@@ -232,5 +248,8 @@ class Tracker:
         return [t for t in self.tracks if t.hits >= self.config.min_hits]
 
     def moving(self) -> list:
-        """Confirmed tracks faster than ``min_speed``."""
-        return [t for t in self.confirmed() if t.speed > self.config.min_speed]
+        """Confirmed tracks faster than ``min_speed``, or that were within
+        ``moving_memory`` s (``direction`` and ``peak_speed`` say how they moved)."""
+        now = self.stamp if self.stamp is not None else 0.0
+        return [t for t in self.confirmed()
+                if t.speed > self.config.min_speed or now - t.moved_at <= self.config.moving_memory]

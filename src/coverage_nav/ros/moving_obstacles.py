@@ -70,7 +70,8 @@ class MovingObstacleFeed:
                 return []
             dt = max(0.0, now - self.tracker.stamp)
             return [SimpleNamespace(id=t.id, position=t.position + t.velocity * dt, velocity=t.velocity,
-                                    radius=t.radius) for t in self.tracker.moving()]
+                                    radius=t.radius, direction=t.direction.copy(), peak_speed=t.peak_speed)
+                    for t in self.tracker.moving()]
 
     def close(self) -> None:
         self.sub.unregister()
