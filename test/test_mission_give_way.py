@@ -225,3 +225,11 @@ def test_the_robot_gives_way_while_the_planner_works():
             assert mission.plans and mission.plans[0]["success"]
         else:
             assert world.collisions >= 1
+
+
+def test_area_check_measures_how_far_corners_poke_out():
+    l_shape = AreaCheck([[0, 0], [4, 0], [4, 2], [2, 2], [2, 4], [0, 4]])
+    assert l_shape.outside_by([[1, 1], [3, 1], [1, 3]]) == 0.0
+    assert l_shape.outside_by([[3, 3]]) == pytest.approx(1.0)            # in the notch
+    assert l_shape.outside_by([[1, 1], [4.25, 1]]) == pytest.approx(0.25)
+    assert l_shape.outside_by(footprint_corners(1.0, 0.3, 0.0, 0.4, 0.42)) == pytest.approx(0.12)

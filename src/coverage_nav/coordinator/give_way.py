@@ -106,20 +106,27 @@ def footprint_corners(x: float, y: float, yaw: float, half_length: float, half_w
 
 
 class AreaCheck:
-    """How far a footprint pokes out of the area polygon (0 inside)."""
+    """How far a footprint pokes out of the area polygon (0 inside); numpy, so that the
+    escape rollouts can ask it hundreds of times a tick."""
 
     def __init__(self, area):
-        from shapely.geometry import Polygon
-        self.poly = Polygon(np.asarray(area, float).reshape(-1, 2))
+        ring = np.asarray(area, float).reshape(-1, 2)
+        self.a, self.b = ring, np.roll(ring, -1, axis=0)
 
     def outside_by(self, corners) -> float:
-        from shapely.geometry import Point
-        worst = 0.0
-        for x, y in corners:
-            p = Point(float(x), float(y))
-            if not self.poly.covers(p):
-                worst = max(worst, self.poly.exterior.distance(p))
-        return worst
+        p = np.asarray(corners, float).reshape(-1, 1, 2)
+        a, b = self.a[None], self.b[None]
+        # Crossing number: a point is inside when a ray to +x crosses the ring an odd number of times.
+        dy = b[..., 1] - a[..., 1]
+        straddle = (a[..., 1] > p[..., 1]) != (b[..., 1] > p[..., 1])
+        x_cross = a[..., 0] + (p[..., 1] - a[..., 1]) * (b[..., 0] - a[..., 0]) / np.where(dy == 0, 1.0, dy)
+        inside = (straddle & (p[..., 0] < x_cross)).sum(axis=1) % 2 == 1
+        if inside.all():
+            return 0.0
+        e = b - a
+        t = np.clip(((p - a) * e).sum(-1) / np.maximum((e * e).sum(-1), 1e-12), 0.0, 1.0)
+        dist = np.hypot(*(a + t[..., None] * e - p).transpose(2, 0, 1)).min(axis=1)
+        return float(dist[~inside].max())
 
 
 # --- the behaviour ---------------------------------------------------------------------
