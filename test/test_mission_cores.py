@@ -305,3 +305,7 @@ def test_a_robot_off_the_line_of_a_run_joins_it_at_its_first_pose():
     # Joined: near the pose, on the line before it, or past it; not 0.2 m off before it.
     assert m.joined_run(1, (0.60, 4.3)) and m.joined_run(1, (0.53, 4.6)) and m.joined_run(1, (0.7, 4.1))
     assert not m.joined_run(1, (0.72, 4.4))
+    # The run down the wall ends at (0.5, 1.3), where the path bends towards the corner
+    # turn: that pose is driven to (joined on the outgoing line), not passed 0.5 m early.
+    assert m.bends_at(3) and not m.bends_at(2)
+    assert not m.joined_run(3, (0.5, 1.8)) and m.joined_run(3, (0.5, 1.38))

@@ -239,7 +239,9 @@ class DrivePose(MissionBehaviour):
         self.approach = m.approach_pose(self.pose, robot)
         goal = self.pose if self.approach is None else self.approach
         # Off the line of the run this pose starts, the robot first joins it at the pose.
-        self.joining = not self.corner and self.approach is None and m.off_run(m.pose_index, robot)
+        # So is a pose where the path bends a little (a run's end): driven to, not cut.
+        self.joining = not self.corner and self.approach is None and (
+            m.off_run(m.pose_index, robot) or m.bends_at(m.pose_index))
         if not self.corner and self.approach is None and not self.joining:
             # On a straight run the goal is the run's end (the next corner): the robot
             # drives the run at speed instead of slowing for every pose on it; the poses

@@ -51,7 +51,7 @@ class MissionConfig:
     #   back to the planned line this far from the turn (a lane along a wall stays on it)
     approach_angle: float = 0.4             # rad, a nearer pose at the edge gets the stop too when
     #   the way to it heads into the edge more steeply than this
-    turn_clearance: float = 0.72            # m, poses where the robot turns in place are moved
+    turn_clearance: float = 0.66            # m, poses where the robot turns in place are moved
     #   at least this far from the area edge (circumscribed 0.58 + padding + cells); 0: off
     coverage_radius: float = 0.58           # m, r_c (DESIGN §4)
     headland: bool = True                   # each sub-area first drives its piece of the area's
@@ -264,6 +264,18 @@ class MissionState:
             return False
         frame = self._run_frame(index, robot)
         return frame is not None and frame[1] > self.config.line_tolerance
+
+    def bends_at(self, index: int, angle: float = 0.05) -> bool:
+        """True when the path turns at pass pose ``index`` by more than ``angle`` rad (less
+        than a corner): the run the robot is on ends there, so it is driven to, not past
+        at pass_distance (its goal would be the next run's end, cutting the bend short)."""
+        if index <= 0 or index + 1 >= len(self.poses):
+            return False
+        a = self.poses[index, :2] - self.poses[index - 1, :2]
+        b = self.poses[index + 1, :2] - self.poses[index, :2]
+        if math.hypot(*a) < 1e-6 or math.hypot(*b) < 1e-6:
+            return False
+        return abs(math.remainder(math.atan2(b[1], b[0]) - math.atan2(a[1], a[0]), 2 * math.pi)) > angle
 
     def joined_run(self, index: int, robot) -> bool:
         """A robot joining the run of pose ``index`` is done: within ``join_distance`` of
