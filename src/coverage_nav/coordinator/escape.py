@@ -37,15 +37,19 @@ def command(yaw: float, heading: float, reverse: bool, lim: Limits) -> tuple:
     return (-v if reverse else v), w
 
 
-def rollout(pose, v0: float, heading: float, reverse: bool, track_p, track_v, lim: Limits, fits) -> tuple:
+def rollout(pose, v0: float, heading: float, reverse: bool, track_p, track_v, lim: Limits, fits,
+            arrived=None) -> tuple:
     """(least distance to the track over the rollout, final pose). ``fits(xy, yaw)``:
-    whether the robot may be there; where it may not, it stops."""
+    whether the robot may be there; where it may not, it stops; it stops too once
+    ``arrived(xy)`` (far enough off the line), as the controller does."""
     x, y, yaw = (float(c) for c in pose)
     v = float(v0)
     tp, tv = np.asarray(track_p, float), np.asarray(track_v, float)
     least = math.hypot(x - tp[0], y - tp[1])
     stopped = False
     for k in range(1, int(round(lim.duration / lim.dt)) + 1):
+        if arrived is not None and not stopped and arrived((x, y)):
+            stopped = True
         vt, w = (0.0, 0.0) if stopped else command(yaw, heading, reverse, lim)
         v += float(np.clip(vt - v, -lim.acc * lim.dt, lim.acc * lim.dt))
         nyaw = yaw + w * lim.dt
@@ -60,11 +64,12 @@ def rollout(pose, v0: float, heading: float, reverse: bool, track_p, track_v, li
 
 
 def best_heading(pose, v0: float, side_normal, track_p, track_v, lim: Limits, fits,
-                 angles=(0.0, 0.35, 0.7, 1.05)) -> tuple:
+                 angles=(0.0, 0.35, 0.7, 1.05), arrived=None) -> tuple:
     """(heading, reverse) among headings from ``side_normal`` (straight across, to the
     robot's side) turned by ``angles`` (rad) towards the track's velocity; each driven
     forwards or backwards, whichever turns less. Best: the largest least distance to the
-    track; ties (within 5 cm) go to the heading more across the line."""
+    track, over a rollout long enough that running ahead of a faster track does not pay;
+    ties (within 5 cm) go to the heading more across the line."""
     n = np.asarray(side_normal, float)
     u = np.asarray(track_v, float) / max(float(np.hypot(*track_v)), 1e-9)
     best, best_key = None, None
@@ -72,7 +77,7 @@ def best_heading(pose, v0: float, side_normal, track_p, track_v, lim: Limits, fi
         d = math.cos(a) * n + math.sin(a) * u
         heading = math.atan2(d[1], d[0])
         reverse = abs(_wrap(heading - pose[2])) > math.pi / 2
-        least, _ = rollout(pose, v0, heading, reverse, track_p, track_v, lim, fits)
+        least, _ = rollout(pose, v0, heading, reverse, track_p, track_v, lim, fits, arrived)
         key = round(least / 0.05)
         if best_key is None or key > best_key:
             best, best_key = (heading, reverse), key

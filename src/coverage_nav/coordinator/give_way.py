@@ -42,7 +42,7 @@ class GiveWayConfig:
     give_way_horizon: float = 4.0        # s, tracks and robot predicted this far ahead
     give_way_margin: float = 0.25        # m, added to circumradius + track radius for a threat
     give_way_clearance: float = 0.25     # m, the robot drives this far past the threat distance off the path line
-    give_way_turn_time: float = 2.0      # s, with the robot on a track's path line, the track is a threat
+    give_way_turn_time: float = 3.0      # s, with the robot on a track's path line, the track is a threat
     #   whichever way it walks while, turned round, it would reach the robot within this long
     #   (a person at the end of a walk turns, faster than its velocity estimate follows)
     give_way_speed: float = 0.9          # m/s, largest speed of that drive (running ahead of a 1 m/s person)
@@ -291,9 +291,11 @@ class GiveWay(MissionBehaviour):
         # Straight across, or running ahead of the track while veering off: whichever
         # keeps the robot farthest from it (coordinator.escape).
         allowed = self._allowed_out(pose[:2], pose[2])
-        lim = Limits(v=p.give_way_speed, w=p.give_way_turn_speed, duration=min(3.0, p.give_way_horizon))
+        lim = Limits(v=p.give_way_speed, w=p.give_way_turn_speed, duration=p.give_way_horizon + 1.0)
+        line_p, side, goal = np.asarray(track.position, float), self.side, want - 0.5 * p.give_way_clearance
         heading, reverse = best_heading(pose, self.speed, self.side * n, track.position, track.velocity, lim,
-                                        lambda xy, yaw: self._fits(xy, yaw, allowed))
+                                        lambda xy, yaw: self._fits(xy, yaw, allowed),
+                                        arrived=lambda xy: side * float((np.asarray(xy) - line_p) @ n) >= goal)
         v, w = command(pose[2], heading, reverse, lim)
         gap = want - self.side * s
         v *= min(1.0, gap / 0.3)
