@@ -25,5 +25,5 @@
   </node>
 
   <node if="$(arg map_server)" pkg="coverage_nav" type="map_server" name="map_server"
-        args="$(eval find('coverage_nav') + '/maps/' + world + '.yaml' if not world.endswith('.yaml') else world.replace('.world.yaml', '.yaml'))"/>
+        args="$(arg world_file)"/>  <!-- serves the map the world file names -->
 </launch>

@@ -44,3 +44,28 @@ def test_map_server_refuses_a_malformed_map_with_its_name(ros, tmp_path):
     assert proc.wait(20) == 1
     log = ros.log("map_server_bad")
     assert "bad.yaml" in log and "image" in log and "Traceback" not in log
+
+
+def test_map_server_serves_the_map_a_world_file_names(ros, tmp_path):
+    import rospy
+    from nav_msgs.msg import OccupancyGrid
+    from coverage_nav.ros.grid_msgs import msg_to_gridmap
+
+    # A world elsewhere, its map in a sibling folder and named unlike the world.
+    data = np.zeros((30, 20), np.int8)
+    data[5:9, 3:7] = 100
+    (tmp_path / "maps").mkdir()
+    save_map(GridMap(data=data, resolution=0.1, origin=(0.0, 0.0, 0.0)), str(tmp_path / "maps" / "site"))
+    (tmp_path / "worlds").mkdir()
+    world = tmp_path / "worlds" / "yard.world.yaml"
+    world.write_text("map: ../maps/site.yaml\nrobot: {start: [1.0, 1.0, 0.0]}\n"
+                     "area: [[0.5, 0.5], [1.8, 0.5], [1.8, 2.8], [0.5, 2.8]]\n")
+    server = ros.spawn(["scripts/map_server", str(world), "__name:=ms_world"], "map_server_world")
+    got = []
+    sub = rospy.Subscriber("/map", OccupancyGrid, got.append)
+    try:
+        assert wait_for(lambda: got, 20.0), ros.log("map_server_world")
+        assert np.array_equal(msg_to_gridmap(got[-1]).data, data)
+    finally:
+        sub.unregister()
+        ros.stop(server)

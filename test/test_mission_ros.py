@@ -16,9 +16,9 @@ import pytest
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
-MIN_TRUE_COVERAGE = 94.0       # %, measured 96.3-96.5 with headlands (amcl and fake localization, rtf 4,
-                               # 2 cores at load 5-9); issue 8 asks 97: the corners and ~1 m of edge
-                               # at each headland turn are still missed (README, mission notes)
+MIN_TRUE_COVERAGE = 95.0       # %, issue 8 asks 97: measured 97.3 (amcl, headlands, run joining, bends
+                               # driven to, turn room 0.66 m; rtf 4, 2 cores at load 6-9), 96.3-96.5 before
+                               # the last two; a bound of 97 would fail on the run-to-run spread
 MAX_OUTSIDE = 0.10             # m, issue 8; measured 0.0 in the last 5 runs (keep-out layer, DWA braking)
 MISSION_WALL_S = 540           # s, the mission's wall-time cap (run_sim_mission --timeout): 345-412 s
                                # measured with headlands (22-27 sim min at rtf 4)
