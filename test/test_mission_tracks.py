@@ -175,6 +175,8 @@ def test_a_person_turning_round_stays_a_moving_track():
             ids.add(moving[0].id)
             slowest = min(slowest, moving[0].speed)
             assert moving[0].peak_speed > 0.8
+            # The path line never swings off the walk while it turns (GiveWay sides by it).
+            assert abs(moving[0].direction[0]) > 0.95, (t, moving[0].direction)
     assert len(ids) == 1 and slowest < 0.5        # it slowed down nearly to a stop
     m = tr.moving()[0]
     assert np.linalg.norm(m.velocity - [-1.0, 0.0]) < 0.2

@@ -282,7 +282,9 @@ class GiveWay(MissionBehaviour):
         p = self.p
         s, n = lateral_offset(pose[:2], track.position, _direction(track))
         want = self._distance(track) + p.give_way_clearance
-        if self.side is None:
+        # The side sticks (no dithering on the line), but never across the line: a robot
+        # already clear on the other side (the line's estimate moved) stays there.
+        if self.side is None or (self.side * s < 0 and abs(s) > 0.3):
             self.side = self._pick_side(pose, s, n, want, track)
         if (self.side * s >= want - 0.5 * p.give_way_clearance
                 or self._reach(pose, self.side * n, 0.1) < 0.05):
@@ -367,13 +369,12 @@ class GiveWay(MissionBehaviour):
 
 
 def _direction(track) -> np.ndarray:
-    """The way the track walks: its velocity, or (tracker tracks) the direction of its
-    last move while it turns round and its velocity is near zero."""
-    v = np.asarray(track.velocity, float)
+    """The way the track walks: (tracker tracks) the direction of its last settled
+    velocity, which holds while it turns round; else its velocity."""
     last = getattr(track, "direction", None)
-    if last is not None and np.hypot(*last) > 0.5 and np.hypot(*v) < 0.5:
+    if last is not None and np.hypot(*last) > 0.5:
         return np.asarray(last, float)
-    return v
+    return np.asarray(track.velocity, float)
 
 
 def _wrap(a: float) -> float:

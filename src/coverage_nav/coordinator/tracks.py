@@ -234,8 +234,11 @@ class Tracker:
             if stamp - t.moved_at > self.config.moving_memory:
                 t.peak_speed = 0.0
             t.moved_at = stamp
-            t.direction = t.velocity / t.speed
             t.peak_speed = max(t.peak_speed, t.speed)
+            # Only a settled velocity gives the direction: turning round, the velocity
+            # swings through every direction at low speed (a bogus path line).
+            if t.speed >= 0.6 * t.peak_speed:
+                t.direction = t.velocity / t.speed
 
     def _start(self, cl: Cluster, stamp: float) -> None:
         c = self.config
