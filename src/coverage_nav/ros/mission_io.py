@@ -24,7 +24,7 @@ from coverage_nav.coordinator.gaps import plan_polygon, target_parts
 from coverage_nav.coordinator.behaviours import (NAV_ACTIVE, NAV_FAILED, NAV_LOST,
                                                  NAV_SUCCEEDED, PlanAnswer)
 from coverage_nav.ros.grid_msgs import gridmap_to_msg, msg_to_gridmap, quaternion_to_yaw, yaw_to_quaternion
-from coverage_nav.ros.moving_obstacles import MovingObstacleFeed
+from coverage_nav.ros.moving_obstacles import feed_from_dict
 
 _ACTIVE = (GoalStatus.PENDING, GoalStatus.ACTIVE)
 
@@ -161,12 +161,14 @@ class RosWorld:
     obstacles (people, machines: ``moving_obstacles()``, for GiveWay) and, in
     simulation, the ground truth for the report."""
 
-    def __init__(self, map_frame: str, base_frame: str, obstacle_topic: str):
+    def __init__(self, map_frame: str, base_frame: str, obstacle_topic: str, moving_obstacles: dict | None = None):
+        """``moving_obstacles``: the feed's settings (``moving_obstacles.feed_from_dict``:
+        topic, stale_after, max_range and the tracker's parameters); None: defaults."""
         self.map_frame, self.base_frame = map_frame, base_frame
         self.lock = threading.Lock()
         self.tf = tf2_ros.Buffer(rospy.Duration(10.0))
         self.tf_listener = tf2_ros.TransformListener(self.tf)
-        self.moving = MovingObstacleFeed(self.tf, map_frame)
+        self.moving = feed_from_dict(self.tf, map_frame, moving_obstacles)
         self.grid = None               # the mission's GridMap, set by the node
         self.coverage_msg = None
         self.coverage_stamp = None

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 import threading
+from dataclasses import fields
 from types import SimpleNamespace
 
 import numpy as np
@@ -75,6 +76,19 @@ class MovingObstacleFeed:
 
     def close(self) -> None:
         self.sub.unregister()
+
+
+def feed_from_dict(tf_buffer, map_frame: str, doc: dict | None) -> MovingObstacleFeed:
+    """A feed from a parameter dict: ``topic``, ``stale_after``, ``max_range`` and any
+    ``TrackerConfig`` field; unknown keys are refused by name."""
+    doc = dict(doc or {})
+    feed_keys = {"topic": CLOUD_TOPIC, "stale_after": STALE_AFTER, "max_range": MAX_RANGE}
+    own = {k: doc.pop(k, v) for k, v in feed_keys.items()}
+    names = {f.name for f in fields(TrackerConfig)}
+    unknown = sorted(set(doc) - names)
+    if unknown:
+        raise ValueError(f"moving_obstacles: unknown parameter(s) {unknown}")
+    return MovingObstacleFeed(tf_buffer, map_frame, config=TrackerConfig(**doc), **own)
 
 
 def cloud_xy(msg: PointCloud2) -> np.ndarray:
