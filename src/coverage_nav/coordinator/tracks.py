@@ -45,6 +45,9 @@ class TrackerConfig:
     accel_noise: float = 3.0        # m/s², process noise of the constant-velocity model
     meas_noise: float = 0.05        # m, std of a cluster centroid
     init_speed_std: float = 1.5     # m/s, a new track's velocity uncertainty
+    min_travel: float = 1.0         # m, a track is moving only once it got this far from where it
+    #   was first seen: the centroid of a static box wanders as the robot drives round it and
+    #   sees other faces (0.1-0.3 m/s, once over 1 m/s: the robot gave way to a box, into it)
     min_radius: float = 0.15        # m, a track's radius is at least this
     max_radius: float = 1.0         # m, ... and at most this
 
@@ -61,6 +64,8 @@ class Track:
     moved_at: float = -math.inf     # s, last update faster than min_speed
     direction: np.ndarray = field(default_factory=lambda: np.zeros(2))   # unit, of the last such update
     peak_speed: float = 0.0         # m/s, fastest since it last stopped moving
+    origin: np.ndarray | None = None  # where it was first seen
+    travelled: bool = False         # got min_travel away from origin once
 
     @property
     def position(self) -> np.ndarray:
@@ -228,6 +233,8 @@ class Tracker:
         self._note_motion(t, stamp)
 
     def _note_motion(self, t: Track, stamp: float) -> None:
+        if t.origin is not None and not t.travelled:
+            t.travelled = math.hypot(*(t.x[:2] - t.origin)) >= self.config.min_travel
         if t.hits < self.config.min_hits:
             return
         if t.speed > self.config.min_speed:
@@ -243,7 +250,8 @@ class Tracker:
     def _start(self, cl: Cluster, stamp: float) -> None:
         c = self.config
         P = np.diag([c.meas_noise ** 2, c.meas_noise ** 2, c.init_speed_std ** 2, c.init_speed_std ** 2])
-        self.tracks.append(Track(self._next_id, np.r_[cl.centroid, 0.0, 0.0], P, cl.radius, stamp, born=stamp))
+        self.tracks.append(Track(self._next_id, np.r_[cl.centroid, 0.0, 0.0], P, cl.radius, stamp, born=stamp,
+                                 origin=np.asarray(cl.centroid, float).copy()))
         self._next_id += 1
 
     # --- answers -----------------------------------------------------------------------
@@ -254,5 +262,5 @@ class Tracker:
         """Confirmed tracks faster than ``min_speed``, or that were within
         ``moving_memory`` s (``direction`` and ``peak_speed`` say how they moved)."""
         now = self.stamp if self.stamp is not None else 0.0
-        return [t for t in self.confirmed()
-                if t.speed > self.config.min_speed or now - t.moved_at <= self.config.moving_memory]
+        return [t for t in self.confirmed() if t.travelled and (
+                t.speed > self.config.min_speed or now - t.moved_at <= self.config.moving_memory)]
