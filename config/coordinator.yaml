@@ -36,5 +36,6 @@ mission:
   headland: true               # each sub-area first drives its piece of the area's outline, headland_offset inside it; the planner gets the rest
   headland_offset: 0.50        # m, from the area edge (inscribed 0.42 + margin; the 0.58 coverage disc still reaches the edge)
   headland_step: 1.0           # m, pose spacing along the headland
+  give_way: false              # drive off the path of tracked people (GiveWay); off: the unmapped box of `obstacle` was taken for a walker and the escape left the area by 0.56 m; with it on, `dynamic` had 1-3 collisions instead of 26
   planner_timeout: 120.0       # s (wall), a /plan_coverage call taking longer fails
   server_timeout: 10.0         # s (wall), wait this long for the navigation action server

@@ -59,6 +59,9 @@ class MissionConfig:
     headland_offset: float = 0.50           # m, from the area edge (inscribed 0.42 + margin; the
     #   coverage disc, 0.58, still reaches the edge)
     headland_step: float = 1.0              # m, pose spacing along the headland
+    give_way: bool = False                  # GiveWay (coordinator.give_way) drives the robot off the
+    #   path of tracked people; off by default: round the unmapped box of `obstacle` the box was
+    #   taken for a walker and the escape left the area by 0.56 m (dynamic: 26 -> 1 collision)
     planner_timeout: float = 120.0          # s (wall), a /plan_coverage call taking longer fails
     server_timeout: float = 10.0            # s (wall), wait for the navigation server
 
