@@ -79,13 +79,14 @@ class FakeWorld:
     ``fail(pose, attempt) -> bool`` scripts goals the navigation aborts at once;
     ``stuck(pose) -> bool`` goals it never reaches (the robot stays put);
     ``parked``: bool grid of cells a parked machine keeps from being covered;
+    ``unmapped``: bool grid of obstacles the map lacks (``obstacles()`` reports them);
     ``actors``: walking people (``coverage_nav.world.Actor``); ``moving_obstacles()``
     reports them as a tracker would, ``collisions`` counts new contacts with the
     0.80 x 0.84 m footprint; ``nudge(v, w)`` drives the robot directly (0.5 s watchdog),
     only when ``drivable`` (default: when there are actors)."""
 
     def __init__(self, grid: GridMap, area=AREA, start=(0.5, 0.5, 0.0), speed=1.0,
-                 fail=None, stuck=None, parked=None, actors=(), drivable=None):
+                 fail=None, stuck=None, parked=None, actors=(), drivable=None, unmapped=None):
         self.grid = grid
         mask = rasterize_polygon(grid, area) & grid.free_mask()
         self.coverage = CoverageGrid(grid, mask, CoverageFootprint(radius=0.58))
@@ -96,6 +97,7 @@ class FakeWorld:
         self.sent, self.cancels, self.attempts = [], 0, {}
         self.server_up, self.lost = True, False
         self.parked = parked
+        self.unmapped = unmapped            # bool grid: obstacles the costmap sees, the map lacks
         self.actors, self.t = list(actors), 0.0
         self.collisions, self.collision_log, self._contact = 0, [], False
         self.cmd, self.cmd_t, self.nudges = (0.0, 0.0), -1.0, 0
@@ -135,7 +137,7 @@ class FakeWorld:
         return self.coverage.covered.astype(bool)
 
     def obstacles(self):
-        return None
+        return self.unmapped
 
     def nudge(self, v: float, w: float) -> None:
         self.cmd, self.cmd_t = (float(v), float(w)), self.t

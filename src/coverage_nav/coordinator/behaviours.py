@@ -24,7 +24,7 @@ import numpy as np
 import py_trees
 from py_trees.common import Status
 
-from coverage_nav.coordinator import edges, gaps
+from coverage_nav.coordinator import clearance, edges, gaps
 from coverage_nav.coordinator.mission import MissionError, MissionState, check_goal
 
 NAV_ACTIVE, NAV_SUCCEEDED, NAV_FAILED, NAV_LOST = "active", "succeeded", "failed", "lost"
@@ -220,6 +220,34 @@ class PoseCovered(MissionBehaviour):
         return Status.FAILURE
 
 
+class ClearOfObstacles(MissionBehaviour):
+    """Checks the current pose against what blocks the robot now (the map and the
+    costmap's obstacles the map lacks, ``coordinator.clearance``): a pose too near one is
+    moved off it (the turn room where the robot turns in place, ``obstacle_clearance``
+    elsewhere); FAILURE when it cannot be (inside an unmapped box, under a person): the
+    retry waits for a moving obstacle, then the pose is skipped. Without this, move_base
+    spends a minute of recoveries on each such pose."""
+
+    def update(self) -> Status:
+        m, c = self.mission, self.mission.config
+        if c.obstacle_clearance <= 0:
+            return Status.SUCCESS
+        m.blocked = clearance.blocked_cells(m.grid, self.world.obstacles())
+        pose = m.poses[m.pose_index]
+        need = m.clearance_needed(m.pose_index)
+        moved = clearance.clear_pose(pose, m.blocked, m.grid, need, c.clear_shift)
+        if moved is not None and not np.allclose(moved[:2], pose[:2]):
+            # Pushed off an obstacle, the pose must not end in the virtual walls instead.
+            edge_now, _ = m.edge_distance(moved[:2])
+            if edge_now < min(need, m.edge_distance(pose[:2])[0]) - 1e-6:
+                moved = None
+        if moved is None:
+            m.log(f"pose {m.pose_index} at ({pose[0]:.2f}, {pose[1]:.2f}): blocked by an obstacle")
+            return Status.FAILURE
+        m.poses[m.pose_index] = moved
+        return Status.SUCCESS
+
+
 class DrivePose(MissionBehaviour):
     """Drives to the current pose. A pose on a straight run counts as reached once the
     robot is within ``pass_distance`` (the next goal then preempts this one without a
@@ -248,8 +276,19 @@ class DrivePose(MissionBehaviour):
             # on the way still count as each is passed.
             goal = m.run_end(m.pose_index, robot)
         self._send(goal)
-        self.sent_at = m.now()
+        self.sent_at = self.checked_at = m.now()
         self.active = True
+
+    def _became_blocked(self) -> bool:
+        """An obstacle seen on the way now sits on the pose (checked once a second, with
+        a little slack so that costmap noise does not undo ClearOfObstacles' push)."""
+        m, c = self.mission, self.mission.config
+        if c.obstacle_clearance <= 0 or m.now() - self.checked_at < 1.0:
+            return False
+        self.checked_at = m.now()
+        m.blocked = clearance.blocked_cells(m.grid, self.world.obstacles())
+        need = m.clearance_needed(m.pose_index) - 0.05
+        return not clearance.is_clear(self.pose[:2], m.blocked, m.grid, need)
 
     def _send(self, goal) -> None:
         m = self.mission
@@ -293,6 +332,9 @@ class DrivePose(MissionBehaviour):
             return Status.FAILURE
         if m.now() - self.sent_at > m.config.pose_timeout:
             m.log(f"pose {m.pose_index}: not reached in {m.config.pose_timeout:.0f} s")
+            return Status.FAILURE
+        if self._became_blocked():
+            m.log(f"pose {m.pose_index}: an obstacle appeared on it")
             return Status.FAILURE
         return Status.RUNNING
 

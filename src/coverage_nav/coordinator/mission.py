@@ -9,6 +9,7 @@ from dataclasses import dataclass, field, fields
 import numpy as np
 import yaml
 
+from coverage_nav.coordinator.clearance import is_clear
 from coverage_nav.coordinator.subareas import split_area
 from coverage_nav.geometry import PolygonError, rasterize_polygon, validate_polygon
 from coverage_nav.gridmap import GridMap
@@ -59,6 +60,10 @@ class MissionConfig:
     headland_offset: float = 0.50           # m, from the area edge (inscribed 0.42 + margin; the
     #   coverage disc, 0.58, still reaches the edge)
     headland_step: float = 1.0              # m, pose spacing along the headland
+    obstacle_clearance: float = 0.46        # m, a pose the robot drives on is moved at least this
+    #   far from obstacles (map and costmap: coordinator.clearance) before it is sent; a pose where
+    #   it turns in place, turn_clearance; 0: off (move_base then spends a minute on each)
+    clear_shift: float = 0.5                # m, at most this far; a pose that needs more is blocked
     give_way: bool = False                  # GiveWay (coordinator.give_way) drives the robot off the
     #   path of tracked people; off by default: round the unmapped box of `obstacle` the box was
     #   taken for a walker and the escape left the area by 0.56 m (dynamic: 26 -> 1 collision)
@@ -159,6 +164,8 @@ class MissionState:
     _driven_key: tuple | None = None
     headland_done: set = field(default_factory=set)   # sub-areas whose headland was planned
     _free_distance: np.ndarray | None = None      # m, map cell -> nearest non-free cell (lazy)
+    blocked: np.ndarray | None = None             # bool, cells blocked when last looked at
+    #   (map and costmap obstacles, coordinator.clearance); runs end before a blocked pose
 
     def now(self) -> float:
         return float(self.clock()) if self.clock else 0.0
@@ -208,6 +215,14 @@ class MissionState:
         self.corners = corner_flags(self.poses, self.config.corner_angle)
         self.pose_index = 0
 
+    def clearance_needed(self, index: int) -> float:
+        """m the robot needs between pose ``index`` and any obstacle: room to turn in
+        place at a corner, room to drive by elsewhere."""
+        c = self.config
+        if self.corners[index] and c.turn_clearance > 0:
+            return max(c.turn_clearance, c.obstacle_clearance)
+        return c.obstacle_clearance
+
     def edge_distance(self, xy) -> tuple:
         """(distance from ``xy`` to the area's boundary, unit inward normal of the nearest
         edge); (inf, (0, 0)) for a degenerate area."""
@@ -236,7 +251,7 @@ class MissionState:
                 or math.hypot(pose[0] - robot[0], pose[1] - robot[1]) > self.config.approach_distance):
             return pose
         j = index
-        while j + 1 < len(self.poses) and not self.corners[j]:
+        while j + 1 < len(self.poses) and not self.corners[j] and self._clear(j + 1):
             if j > index:
                 a = self.poses[j, :2] - self.poses[j - 1, :2]
                 b = self.poses[j + 1, :2] - self.poses[j, :2]
@@ -245,6 +260,13 @@ class MissionState:
                     break
             j += 1
         return self.poses[j]
+
+    def _clear(self, index: int) -> bool:
+        """Pose ``index`` is not blocked by what was last seen (a run's goal stops short of
+        an obstacle found on it: move_base would find no plan to a goal inside it)."""
+        if self.blocked is None or self.config.obstacle_clearance <= 0:
+            return True
+        return is_clear(self.poses[index, :2], self.blocked, self.grid, self.clearance_needed(index) - 0.05)
 
     def _run_frame(self, index: int, robot):
         """(along, lateral) of ``robot`` in the frame of the straight run that pose

@@ -16,7 +16,8 @@ function so that the node ticks it, the tests tick it and ``--render`` prints it
                        cancelled, robot off the person's path, waiting until it has passed
       AllPosesDone?
       loop over VisitPose:
-        ReachOrSkip (selector): PoseCovered? | DrivePose | (BlockedWait -> Unstick -> DrivePose) | SkipPose
+        ReachOrSkip (selector): PoseCovered? | (ClearOfObstacles -> DrivePose)
+                                | (BlockedWait -> Unstick -> ClearOfObstacles -> DrivePose) | SkipPose
         then NextPose
 
     PlanWatching (parallel, done when PlanCoverage is): PlanCoverage || GiveWay (never fails)
@@ -45,10 +46,13 @@ from coverage_nav.coordinator.mission import MissionState
 def _drive_plan(leaf) -> py_trees.behaviour.Behaviour:
     reach_or_skip = Selector("ReachOrSkip", memory=True, children=[
         leaf(b.PoseCovered, "PoseCovered?"),
-        leaf(b.DrivePose, "DrivePose"),
+        Sequence("DriveIfClear", memory=True, children=[
+            leaf(b.ClearOfObstacles, "ClearOfObstacles"),
+            leaf(b.DrivePose, "DrivePose")]),
         Sequence("RetryWhenBlocked", memory=True, children=[
             leaf(b.BlockedWait, "BlockedWait"),
             leaf(b.Unstick, "Unstick"),
+            leaf(b.ClearOfObstacles, "ClearOfObstaclesAgain"),
             leaf(b.DrivePose, "DrivePoseAgain")]),
         leaf(b.SkipPose, "SkipPose")])
     visit = Sequence("VisitPose", memory=True, children=[reach_or_skip, leaf(b.NextPose, "NextPose")])

@@ -1,0 +1,82 @@
+"""Poses kept clear of obstacles: the map's and those the map lacks (the costmap's, an
+unmapped box, a parked machine).
+
+A plan is made over what was known when it was made; an obstacle found later sits on
+some of its poses or beside them. Sent such a pose, move_base tries for a minute (its
+oscillation timeout and four recoveries) before it gives up. Instead, before a pose is
+driven to, it is checked against the cells blocked now: a pose nearer an obstacle than
+the robot needs (``need``: the turn room of a pose where it turns in place, less where it
+drives on) is pushed straight away from the nearest blocked cell, like ``keep_turn_room``
+pushes turn poses off the area's edges; a pose that cannot be pushed clear within
+``max_shift`` (it is inside the obstacle) is reported blocked and is not sent.
+
+ROS-free: a bool grid of blocked cells (``GridMap`` geometry) in, poses out.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+
+def nearest_blocked(xy, blocked: np.ndarray, grid, radius: float):
+    """(distance in m, (x, y) of the nearest blocked cell's centre) among the cells within
+    ``radius`` of ``xy``; (inf, None) when there is none. Cells off the grid count as
+    blocked (the robot has no map there)."""
+    x, y = float(xy[0]), float(xy[1])
+    res = grid.resolution
+    ix, iy = grid.world_to_cell(x, y)
+    r = int(math.ceil(radius / res)) + 1
+    x0, x1, y0, y1 = int(ix) - r, int(ix) + r + 1, int(iy) - r, int(iy) + r + 1
+    h, w = blocked.shape
+    window = np.ones((y1 - y0, x1 - x0), bool)            # off the grid: blocked
+    sx0, sx1, sy0, sy1 = max(x0, 0), min(x1, w), max(y0, 0), min(y1, h)
+    if sx0 < sx1 and sy0 < sy1:
+        window[sy0 - y0:sy1 - y0, sx0 - x0:sx1 - x0] = blocked[sy0:sy1, sx0:sx1]
+    rows, cols = np.nonzero(window)
+    if len(rows) == 0:
+        return math.inf, None
+    cx, cy = grid.cell_to_world(cols + x0, rows + y0)
+    d = np.hypot(cx - x, cy - y)
+    k = int(np.argmin(d))
+    if d[k] > radius:
+        return math.inf, None
+    return float(d[k]), (float(cx[k]), float(cy[k]))
+
+
+def clear_pose(pose, blocked: np.ndarray, grid, need: float, max_shift: float,
+               iterations: int = 4):
+    """``pose`` (x, y, yaw) moved until no blocked cell is nearer than ``need`` (m); its
+    heading kept. None when that takes more than ``max_shift`` (or does not converge: a
+    pose in a gap narrower than 2 ``need``). A cell's centre is half a cell from its edge,
+    which the test allows for."""
+    pose = np.asarray(pose, float).reshape(3).copy()
+    start = pose[:2].copy()
+    need_c = need + 0.5 * grid.resolution
+    for _ in range(iterations):
+        dist, cell = nearest_blocked(pose[:2], blocked, grid, need_c)
+        if cell is None:
+            return pose if math.hypot(*(pose[:2] - start)) <= max_shift else None
+        away = pose[:2] - np.asarray(cell)
+        norm = math.hypot(*away)
+        if norm < 1e-9:
+            return None                                    # on the blocked cell itself
+        pose[:2] += (need_c - dist + 1e-3) * away / norm
+        if math.hypot(*(pose[:2] - start)) > max_shift:
+            return None
+    dist, _ = nearest_blocked(pose[:2], blocked, grid, need_c)
+    return pose if math.isinf(dist) else None
+
+
+def is_clear(xy, blocked: np.ndarray, grid, need: float) -> bool:
+    """No blocked cell nearer than ``need`` to ``xy``."""
+    return math.isinf(nearest_blocked(xy, blocked, grid, need + 0.5 * grid.resolution)[0])
+
+
+def blocked_cells(grid, obstacles: np.ndarray | None) -> np.ndarray:
+    """Cells the robot's body must keep off: not free on the map, or an obstacle the map
+    lacks (``obstacles``, may be None)."""
+    blocked = ~grid.free_mask()
+    if obstacles is not None and obstacles.shape == blocked.shape:
+        blocked |= obstacles
+    return blocked
