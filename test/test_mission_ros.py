@@ -55,3 +55,14 @@ def run_mission(tmp_path, world: str, wall_s: float, subarea_size: float = 0.0) 
 def test_simple_boustrophedon_with_move_base_covers_the_square_inside_its_walls(tmp_path):
     report, summary = run_mission(tmp_path, "simple", MISSION_WALL_S)
     assert report["true_coverage_percent"] >= MIN_TRUE_COVERAGE, summary
+
+
+def test_run_sim_mission_refuses_a_bad_world_file_before_starting_anything(tmp_path):
+    world = tmp_path / "bad.world.yaml"
+    world.write_text("map: nowhere.yaml\nrobot: {start: [1, 1, 0]}\narea: [[0, 0], [4, 0], [4, 4]]\n")
+    proc = subprocess.run([sys.executable, os.path.join(ROOT, "scripts", "run_sim_mission"), "--world",
+                           str(world), "--out", str(tmp_path / "out")], cwd=ROOT, capture_output=True,
+                          text=True, timeout=60)
+    assert proc.returncode != 0
+    assert "bad world" in proc.stderr and "nowhere.yaml" in proc.stderr, proc.stderr
+    assert not (tmp_path / "out" / "report.json").exists()

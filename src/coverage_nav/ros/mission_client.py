@@ -6,6 +6,7 @@ import sys
 import time
 
 import actionlib
+from actionlib.simple_action_client import SimpleGoalState
 import rospy
 from actionlib_msgs.msg import GoalStatus
 
@@ -24,8 +25,11 @@ def progress_line(fb) -> str:
 
 
 def run_goal(area, algorithm: str, navigation: str, subarea_size: float = 0.0,
-             timeout_wall: float = 3600.0, server_wait: float = 60.0, show: bool = True):
-    """Runs one mission; returns (state name, result or None, status text)."""
+             timeout_wall: float = 3600.0, server_wait: float = 60.0, show: bool = True,
+             alive=lambda: True):
+    """Runs one mission; returns (state name, result or None, status text). ``alive()``
+    False (the stack died) ends the wait like the wall-time timeout does; waits are in
+    wall time (sim time stands still when the simulator is gone)."""
     client = actionlib.SimpleActionClient("/coverage_mission", CoverageMissionAction)
     if not client.wait_for_server(rospy.Duration(server_wait)):
         return "NO_SERVER", None, f"no /coverage_mission server within {server_wait:.0f} s"
@@ -42,10 +46,13 @@ def run_goal(area, algorithm: str, navigation: str, subarea_size: float = 0.0,
 
     client.send_goal(goal, feedback_cb=on_feedback)
     end = time.time() + timeout_wall
-    while not client.wait_for_result(rospy.Duration(0.5)):
-        if time.time() > end or rospy.is_shutdown():
+    while client.simple_state != SimpleGoalState.DONE:
+        time.sleep(0.2)
+        if time.time() > end or rospy.is_shutdown() or not alive():
             client.cancel_goal()
-            client.wait_for_result(rospy.Duration(30.0))
+            stop = time.time() + 30.0
+            while client.simple_state != SimpleGoalState.DONE and time.time() < stop and alive():
+                time.sleep(0.2)
             break
     if show and tty:
         sys.stdout.write("\n")
