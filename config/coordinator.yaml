@@ -15,6 +15,10 @@ mission:
   max_replans: 3               # re-plans per sub-area after its first plan
   blocked_wait: 5.0            # s (sim), wait before retrying a pose the navigation refused
   pose_timeout: 60.0           # s (sim), a pose not reached by then fails
+  stall_time: 8.0              # s (sim), a pose whose robot neither moved stall_distance nor turned stall_angle this long fails (move_base's oscillation recoveries took ~57 s per stuck pose); 0: off
+  stall_distance: 0.05         # m
+  stall_angle: 0.15            # rad
+  retry_room: 0.10             # m, a turn pose retried after a failure moves this much farther off the area's edges than turn_clearance (the robot had stopped too near them to turn in place)
   drive_runs: true             # a pass pose's goal is the end of its straight run (the next corner): the robot drives runs at speed
   pass_distance: 0.5           # m, a pose on a straight run counts as reached this near
   line_tolerance: 0.08         # m, a robot farther than this off the run a pass pose starts is steered onto it first (the pose is the goal, reached join_distance near)

@@ -87,3 +87,42 @@ def test_clearance_off_sends_poses_into_the_box():
     root, mission, world, planner, clock = make(world_kw={"unmapped": BOX}, obstacle_clearance=0.0)
     assert run(root, world, clock) == Status.SUCCESS
     assert min(_box_distance(g) for g in world.sent) < 0.1
+
+
+def test_a_robot_that_stops_moving_fails_its_pose_after_stall_time_not_pose_timeout():
+    stuck = lambda g: abs(g[0] - 1.3) < 0.26 and abs(g[1] - 0.3) < 0.1  # noqa: E731
+    root, mission, world, planner, clock = make(world_kw={"stuck": stuck}, pose_timeout=60.0,
+                                                stall_time=3.0, blocked_wait=1.0, max_replans=0)
+    assert run(root, world, clock) == Status.SUCCESS
+    stalls = [t for t, text in mission.events if "no progress in 3 s" in text]
+    assert len(stalls) >= 2 and mission.poses_skipped_failed >= 1
+    assert not any("not reached" in text for _, text in mission.events)
+    # First try and retry, each ended a little after stall_time, plus the wait between.
+    assert stalls[1] - stalls[0] <= 3.0 + 1.0 + 1.5, stalls
+
+
+def test_stall_detection_off_leaves_the_pose_to_its_timeout():
+    stuck = lambda g: abs(g[0] - 1.3) < 0.26 and abs(g[1] - 0.3) < 0.1  # noqa: E731
+    root, mission, world, planner, clock = make(world_kw={"stuck": stuck}, pose_timeout=4.0,
+                                                stall_time=0.0, blocked_wait=1.0, max_replans=0)
+    assert run(root, world, clock) == Status.SUCCESS
+    assert any("not reached in 4 s" in text for _, text in mission.events)
+    assert not any("no progress" in text for _, text in mission.events)
+
+
+def test_a_turn_pose_retried_after_a_failure_gets_retry_room_off_the_edges():
+    # Lanes 0.3 m off the edge; turn room 0.5 moves their ends, and the first try at any
+    # goal fails: each retried turn pose is sent 0.5 + 0.15 m off the edge it was 0.5 from.
+    def fail(pose, attempt):
+        return attempt == 1
+
+    root, mission, world, planner, clock = make(world_kw={"fail": fail}, turn_clearance=0.5,
+                                                retry_room=0.15, max_replans=0, blocked_wait=0.5)
+    assert run(root, world, clock) == Status.SUCCESS
+    edge = lambda p: min(p[0], p[1], 4.0 - p[0], 4.0 - p[1])  # noqa: E731
+    # A retry is the goal sent right after a failed one, at most 0.15 * sqrt(2) from it.
+    pairs = [(a, b) for a, b in zip(world.sent, world.sent[1:])
+             if np.hypot(a[0] - b[0], a[1] - b[1]) <= 0.15 * math.sqrt(2) + 1e-6]
+    turns = [(a, b) for a, b in pairs if abs(edge(a) - 0.5) < 0.01]
+    assert len(turns) >= 4
+    assert all(abs(edge(b) - 0.65) < 0.01 for _, b in turns), turns

@@ -25,7 +25,7 @@ import py_trees
 from py_trees.common import Status
 
 from coverage_nav.coordinator import clearance, edges, gaps
-from coverage_nav.coordinator.mission import MissionError, MissionState, check_goal
+from coverage_nav.coordinator.mission import MissionError, MissionState, check_goal, keep_turn_room
 
 NAV_ACTIVE, NAV_SUCCEEDED, NAV_FAILED, NAV_LOST = "active", "succeeded", "failed", "lost"
 
@@ -220,6 +220,20 @@ class PoseCovered(MissionBehaviour):
         return Status.FAILURE
 
 
+def cleared_pose(m: MissionState, index: int, pose=None):
+    """Pose ``index`` (or ``pose`` in its place) moved clear of ``m.blocked``, not into the
+    virtual walls instead; None when it cannot be."""
+    c = m.config
+    pose = m.poses[index] if pose is None else np.asarray(pose, float)
+    need = m.clearance_needed(index)
+    moved = clearance.clear_pose(pose, m.blocked, m.grid, need, c.clear_shift)
+    if moved is not None and not np.allclose(moved[:2], pose[:2]):
+        edge_now, _ = m.edge_distance(moved[:2])
+        if edge_now < min(need, m.edge_distance(pose[:2])[0]) - 1e-6:
+            return None
+    return moved
+
+
 class ClearOfObstacles(MissionBehaviour):
     """Checks the current pose against what blocks the robot now (the map and the
     costmap's obstacles the map lacks, ``coordinator.clearance``): a pose too near one is
@@ -228,24 +242,32 @@ class ClearOfObstacles(MissionBehaviour):
     retry waits for a moving obstacle, then the pose is skipped. Without this, move_base
     spends a minute of recoveries on each such pose."""
 
+    retry = False
+
     def update(self) -> Status:
         m, c = self.mission, self.mission.config
+        pose = m.poses[m.pose_index]
+        if self.retry and m.corners[m.pose_index] and c.turn_clearance > 0 and c.retry_room > 0:
+            # The first try ended stuck or refused: the robot stops near the pose, often too
+            # near the walls to turn there; the retry's turn pose leaves it more room.
+            pose = keep_turn_room(pose.reshape(1, 3), np.ones(1, bool), m.goal.area,
+                                  c.turn_clearance + c.retry_room)[0]
         if c.obstacle_clearance <= 0:
+            m.poses[m.pose_index] = pose
             return Status.SUCCESS
         m.blocked = clearance.blocked_cells(m.grid, self.world.obstacles())
-        pose = m.poses[m.pose_index]
-        need = m.clearance_needed(m.pose_index)
-        moved = clearance.clear_pose(pose, m.blocked, m.grid, need, c.clear_shift)
-        if moved is not None and not np.allclose(moved[:2], pose[:2]):
-            # Pushed off an obstacle, the pose must not end in the virtual walls instead.
-            edge_now, _ = m.edge_distance(moved[:2])
-            if edge_now < min(need, m.edge_distance(pose[:2])[0]) - 1e-6:
-                moved = None
+        moved = cleared_pose(m, m.pose_index, pose)
         if moved is None:
             m.log(f"pose {m.pose_index} at ({pose[0]:.2f}, {pose[1]:.2f}): blocked by an obstacle")
             return Status.FAILURE
         m.poses[m.pose_index] = moved
         return Status.SUCCESS
+
+
+class ClearOfObstaclesAgain(ClearOfObstacles):
+    """ClearOfObstacles before a retry: a turn pose also gets ``retry_room`` more room."""
+
+    retry = True
 
 
 class DrivePose(MissionBehaviour):
@@ -276,19 +298,47 @@ class DrivePose(MissionBehaviour):
             # on the way still count as each is passed.
             goal = m.run_end(m.pose_index, robot)
         self._send(goal)
-        self.sent_at = self.checked_at = m.now()
+        self.sent_at = self.checked_at = self.moved_at = m.now()
+        self.moved_from = robot
         self.active = True
 
+    def _stalled(self) -> bool:
+        """The robot has neither moved ``stall_distance`` nor turned ``stall_angle`` for
+        ``stall_time``: stuck (a turn the walls leave no room for, a goal behind an
+        obstacle). Failing now spares move_base's minute of oscillation recoveries; the
+        retry drives the robot off the edge and gives a turn more room."""
+        m, c = self.mission, self.mission.config
+        robot = self.world.robot_pose()
+        if c.stall_time <= 0 or robot is None:
+            return False
+        last = self.moved_from
+        if (last is None or math.hypot(robot[0] - last[0], robot[1] - last[1]) >= c.stall_distance
+                or abs(math.remainder(robot[2] - last[2], 2 * math.pi)) >= c.stall_angle):
+            self.moved_from, self.moved_at = robot, m.now()
+            return False
+        return m.now() - self.moved_at > c.stall_time
+
     def _became_blocked(self) -> bool:
-        """An obstacle seen on the way now sits on the pose (checked once a second, with
-        a little slack so that costmap noise does not undo ClearOfObstacles' push)."""
+        """An obstacle seen on the way now sits on the pose and it cannot be moved off it
+        (checked once a second, with a little slack so that costmap noise does not undo
+        ClearOfObstacles' push). A pose that can be moved is, and re-sent when it was the
+        goal: an obstacle's outline grows as the robot sees more of it."""
         m, c = self.mission, self.mission.config
         if c.obstacle_clearance <= 0 or m.now() - self.checked_at < 1.0:
             return False
         self.checked_at = m.now()
         m.blocked = clearance.blocked_cells(m.grid, self.world.obstacles())
         need = m.clearance_needed(m.pose_index) - 0.05
-        return not clearance.is_clear(self.pose[:2], m.blocked, m.grid, need)
+        if clearance.is_clear(self.pose[:2], m.blocked, m.grid, need):
+            return False
+        moved = cleared_pose(m, m.pose_index, self.pose)
+        if moved is None:
+            return True
+        was_goal = m.nav_goal is not None and np.allclose(m.nav_goal, self.pose, atol=1e-6)
+        self.pose = m.poses[m.pose_index] = moved
+        if was_goal:
+            self._send(moved)
+        return False
 
     def _send(self, goal) -> None:
         m = self.mission
@@ -335,6 +385,9 @@ class DrivePose(MissionBehaviour):
             return Status.FAILURE
         if self._became_blocked():
             m.log(f"pose {m.pose_index}: an obstacle appeared on it")
+            return Status.FAILURE
+        if self._stalled():
+            m.log(f"pose {m.pose_index}: no progress in {m.config.stall_time:.0f} s")
             return Status.FAILURE
         return Status.RUNNING
 

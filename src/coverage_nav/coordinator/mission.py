@@ -29,6 +29,12 @@ class MissionConfig:
     max_replans: int = 3                    # plans per sub-area after the first
     blocked_wait: float = 5.0               # s (sim), wait before retrying a pose that failed
     pose_timeout: float = 60.0              # s (sim), a pose not reached by then fails
+    stall_time: float = 8.0                 # s (sim), a pose whose robot neither moved stall_distance
+    #   nor turned stall_angle this long fails (move_base's oscillation recoveries took ~57 s); 0: off
+    stall_distance: float = 0.05            # m
+    stall_angle: float = 0.15               # rad
+    retry_room: float = 0.10                # m, a turn pose retried after a failure is moved this much
+    #   farther off the area's edges than turn_clearance (the robot had stopped too near them to turn)
     drive_runs: bool = True                 # a pass pose's goal is the end of its straight run
     pass_distance: float = 0.5              # m, a pose on a straight run counts once this near
     line_tolerance: float = 0.08            # m, a robot farther than this off the run a pass pose

@@ -52,7 +52,7 @@ def _drive_plan(leaf) -> py_trees.behaviour.Behaviour:
         Sequence("RetryWhenBlocked", memory=True, children=[
             leaf(b.BlockedWait, "BlockedWait"),
             leaf(b.Unstick, "Unstick"),
-            leaf(b.ClearOfObstacles, "ClearOfObstaclesAgain"),
+            leaf(b.ClearOfObstaclesAgain, "ClearOfObstaclesAgain"),
             leaf(b.DrivePose, "DrivePoseAgain")]),
         leaf(b.SkipPose, "SkipPose")])
     visit = Sequence("VisitPose", memory=True, children=[reach_or_skip, leaf(b.NextPose, "NextPose")])
