@@ -41,6 +41,7 @@ mission:
   headland_offset: 0.50        # m, from the area edge (inscribed 0.42 + margin; the 0.58 coverage disc still reaches the edge)
   headland_step: 1.0           # m, pose spacing along the headland
   obstacle_clearance: 0.46     # m, a pose the robot drives on is moved at least this far from obstacles (map and the costmap's unmapped ones) before it is sent; poses where it turns in place: turn_clearance; 0: off (move_base spent ~1 min of recoveries on each pose by an unmapped box)
+  solid_extent: 3.0            # m, unmapped obstacles no wider than this are filled to their convex hull for the planner and the pose checks (the lidar sees a box's near faces only: its inside looked free and got poses)
   clear_shift: 0.5             # m, at most this far; a pose needing more (inside an obstacle) is blocked: blocked_wait, one retry, skipped
   give_way: false              # drive off the path of tracked people (GiveWay); off: the unmapped box of `obstacle` was taken for a walker and the escape left the area by 0.56 m; with it on, `dynamic` had 1-3 collisions instead of 26
   planner_timeout: 120.0       # s (wall), a /plan_coverage call taking longer fails

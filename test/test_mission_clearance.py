@@ -126,3 +126,20 @@ def test_a_turn_pose_retried_after_a_failure_gets_retry_room_off_the_edges():
     turns = [(a, b) for a, b in pairs if abs(edge(a) - 0.5) < 0.01]
     assert len(turns) >= 4
     assert all(abs(edge(b) - 0.65) < 0.01 for _, b in turns), turns
+
+
+def test_a_box_seen_from_one_corner_is_filled_and_large_or_open_groups_are_not():
+    grid = free_grid()
+    box = patch(2.0, 2.0, half=0.5)
+    faces = box & ~patch(2.0, 2.0, half=0.45)                   # its outline, 1 cell thick
+    xs, ys = grid.cell_to_world(*np.meshgrid(np.arange(grid.width), np.arange(grid.height)))
+    seen = faces & ((xs < 1.55) | (ys < 1.55))                  # the two faces a robot at (0, 0) sees
+    solid = clearance.solid_obstacles(seen, grid, max_extent=3.0)
+    # The hull of the L is the triangle under the diagonal: the box's middle is blocked now.
+    i, j = grid.world_to_cell(1.8, 1.8)
+    assert not seen[j, i] and solid[j, i]
+    assert solid.sum() >= 0.45 * box.sum() and not (solid & ~box).any()
+    # A 4.2 m wall the map lacks (wider than max_extent) stays a line.
+    wall = (np.abs(ys - 3.5) < 0.03) & (xs > 0.0) & (xs < 4.2)
+    assert (clearance.solid_obstacles(wall | seen, grid, 3.0) & ~box).sum() == wall.sum()
+    assert clearance.solid_obstacles(None, grid) is None

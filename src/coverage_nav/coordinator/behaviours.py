@@ -100,9 +100,12 @@ class ComputeTarget(MissionBehaviour):
         region = m.subarea_masks[m.subarea_index]
         covered = self.world.covered()
         covered = np.zeros_like(region) if covered is None else covered
-        # Obstacles the map lacks stay in the target: the planner gets them in its map
-        # and leaves out what it cannot reach, which is what ends the re-planning.
+        # Cells under obstacles the map lacks (filled: a box's inside too) leave the target;
+        # the planner gets them in its map and leaves out what it cannot reach beside them.
         excluded = m.failures >= c.exclude_after_failures
+        solid = m.solid_obstacles(self.world.obstacles())
+        if solid is not None and solid.shape == excluded.shape:
+            excluded = excluded | solid
         todo = gaps.uncovered(region, covered, excluded)
         rc_px = c.coverage_radius / m.grid.resolution
         target = gaps.grow_gaps(todo, m.area_mask & ~excluded, 2.0 * rc_px, c.min_gap_cells)
@@ -148,7 +151,7 @@ class PlanCoverage(MissionBehaviour):
         m = self.mission
         m.state = "planning"
         pose = self.world.robot_pose() or (0.0, 0.0, 0.0)
-        self.future = self.planner.request(m.target, pose, self.world.obstacles())
+        self.future = self.planner.request(m.target, pose, m.solid_obstacles(self.world.obstacles()))
         self.sent_at = m.now()
 
     def update(self) -> Status:
@@ -255,7 +258,7 @@ class ClearOfObstacles(MissionBehaviour):
         if c.obstacle_clearance <= 0:
             m.poses[m.pose_index] = pose
             return Status.SUCCESS
-        m.blocked = clearance.blocked_cells(m.grid, self.world.obstacles())
+        m.blocked = clearance.blocked_cells(m.grid, m.solid_obstacles(self.world.obstacles()))
         moved = cleared_pose(m, m.pose_index, pose)
         if moved is None:
             m.log(f"pose {m.pose_index} at ({pose[0]:.2f}, {pose[1]:.2f}): blocked by an obstacle")
@@ -327,7 +330,7 @@ class DrivePose(MissionBehaviour):
         if c.obstacle_clearance <= 0 or m.now() - self.checked_at < 1.0:
             return False
         self.checked_at = m.now()
-        m.blocked = clearance.blocked_cells(m.grid, self.world.obstacles())
+        m.blocked = clearance.blocked_cells(m.grid, m.solid_obstacles(self.world.obstacles()))
         need = m.clearance_needed(m.pose_index) - 0.05
         if clearance.is_clear(self.pose[:2], m.blocked, m.grid, need):
             return False

@@ -73,9 +73,39 @@ def is_clear(xy, blocked: np.ndarray, grid, need: float) -> bool:
     return math.isinf(nearest_blocked(xy, blocked, grid, need + 0.5 * grid.resolution)[0])
 
 
+def solid_obstacles(obstacles: np.ndarray | None, grid, max_extent: float = 3.0):
+    """``obstacles`` (the costmap's cells the map lacks) with each compact object filled:
+    a lidar marks only the faces it sees, so an unmapped box seen from one corner is an
+    L of cells whose inside looks free, and a planner puts poses there. Each 8-connected
+    group of cells (gaps of a cell bridged) no wider than ``max_extent`` m becomes its
+    convex hull; larger groups (a wall the map lacks, the virtual walls' outside) stay as
+    they are. None stays None."""
+    if obstacles is None or not obstacles.any():
+        return obstacles
+    import cv2
+    from scipy import ndimage
+    bridged = cv2.dilate(obstacles.astype(np.uint8), np.ones((3, 3), np.uint8)).astype(bool)
+    labels, n = ndimage.label(bridged, structure=np.ones((3, 3)))
+    out = obstacles.copy()
+    limit = max_extent / grid.resolution
+    filled = np.zeros(obstacles.shape, np.uint8)
+    for k, box in enumerate(ndimage.find_objects(labels), start=1):
+        if box is None:
+            continue
+        rows, cols = box
+        if rows.stop - rows.start > limit or cols.stop - cols.start > limit:
+            continue
+        ys, xs = np.nonzero((labels[box] == k) & obstacles[box])
+        if len(xs) < 3:
+            continue
+        hull = cv2.convexHull(np.c_[xs + cols.start, ys + rows.start].astype(np.int32))
+        cv2.fillConvexPoly(filled, hull, 1)
+    return out | filled.astype(bool)
+
+
 def blocked_cells(grid, obstacles: np.ndarray | None) -> np.ndarray:
     """Cells the robot's body must keep off: not free on the map, or an obstacle the map
-    lacks (``obstacles``, may be None)."""
+    lacks (``obstacles``, may be None; pass them through ``solid_obstacles`` first)."""
     blocked = ~grid.free_mask()
     if obstacles is not None and obstacles.shape == blocked.shape:
         blocked |= obstacles

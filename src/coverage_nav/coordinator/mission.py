@@ -9,7 +9,7 @@ from dataclasses import dataclass, field, fields
 import numpy as np
 import yaml
 
-from coverage_nav.coordinator.clearance import is_clear
+from coverage_nav.coordinator.clearance import is_clear, solid_obstacles
 from coverage_nav.coordinator.subareas import split_area
 from coverage_nav.geometry import PolygonError, rasterize_polygon, validate_polygon
 from coverage_nav.gridmap import GridMap
@@ -69,6 +69,8 @@ class MissionConfig:
     obstacle_clearance: float = 0.46        # m, a pose the robot drives on is moved at least this
     #   far from obstacles (map and costmap: coordinator.clearance) before it is sent; a pose where
     #   it turns in place, turn_clearance; 0: off (move_base then spends a minute on each)
+    solid_extent: float = 3.0               # m, unmapped obstacles no wider than this are filled to
+    #   their convex hull (the lidar sees a box's near faces only; its inside looked free)
     clear_shift: float = 0.5                # m, at most this far; a pose that needs more is blocked
     give_way: bool = False                  # GiveWay (coordinator.give_way) drives the robot off the
     #   path of tracked people; off by default: round the unmapped box of `obstacle` the box was
@@ -220,6 +222,11 @@ class MissionState:
         self.poses = np.asarray(poses, float).reshape(-1, 3)
         self.corners = corner_flags(self.poses, self.config.corner_angle)
         self.pose_index = 0
+
+    def solid_obstacles(self, obstacles):
+        """The costmap's unmapped obstacles with compact objects filled
+        (``clearance.solid_obstacles``): what the planner and the pose checks get."""
+        return solid_obstacles(obstacles, self.grid, self.config.solid_extent)
 
     def clearance_needed(self, index: int) -> float:
         """m the robot needs between pose ``index`` and any obstacle: room to turn in
