@@ -143,3 +143,28 @@ def test_a_box_seen_from_one_corner_is_filled_and_large_or_open_groups_are_not()
     wall = (np.abs(ys - 3.5) < 0.03) & (xs > 0.0) & (xs < 4.2)
     assert (clearance.solid_obstacles(wall | seen, grid, 3.0) & ~box).sum() == wall.sum()
     assert clearance.solid_obstacles(None, grid) is None
+
+
+def test_a_pose_blocked_by_an_obstacle_seen_for_blocked_wait_is_skipped_without_waiting():
+    from coverage_nav.coordinator import behaviours as b
+    root, mission, world, planner, clock = make(world_kw={"unmapped": BOX}, blocked_wait=3.0)
+    mission.area_mask = np.ones(mission.grid.data.shape, bool)
+    mission.set_plan(np.array([[2.0, 2.0, 0.0], [0.6, 0.6, 0.0]]))
+    check = b.ClearOfObstacles("c", mission, world=world)
+    wait = b.BlockedWait("w", mission, world=world)
+
+    def tick(leaf):
+        leaf.tick_once()
+        return leaf.status
+
+    # Just seen (a person stepping in, as far as the robot knows): blocked, then waited for.
+    assert tick(check) == Status.FAILURE and not mission.static_block
+    assert tick(wait) == Status.RUNNING
+    # Still there blocked_wait later: not worth waiting for.
+    clock.t = 3.5
+    assert tick(check) == Status.FAILURE and mission.static_block
+    wait.stop(Status.INVALID)
+    assert tick(wait) == Status.FAILURE
+    # A pose clear of it is driven as before.
+    mission.pose_index = 1
+    assert tick(check) == Status.SUCCESS and not mission.static_block

@@ -258,10 +258,12 @@ class ClearOfObstacles(MissionBehaviour):
         if c.obstacle_clearance <= 0:
             m.poses[m.pose_index] = pose
             return Status.SUCCESS
-        m.blocked = clearance.blocked_cells(m.grid, m.solid_obstacles(self.world.obstacles()))
+        m.note_blocked(clearance.blocked_cells(m.grid, m.solid_obstacles(self.world.obstacles())))
         moved = cleared_pose(m, m.pose_index, pose)
+        m.static_block = moved is None and m.blocked_for_long(pose[:2], m.clearance_needed(m.pose_index) + 0.05)
         if moved is None:
-            m.log(f"pose {m.pose_index} at ({pose[0]:.2f}, {pose[1]:.2f}): blocked by an obstacle")
+            kind = "an obstacle there for a while: skipped" if m.static_block else "an obstacle"
+            m.log(f"pose {m.pose_index} at ({pose[0]:.2f}, {pose[1]:.2f}): blocked by {kind}")
             return Status.FAILURE
         m.poses[m.pose_index] = moved
         return Status.SUCCESS
@@ -330,7 +332,7 @@ class DrivePose(MissionBehaviour):
         if c.obstacle_clearance <= 0 or m.now() - self.checked_at < 1.0:
             return False
         self.checked_at = m.now()
-        m.blocked = clearance.blocked_cells(m.grid, m.solid_obstacles(self.world.obstacles()))
+        m.note_blocked(clearance.blocked_cells(m.grid, m.solid_obstacles(self.world.obstacles())))
         need = m.clearance_needed(m.pose_index) - 0.05
         if clearance.is_clear(self.pose[:2], m.blocked, m.grid, need):
             return False
@@ -406,7 +408,8 @@ class DrivePose(MissionBehaviour):
 
 
 class BlockedWait(MissionBehaviour):
-    """Waits ``blocked_wait`` s (a person or machine may move off the pose)."""
+    """Waits ``blocked_wait`` s (a person or machine may move off the pose); FAILURE at
+    once (the pose is skipped) when what blocks it has been there that long already."""
 
     def initialise(self) -> None:
         self.mission.state = "waiting"
@@ -414,6 +417,9 @@ class BlockedWait(MissionBehaviour):
 
     def update(self) -> Status:
         m = self.mission
+        if m.static_block:
+            m.static_block = False
+            return Status.FAILURE
         return Status.SUCCESS if m.now() - self.since >= m.config.blocked_wait else Status.RUNNING
 
 

@@ -9,7 +9,7 @@ from dataclasses import dataclass, field, fields
 import numpy as np
 import yaml
 
-from coverage_nav.coordinator.clearance import is_clear, solid_obstacles
+from coverage_nav.coordinator.clearance import is_clear, nearest_blocked, solid_obstacles
 from coverage_nav.coordinator.subareas import split_area
 from coverage_nav.geometry import PolygonError, rasterize_polygon, validate_polygon
 from coverage_nav.gridmap import GridMap
@@ -174,6 +174,9 @@ class MissionState:
     _free_distance: np.ndarray | None = None      # m, map cell -> nearest non-free cell (lazy)
     blocked: np.ndarray | None = None             # bool, cells blocked when last looked at
     #   (map and costmap obstacles, coordinator.clearance); runs end before a blocked pose
+    blocked_since: np.ndarray | None = None       # s, since when each blocked cell has been
+    static_block: bool = False                    # the current pose is blocked by cells blocked
+    #   for blocked_wait already (a box, not a passer-by): skipped without the wait
 
     def now(self) -> float:
         return float(self.clock()) if self.clock else 0.0
@@ -222,6 +225,28 @@ class MissionState:
         self.poses = np.asarray(poses, float).reshape(-1, 3)
         self.corners = corner_flags(self.poses, self.config.corner_angle)
         self.pose_index = 0
+
+    def note_blocked(self, blocked: np.ndarray) -> None:
+        """The cells blocked now; keeps since when each has been blocked."""
+        now = self.now()
+        if self.blocked_since is None or self.blocked_since.shape != blocked.shape:
+            self.blocked_since = np.where(blocked, now, np.inf).astype(np.float32)
+        else:
+            self.blocked_since = np.where(blocked, np.minimum(self.blocked_since, now), np.inf).astype(np.float32)
+        self.blocked = blocked
+
+    def blocked_for_long(self, xy, radius: float) -> bool:
+        """The nearest blocked cell within ``radius`` of ``xy`` has been blocked for
+        ``blocked_wait`` or longer (waiting for it to move is pointless)."""
+        if self.blocked is None or self.blocked_since is None:
+            return False
+        _, cell = nearest_blocked(xy, self.blocked, self.grid, radius)
+        if cell is None:
+            return False
+        ix, iy = self.grid.world_to_cell(*cell)
+        if not self.grid.in_bounds(ix, iy):
+            return True                                 # off the map: never moves
+        return self.now() - float(self.blocked_since[iy, ix]) >= self.config.blocked_wait
 
     def solid_obstacles(self, obstacles):
         """The costmap's unmapped obstacles with compact objects filled
