@@ -97,8 +97,8 @@ def test_a_robot_that_stops_moving_fails_its_pose_after_stall_time_not_pose_time
     stalls = [t for t, text in mission.events if "no progress in 3 s" in text]
     assert len(stalls) >= 2 and mission.poses_skipped_failed >= 1
     assert not any("not reached" in text for _, text in mission.events)
-    # First try and retry, each ended a little after stall_time, plus the wait between.
-    assert stalls[1] - stalls[0] <= 3.0 + 1.0 + 1.5, stalls
+    # First try and retry, each ended a little after stall_time, no blocked_wait between.
+    assert 3.0 <= stalls[1] - stalls[0] <= 3.0 + 0.5, stalls
 
 
 def test_stall_detection_off_leaves_the_pose_to_its_timeout():

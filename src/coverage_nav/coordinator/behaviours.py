@@ -393,6 +393,7 @@ class DrivePose(MissionBehaviour):
             return Status.FAILURE
         if self._stalled():
             m.log(f"pose {m.pose_index}: no progress in {m.config.stall_time:.0f} s")
+            m.retry_now = True          # it stood still that long already: no blocked_wait
             return Status.FAILURE
         return Status.RUNNING
 
@@ -409,7 +410,8 @@ class DrivePose(MissionBehaviour):
 
 class BlockedWait(MissionBehaviour):
     """Waits ``blocked_wait`` s (a person or machine may move off the pose); FAILURE at
-    once (the pose is skipped) when what blocks it has been there that long already."""
+    once (the pose is skipped) when what blocks it has been there that long already,
+    SUCCESS at once after a stall (the robot stood still for stall_time already)."""
 
     def initialise(self) -> None:
         self.mission.state = "waiting"
@@ -420,6 +422,9 @@ class BlockedWait(MissionBehaviour):
         if m.static_block:
             m.static_block = False
             return Status.FAILURE
+        if m.retry_now:
+            m.retry_now = False
+            return Status.SUCCESS
         return Status.SUCCESS if m.now() - self.since >= m.config.blocked_wait else Status.RUNNING
 
 

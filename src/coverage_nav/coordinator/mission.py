@@ -175,6 +175,7 @@ class MissionState:
     blocked: np.ndarray | None = None             # bool, cells blocked when last looked at
     #   (map and costmap obstacles, coordinator.clearance); runs end before a blocked pose
     blocked_since: np.ndarray | None = None       # s, since when each blocked cell has been
+    retry_now: bool = False                       # the last try stalled: retry without the wait
     static_block: bool = False                    # the current pose is blocked by cells blocked
     #   for blocked_wait already (a box, not a passer-by): skipped without the wait
 
