@@ -36,6 +36,7 @@ mission:
   rejoin_distance: 0.8         # m, a lane whose end turn moved off the edge goes back to the planned line this far from the turn (a lane along a wall stays on it)
   approach_angle: 0.4          # rad, a nearer pose at the edge gets the stop too when the way to it heads into the edge more steeply than this
   turn_clearance: 0.66         # m, poses where the robot turns in place move this far from the area edge (circumscribed 0.58 + padding + cells); 0: off
+  corner_turn_clearance: 0.74  # m, the same in a corner of the area (two edges): arriving along one wall the robot stops a few cm short of the pose's offset from the other; at 0.66 it could not turn there (stalls up to 100 s); 0: as turn_clearance
   coverage_radius: 0.58        # m, r_c (config/robot.yaml)
   headland: true               # each sub-area first drives its piece of the area's outline, headland_offset inside it; the planner gets the rest
   headland_offset: 0.50        # m, from the area edge (inscribed 0.42 + margin; the 0.58 coverage disc still reaches the edge)

@@ -161,6 +161,15 @@ def test_turn_room_moves_corner_poses_off_the_walls_only():
     # Clockwise polygons and clearance 0 too.
     assert np.allclose(keep_turn_room(poses, corners, area[::-1], 0.68), out)
     assert np.allclose(keep_turn_room(poses, corners, area, 0.0), poses)
+    # corner_clearance: more room in the area's corners only (two walls to turn between).
+    roomy = keep_turn_room(poses, corners, area, 0.68, corner_clearance=0.8)
+    assert np.allclose(roomy[0, :2], [0.8, 0.8]) and np.allclose(roomy[2, :2], [9.2, 0.8])
+    assert np.allclose(roomy[3, :2], [9.32, 1.35])                           # one wall: 0.68
+    # Two nearly collinear edges (a wall bending by 20 degrees) are not a corner.
+    bent = [[0.0, 0.0], [5.0, 0.0], [10.0, 10 * np.tan(np.radians(20)) - 5 * np.tan(np.radians(20))],
+            [10.0, 10.0], [0.0, 10.0]]
+    one = keep_turn_room(np.array([[5.0, 0.3, 0.0]]), np.ones(1, bool), bent, 0.68, corner_clearance=0.8)
+    assert one[0, 1] < 0.75
 
 
 def test_a_pose_at_the_edge_reached_from_afar_is_approached_off_the_edge():

@@ -254,7 +254,7 @@ class ClearOfObstacles(MissionBehaviour):
             # The first try ended stuck or refused: the robot stops near the pose, often too
             # near the walls to turn there; the retry's turn pose leaves it more room.
             pose = keep_turn_room(pose.reshape(1, 3), np.ones(1, bool), m.goal.area,
-                                  c.turn_clearance + c.retry_room)[0]
+                                  c.turn_clearance + c.retry_room, c.corner_turn_clearance + c.retry_room)[0]
         if c.obstacle_clearance <= 0:
             m.poses[m.pose_index] = pose
             return Status.SUCCESS

@@ -60,6 +60,9 @@ class MissionConfig:
     #   the way to it heads into the edge more steeply than this
     turn_clearance: float = 0.66            # m, poses where the robot turns in place are moved
     #   at least this far from the area edge (circumscribed 0.58 + padding + cells); 0: off
+    corner_turn_clearance: float = 0.74     # m, the same in a corner of the area (two edges):
+    #   arriving along one wall the robot stops a few cm short of the pose's offset from the
+    #   other, and a 0.66 m corner left it unable to turn (stalled up to 100 s); 0: as turn_clearance
     coverage_radius: float = 0.58           # m, r_c (DESIGN §4)
     headland: bool = True                   # each sub-area first drives its piece of the area's
     #   outline, headland_offset inside it (coordinator.edges); the planner gets the rest
@@ -365,7 +368,8 @@ class MissionState:
         pose = np.asarray(pose, float).reshape(3)
         way = pose[:2] - np.asarray(robot[:2], float)
         far = math.hypot(*way)
-        moved = keep_turn_room(pose.reshape(1, 3), np.ones(1, bool), self.goal.area, c.turn_clearance)[0]
+        moved = keep_turn_room(pose.reshape(1, 3), np.ones(1, bool), self.goal.area, c.turn_clearance,
+                               c.corner_turn_clearance)[0]
         if np.allclose(moved[:2], pose[:2]) or far < 0.3:
             return None
         # Nearer: only a way in that heads into the edge (steeper than approach_angle);
@@ -386,7 +390,7 @@ class MissionState:
             return poses
         poses = heading_to_next(simplify(poses, self.config.jog_tolerance))
         moved = keep_turn_room(poses, corner_flags(poses, self.config.corner_angle),
-                               self.goal.area, self.config.turn_clearance)
+                               self.goal.area, self.config.turn_clearance, self.config.corner_turn_clearance)
         return rejoin_lanes(poses, moved, self.config.rejoin_distance)
 
     def clear_of_map_obstacles(self, xy, distance: float) -> np.ndarray:
@@ -498,14 +502,18 @@ def _signed_area(ring: np.ndarray) -> float:
     return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
 
 
-def keep_turn_room(poses: np.ndarray, corners: np.ndarray, area, clearance: float) -> np.ndarray:
+def keep_turn_room(poses: np.ndarray, corners: np.ndarray, area, clearance: float,
+                   corner_clearance: float = 0.0) -> np.ndarray:
     """Moves every corner pose (the robot stops and turns in place there) at least
     ``clearance`` from each edge of the ``area`` polygon (the virtual walls), along the
     edge's inward normal; a turning square robot sweeps its circumscribed circle, which
     the planner's robot_radius (the lanes' distance from the edge) does not leave room for.
     Headings stay as planned (along the lanes and walls: turned towards a pose nearer the
     wall, the footprint would not fit there). A pose that would leave the polygon is kept
-    where it was. Returns a new (N, 3) array."""
+    where it was. A pose near two edges meeting at more than 30 degrees (a corner of the
+    area) keeps ``corner_clearance`` when that is larger: arriving along one wall, the
+    robot stops a few centimetres off the pose and has both walls to turn between.
+    Returns a new (N, 3) array."""
     from shapely.geometry import Point, Polygon
 
     out = np.asarray(poses, float).reshape(-1, 3).copy()
@@ -525,15 +533,32 @@ def keep_turn_room(poses: np.ndarray, corners: np.ndarray, area, clearance: floa
     normal = sign * np.c_[-u[:, 1], u[:, 0]]
     for i in np.nonzero(np.asarray(corners, bool))[0]:
         p = out[i, :2].copy()
+        room = clearance
+        if corner_clearance > clearance and _in_area_corner(p, a, u, normal, length, clearance):
+            room = corner_clearance
         for _ in range(3):                             # a corner of the area: two edges
             rel = p - a
             along = (rel * u).sum(axis=1)
             dist = (rel * normal).sum(axis=1)
-            near = (along > -clearance) & (along < length + clearance) & (dist < clearance) & (dist > -clearance)
+            near = (along > -room) & (along < length + room) & (dist < room) & (dist > -room)
             if not near.any():
                 break
             k = int(np.argmin(np.where(near, dist, np.inf)))
-            p = p + (clearance - dist[k]) * normal[k]
+            p = p + (room - dist[k]) * normal[k]
         if not np.allclose(p, out[i, :2]) and poly.contains(Point(*p)):
             out[i, :2] = p
     return out
+
+
+def _in_area_corner(p, a, u, normal, length, clearance: float) -> bool:
+    """``p`` is within ``clearance`` of two edges whose directions differ by > 30 deg."""
+    rel = p - a
+    along = (rel * u).sum(axis=1)
+    dist = (rel * normal).sum(axis=1)
+    near = np.nonzero((along > -clearance) & (along < length + clearance)
+                      & (dist < clearance) & (dist > -clearance))[0]
+    for j in near:
+        for k in near:
+            if j < k and float(np.dot(normal[j], normal[k])) < math.cos(math.radians(30)):
+                return True
+    return False
