@@ -1,6 +1,7 @@
 """The whole coverage mission end to end: scripts/run_sim_mission on its own roscore, the
 simulator, perception, the real (C++) move_base, planner, monitor and coordinator, on the
-`simple` world at rtf 4 with fake localization, judged by the simulator's ground truth.
+`simple` world and parts of `obstacle` (the unmapped box) and `circuit` (the fountain) at
+rtf 4 with fake localization, judged by the simulator's ground truth.
 
 Bounds are a little below what was measured (README, mission table): C_R is the sim's
 true coverage, `boundary_violation_max_m` how far the true footprint went outside the
@@ -21,9 +22,15 @@ MIN_TRUE_COVERAGE = 95.0       # %, issue 8 asks 97: measured 97.3 (amcl, headla
 MAX_OUTSIDE = 0.10             # m, issue 8; measured 0.0 in the last 5 runs (keep-out layer, DWA braking)
 MISSION_WALL_S = 540           # s, the mission's wall-time cap (run_sim_mission --timeout): 345-412 s
                                # measured with headlands (22-27 sim min at rtf 4)
-# Not tested yet: round the unmapped box (test/worlds/obstacle_part.world.yaml, 6 m, 3 m sub-areas)
-# the mission reached 54 % of the reachable part in 20 sim min (the 300 s cap): poses near the box
-# each cost ~57 s of move_base oscillation recoveries (issue 8 asks 95 %).
+# Round the unmapped box (test/worlds/obstacle_part.world.yaml, 6 m): issue 8 asks 95 % of the
+# reachable part; measured 93.9-94.6 % with 3 m sub-areas (270-293 s wall; 54 % before poses were kept
+# clear of unmapped obstacles), the loss is the area's four corners (turn room), not the box.
+MIN_REACHABLE_OBSTACLE = 91.0
+OBSTACLE_WALL_S = 420
+# The south-west of `circuit` with the fountain's rim (test/worlds/circuit_part.world.yaml): issue 8
+# asks 93 % on circuit; measured 94.7 % (180 s wall).
+MIN_TRUE_COVERAGE_CIRCUIT = 93.0
+CIRCUIT_WALL_S = 360
 
 
 def run_mission(tmp_path, world: str, wall_s: float, subarea_size: float = 0.0) -> tuple:
@@ -55,6 +62,24 @@ def run_mission(tmp_path, world: str, wall_s: float, subarea_size: float = 0.0) 
 def test_simple_boustrophedon_with_move_base_covers_the_square_inside_its_walls(tmp_path):
     report, summary = run_mission(tmp_path, "simple", MISSION_WALL_S)
     assert report["true_coverage_percent"] >= MIN_TRUE_COVERAGE, summary
+
+
+@pytest.mark.timeout(OBSTACLE_WALL_S + 150)
+def test_obstacle_part_goes_round_the_unmapped_box_and_covers_what_is_reachable(tmp_path):
+    world = os.path.join(ROOT, "test", "worlds", "obstacle_part.world.yaml")
+    report, summary = run_mission(tmp_path, world, OBSTACLE_WALL_S, subarea_size=0.0)
+    assert report["mission_state"] == "SUCCEEDED", summary
+    assert report["true_coverage_reachable_percent"] >= MIN_REACHABLE_OBSTACLE, summary
+    # The box was found, not driven into: poses by it were skipped or moved, and re-planned.
+    assert report["poses_skipped"] > 0 and report["replans"] >= 1, summary
+
+
+@pytest.mark.timeout(CIRCUIT_WALL_S + 150)
+def test_circuit_part_covers_round_the_fountain(tmp_path):
+    world = os.path.join(ROOT, "test", "worlds", "circuit_part.world.yaml")
+    report, summary = run_mission(tmp_path, world, CIRCUIT_WALL_S)
+    assert report["mission_state"] == "SUCCEEDED", summary
+    assert report["true_coverage_percent"] >= MIN_TRUE_COVERAGE_CIRCUIT, summary
 
 
 def test_run_sim_mission_refuses_a_bad_world_file_before_starting_anything(tmp_path):
