@@ -3,6 +3,7 @@ person (as a lidar sees it), a static box, two people crossing, walls of the map
 import math
 
 import numpy as np
+import pytest
 
 from coverage_nav.coordinator.tracks import Tracker, TrackerConfig
 from coverage_nav.gridmap import GridMap
@@ -184,3 +185,84 @@ def test_a_person_turning_round_stays_a_moving_track():
     m = tr.moving()[0]
     assert np.linalg.norm(m.velocity - [-1.0, 0.0]) < 0.2
     assert m.direction[0] < -0.9
+
+
+def lidar(sensor, segments=(), discs=(), beams=720, max_range=15.0, rng=None, noise=0.01):
+    """2-D lidar returns from ``sensor``: per beam the nearest of ``segments`` ((a, b)
+    pairs) and ``discs`` ((centre, radius)); what lies behind is hidden."""
+    rng = rng or np.random.default_rng(0)
+    s = np.asarray(sensor, float)
+    ang = np.linspace(-math.pi, math.pi, beams, endpoint=False)
+    d = np.c_[np.cos(ang), np.sin(ang)]
+    r = np.full(beams, np.inf)
+    for a, b in segments:
+        a, b = np.asarray(a, float), np.asarray(b, float)
+        e = b - a
+        den = d[:, 0] * e[1] - d[:, 1] * e[0]
+        w = a - s
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = (w[0] * e[1] - w[1] * e[0]) / den          # along the beam
+            u = (w[0] * d[:, 1] - w[1] * d[:, 0]) / den    # along the segment
+        hit = (np.abs(den) > 1e-12) & (t > 0) & (u >= 0) & (u <= 1)
+        r = np.where(hit & (t < r), t, r)
+    for c, rad in discs:
+        w = s - np.asarray(c, float)
+        b = d @ w
+        disc = b * b - (w @ w - rad * rad)
+        t = -b - np.sqrt(np.maximum(disc, 0.0))
+        r = np.where((disc >= 0) & (t > 0) & (t < r), t, r)
+    keep = r <= max_range
+    return s + (r[keep] + rng.normal(0.0, noise, keep.sum()))[:, None] * d[keep]
+
+
+def box_segments(centre, size, yaw):
+    c, s = math.cos(yaw), math.sin(yaw)
+    h = size / 2
+    corners = np.array([[h, h], [-h, h], [-h, -h], [h, -h]]) @ np.array([[c, s], [-s, c]]) + centre
+    return [(corners[k], corners[(k + 1) % 4]) for k in range(4)]
+
+
+def lawnmower(lo, hi, spacing, speed, dt):
+    """Sensor positions of a robot driving boustrophedon lanes over [lo, hi]^2."""
+    pts = []
+    for k, y in enumerate(np.arange(lo, hi + 1e-9, spacing)):
+        xs = np.arange(lo, hi + 1e-9, speed * dt)
+        pts += [(x, y) for x in (xs if k % 2 == 0 else xs[::-1])]
+    return np.array(pts)
+
+
+@pytest.mark.parametrize("speed, yaw", [(0.5, 0.3), (1.0, 0.3), (1.0, 0.8)])
+def test_the_unmapped_box_of_obstacle_part_never_becomes_a_walker(speed, yaw):
+    """The 1.5 m box at (5, 5) (obstacle_part: yaw 0.3), seen from a robot covering
+    [2.5, 7.5]^2 with lanes 0.9 m apart (it sees every face in turn). Without the static
+    evidence it was a walker in 109 of 450 updates, at up to 1.3 m/s."""
+    rng = np.random.default_rng(10)
+    tr = Tracker()
+    walls = box_segments(np.array([5.0, 5.0]), 1.5, yaw)
+    path = lawnmower(2.5, 7.5, 0.9, speed, DT)
+    inside = np.array([not (abs(p[0] - 5.0) < 1.3 and abs(p[1] - 5.0) < 1.3) for p in path])
+    path = path[inside]                       # lanes stop short of the box
+    moving_updates, fastest = 0, 0.0
+    for k, s in enumerate(path):
+        tr.update(lidar(s, walls, rng=rng), k * DT)
+        moving_updates += bool(tr.moving())
+        fastest = max([fastest] + [t.speed for t in tr.confirmed()])
+    assert moving_updates == 0, fastest
+    assert len(tr.confirmed()) == 1
+
+
+def test_a_walker_past_the_box_is_a_moving_track_within_2_s():
+    """The same box, the robot standing beside it; a person walking along y = 8 at 1 m/s."""
+    rng = np.random.default_rng(11)
+    tr = Tracker()
+    walls = box_segments(np.array([5.0, 5.0]), 1.5, 0.3)
+    sensor = np.array([2.5, 6.3])
+    first = None
+    for k in range(80):
+        t = k * DT
+        tr.update(lidar(sensor, walls, [(np.array([1.0 + t, 8.0]), 0.3)], rng=rng), t)
+        if tr.moving() and first is None:
+            first = t
+    moving = tr.moving()
+    assert first is not None and first <= 2.0
+    assert len(moving) == 1 and np.linalg.norm(moving[0].velocity - [1.0, 0.0]) < 0.2

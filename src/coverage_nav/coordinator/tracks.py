@@ -10,6 +10,13 @@ Each ``update(points, stamp)``:
   4. filters each track with a constant-velocity Kalman filter (x, y, vx, vy);
   5. starts tracks from unmatched clusters and drops tracks not seen for ``max_age`` s.
 
+A static obstacle the map lacks (a box) is not a walker, though its centroid wanders as
+the robot drives round it and other faces come into view (0.1-0.3 m/s, once over 1 m/s):
+``StaticEvidence`` keeps, per cell, how long points were seen there (leaky, time constant
+``static_memory``); a cluster mostly on cells seen for ``static_dwell`` s is static, and
+its track's ``min_travel`` counts again from where it was last static. A walker's cells
+are each seen for about half a second per pass.
+
 ``moving()`` returns the confirmed tracks faster than ``min_speed``. The lidar sees only
 the near half of a person, so a cluster's centroid lies a little towards the sensor; the
 bias barely changes from scan to scan, so the velocity stays right.
@@ -48,6 +55,12 @@ class TrackerConfig:
     min_travel: float = 1.0         # m, a track is moving only once it got this far from where it
     #   was first seen: the centroid of a static box wanders as the robot drives round it and
     #   sees other faces (0.1-0.3 m/s, once over 1 m/s: the robot gave way to a box, into it)
+    static_dwell: float = 2.5       # s, a cell seen occupied this long (leaky sum) is static
+    static_memory: float = 20.0     # s, time constant of that sum's leak (a walker passing the same
+    #   cells every 13 s sums to ~1 s; a box face in view, to static_dwell in 2.5 s)
+    static_fraction: float = 0.3    # 1, a cluster with this share of its points on static cells is static
+    #   (a walker has none; a box turning a new face to the robot keeps an old one in view)
+    static_window: float = 100.0    # m, side of the evidence grid round the map (or the first points)
     min_radius: float = 0.15        # m, a track's radius is at least this
     max_radius: float = 1.0         # m, ... and at most this
 
@@ -66,6 +79,7 @@ class Track:
     peak_speed: float = 0.0         # m/s, fastest since it last stopped moving
     origin: np.ndarray | None = None  # where it was first seen
     travelled: bool = False         # got min_travel away from origin once
+    static: bool = False            # its last cluster lay on static cells
 
     @property
     def position(self) -> np.ndarray:
@@ -85,6 +99,44 @@ class Cluster:
     centroid: np.ndarray
     radius: float
     n: int
+    static: bool = False            # mostly on cells seen occupied for static_dwell s
+
+
+class StaticEvidence:
+    """Per cell of a square grid (``cell`` m, ``window`` m a side, centred on ``centre``):
+    seconds that obstacle points were seen there, leaking with time constant ``memory``
+    s (applied lazily, per cell, when it is read or hit)."""
+
+    def __init__(self, cell: float, memory: float, centre, window: float):
+        self.cell, self.memory = cell, memory
+        self.n = int(math.ceil(window / cell))
+        self.lo = np.floor(np.asarray(centre, float) / cell).astype(np.int64) - self.n // 2
+        self.score = np.zeros((self.n, self.n), np.float32)
+        self.last = np.zeros((self.n, self.n), np.float32)
+
+    def _cells(self, points: np.ndarray):
+        c = np.floor(points / self.cell).astype(np.int64) - self.lo
+        inside = ((c >= 0) & (c < self.n)).all(axis=1)
+        return c, inside
+
+    def _decayed(self, ix, iy, stamp: float) -> np.ndarray:
+        return self.score[ix, iy] * np.exp(-(stamp - self.last[ix, iy]) / self.memory)
+
+    def dwell(self, points: np.ndarray, stamp: float) -> np.ndarray:
+        """Seconds seen, per point (0 off the grid)."""
+        c, inside = self._cells(points)
+        out = np.zeros(len(points))
+        out[inside] = self._decayed(c[inside, 0], c[inside, 1], stamp)
+        return out
+
+    def add(self, points: np.ndarray, stamp: float, dt: float) -> None:
+        """Each cell with a point gets ``dt`` s more."""
+        c, inside = self._cells(points)
+        if not inside.any():
+            return
+        ix, iy = np.unique(c[inside], axis=0).T
+        self.score[ix, iy] = self._decayed(ix, iy, stamp) + dt
+        self.last[ix, iy] = stamp
 
 
 def _cv_matrices(dt: float, q: float):
@@ -111,11 +163,15 @@ class Tracker:
     _next_id: int = 0
     _map_mask: np.ndarray | None = None
     _map: GridMap | None = None
+    _evidence: StaticEvidence | None = None
 
     # --- the map -----------------------------------------------------------------------
     def set_map(self, grid: GridMap | None) -> None:
         """Points near the map's occupied cells are ignored from now on (None: none are)."""
         self._map = grid
+        if grid is not None:
+            ext = np.reshape(grid.extent, (2, 2))
+            self._evidence = self._new_evidence(ext.mean(axis=1), np.ptp(ext, axis=1).max() + 10.0)
         if grid is None:
             self._map_mask = None
             return
@@ -135,18 +191,37 @@ class Tracker:
         mapped[inside] = self._map_mask[iy[inside], ix[inside]]
         return points[~mapped]
 
+    def _new_evidence(self, centre, window: float = 0.0) -> StaticEvidence:
+        c = self.config
+        return StaticEvidence(c.cell, c.static_memory, centre, max(window, c.static_window))
+
+    def _static_points(self, points: np.ndarray, stamp: float) -> np.ndarray:
+        """Bool per point: on a cell seen for static_dwell s; then this scan is added."""
+        if len(points) == 0:
+            return np.zeros(0, bool)
+        if self._evidence is None:
+            self._evidence = self._new_evidence(points.mean(axis=0))
+        static = self._evidence.dwell(points, stamp) >= self.config.static_dwell
+        dt = 0.0 if self.stamp is None else float(np.clip(stamp - self.stamp, 0.0, 0.5))
+        self._evidence.add(points, stamp, dt)
+        return static
+
     # --- clusters ----------------------------------------------------------------------
-    def clusters(self, points: np.ndarray) -> list:
-        """Clusters of ``points`` (N, 2): 8-connected cells of a ``cell`` grid."""
+    def clusters(self, points: np.ndarray, static: np.ndarray | None = None) -> list:
+        """Clusters of ``points`` (N, 2): 8-connected cells of a ``cell`` grid; ``static``
+        (bool per point) marks the points on static cells."""
         c = self.config
         if len(points) == 0:
             return []
+        if static is None:
+            static = np.zeros(len(points), bool)
         cells = np.floor(points / c.cell).astype(np.int64)
         lo = cells.min(axis=0)
         cells -= lo
         shape = tuple(cells.max(axis=0) + 1)
         if shape[0] * shape[1] > 4_000_000:          # scattered far returns: keep the near ones
-            return self.clusters(points[np.hypot(*(points - points.mean(0)).T) < 150 * c.cell])
+            near = np.hypot(*(points - points.mean(0)).T) < 150 * c.cell
+            return self.clusters(points[near], static[near])
         occ = np.zeros(shape, bool)
         occ[cells[:, 0], cells[:, 1]] = True
         labels, n = ndimage.label(occ, structure=np.ones((3, 3), bool))
@@ -163,7 +238,8 @@ class Tracker:
                 continue
             centroid = pts.mean(axis=0)
             radius = float(np.max(np.hypot(*(pts - centroid).T)))
-            out.append(Cluster(centroid, float(np.clip(radius, c.min_radius, c.max_radius)), len(pts)))
+            out.append(Cluster(centroid, float(np.clip(radius, c.min_radius, c.max_radius)), len(pts),
+                               bool(static[idx].mean() >= c.static_fraction)))
         return out
 
     # --- one scan ----------------------------------------------------------------------
@@ -172,7 +248,8 @@ class Tracker:
         pts = np.asarray(points, float)
         pts = np.zeros((0, 2)) if pts.size == 0 else pts.reshape(len(pts), -1)[:, :2]
         pts = pts[np.isfinite(pts).all(axis=1)]
-        clusters = self.clusters(self._off_map(pts))
+        pts = self._off_map(pts)
+        clusters = self.clusters(pts, self._static_points(pts, stamp))
         self._predict(stamp)
         matched = self._associate(clusters, stamp)
         for k, cl in enumerate(clusters):
@@ -230,6 +307,9 @@ class Tracker:
         t.radius = 0.7 * t.radius + 0.3 * cl.radius
         t.stamp = stamp
         t.hits += 1
+        t.static = cl.static
+        if t.static:                     # min_travel counts from here again
+            t.origin, t.travelled = t.x[:2].copy(), False
         self._note_motion(t, stamp)
 
     def _note_motion(self, t: Track, stamp: float) -> None:
@@ -262,5 +342,5 @@ class Tracker:
         """Confirmed tracks faster than ``min_speed``, or that were within
         ``moving_memory`` s (``direction`` and ``peak_speed`` say how they moved)."""
         now = self.stamp if self.stamp is not None else 0.0
-        return [t for t in self.confirmed() if t.travelled and (
+        return [t for t in self.confirmed() if t.travelled and not t.static and (
                 t.speed > self.config.min_speed or now - t.moved_at <= self.config.moving_memory)]
