@@ -14,8 +14,9 @@ its radius + ``give_way_margin`` it RUNS:
     drives (``nav.nudge``,
     straight to /cmd_vel) across the track's path line to its own side (the side with
     room when it is on the line), ``give_way_clearance`` past the contact distance, never
-    with the footprint more than ``give_way_edge_limit`` outside the area nor near a map
-    obstacle; else it stops (stopping is out of the way: the threat was the robot going on);
+    with the footprint more than ``give_way_edge_limit`` outside the area, its centre nearer
+    the area's edge than ``give_way_edge_clearance`` or nearer a map or costmap obstacle
+    than ``give_way_obstacle_clearance`` (``escape.Room``); else it stops (stopping is out of the way: the threat was the robot going on);
   * waits until the track has passed (moving away from the robot) and nothing threatens.
 
 FAILURE when there is no threat, so the tree goes on (it is the first child of DrivePlan:
@@ -33,7 +34,8 @@ import numpy as np
 from py_trees.common import Status
 
 from coverage_nav.coordinator.behaviours import MissionBehaviour
-from coverage_nav.coordinator.escape import Limits, best_heading, command
+from coverage_nav.coordinator.escape import (ESCAPE_ANGLES, AreaCheck, Limits, ObstacleField, Room,  # noqa: F401 (AreaCheck,
+                                              best_heading, command, footprint_corners)  # corners: for tests)
 
 
 @dataclass
@@ -48,7 +50,9 @@ class GiveWayConfig:
     give_way_speed: float = 0.9          # m/s, largest speed of that drive (running ahead of a 1 m/s person)
     give_way_turn_speed: float = 1.0     # rad/s, largest turn rate of that drive
     give_way_edge_limit: float = 0.05    # m, the footprint never leaves the area by more (the mission's bound: 0.1)
-    give_way_obstacle_clearance: float = 0.45  # m, the robot's centre stays this far from map obstacles
+    give_way_edge_clearance: float = 0.42  # m, the robot's centre stays this far inside the area (inscribed radius)
+    give_way_obstacle_clearance: float = 0.45  # m, ... and this far from map and costmap obstacles
+    give_way_field_period: float = 1.0   # s (sim), the costmap's obstacles are re-read this often while giving way
     give_way_timeout: float = 30.0       # s (sim), a track waited for longer is ignored as long again
     #   (one that never passes, e.g. walking round the robot, must not stop the mission)
     robot_circumradius: float = 0.58     # m, config/robot.yaml's footprint, circumscribed
@@ -98,37 +102,6 @@ def lateral_offset(robot_xy, track_pos, track_vel) -> tuple:
     return float((np.asarray(robot_xy, float) - track_pos) @ n), n
 
 
-def footprint_corners(x: float, y: float, yaw: float, half_length: float, half_width: float) -> np.ndarray:
-    c, s = math.cos(yaw), math.sin(yaw)
-    local = np.array([[half_length, half_width], [-half_length, half_width],
-                      [-half_length, -half_width], [half_length, -half_width]])
-    return local @ np.array([[c, s], [-s, c]]) + (x, y)
-
-
-class AreaCheck:
-    """How far a footprint pokes out of the area polygon (0 inside); numpy, so that the
-    escape rollouts can ask it hundreds of times a tick."""
-
-    def __init__(self, area):
-        ring = np.asarray(area, float).reshape(-1, 2)
-        self.a, self.b = ring, np.roll(ring, -1, axis=0)
-
-    def outside_by(self, corners) -> float:
-        p = np.asarray(corners, float).reshape(-1, 1, 2)
-        a, b = self.a[None], self.b[None]
-        # Crossing number: a point is inside when a ray to +x crosses the ring an odd number of times.
-        dy = b[..., 1] - a[..., 1]
-        straddle = (a[..., 1] > p[..., 1]) != (b[..., 1] > p[..., 1])
-        x_cross = a[..., 0] + (p[..., 1] - a[..., 1]) * (b[..., 0] - a[..., 0]) / np.where(dy == 0, 1.0, dy)
-        inside = (straddle & (p[..., 0] < x_cross)).sum(axis=1) % 2 == 1
-        if inside.all():
-            return 0.0
-        e = b - a
-        t = np.clip(((p - a) * e).sum(-1) / np.maximum((e * e).sum(-1), 1e-12), 0.0, 1.0)
-        dist = np.hypot(*(a + t[..., None] * e - p).transpose(2, 0, 1)).min(axis=1)
-        return float(dist[~inside].max())
-
-
 # --- the behaviour ---------------------------------------------------------------------
 @dataclass
 class Threat:
@@ -157,7 +130,7 @@ class GiveWay(MissionBehaviour):
         self.p = GiveWayConfig.of(mission.config)
         self.events = 0                  # give-way manoeuvres started (for tests and logs)
         self.ignored = {}                # track id -> until when it is ignored (waited for too long)
-        self._area = None
+        self._space, self._space_t = None, -math.inf   # escape.Room and when it was built
         self._last = None                # (t, x, y) of the last tick: the robot's speed
         self.track_id = self.side = None
         self.speed = 0.0                 # m/s along the heading, from the last two ticks
@@ -242,6 +215,7 @@ class GiveWay(MissionBehaviour):
         m = self.mission
         self.events += 1
         self.since = m.now()
+        self._space = None                # the costmap as it is now
         self.nav.cancel()
         m.nav_goal = None
         m.state = "giving way"
@@ -287,12 +261,12 @@ class GiveWay(MissionBehaviour):
         if self.side is None or (self.side * s < 0 and abs(s) > 0.3):
             self.side = self._pick_side(pose, s, n, want, track)
         if (self.side * s >= want - 0.5 * p.give_way_clearance
-                or self._reach(pose, self.side * n, 0.1) < 0.05):
+                or self._reach(pose, self.side * n, _unit(_direction(track)), 0.1) < 0.05):
             self._stop()                     # far enough off the line, or no room: wait there
             return
         # Straight across, or running ahead of the track while veering off: whichever
         # keeps the robot farthest from it (coordinator.escape).
-        allowed = self._allowed_out(pose[:2], pose[2])
+        allowed = self._bounds(pose[:2], pose[2])
         lim = Limits(v=p.give_way_speed, w=p.give_way_turn_speed, duration=p.give_way_horizon + 1.0)
         line_p, side, goal = np.asarray(track.position, float), self.side, want - 0.5 * p.give_way_clearance
         heading, reverse = best_heading(pose, self.speed, self.side * n, track.position, track.velocity, lim,
@@ -310,18 +284,31 @@ class GiveWay(MissionBehaviour):
         body (circumradius + radius + 5 cm: no contact whatever its heading); crossing
         the line in front of the track is the last resort. On the line, the side where
         it gets farther off."""
-        reach = {side: self._reach(pose, side * n, max(0.0, want - side * s)) for side in (1.0, -1.0)}
+        u = _unit(_direction(track))
+        reach = {side: self._reach(pose, side * n, u, max(0.0, want - side * s)) for side in (1.0, -1.0)}
         own = 1.0 if s >= 0 else -1.0
         clear = min(want, self.p.robot_circumradius + float(track.radius) + 0.05)
         if abs(s) > 0.15 and abs(s) + reach[own] >= clear - 1e-6:
             return own
         return max(reach, key=lambda side: side * s + reach[side])
 
-    def _reach(self, pose, direction, need: float) -> float:
-        """How far (<= need) the robot can go along ``direction`` keeping in the area."""
+    def _reach(self, pose, normal, along, need: float) -> float:
+        """How far (<= need) the robot can get along ``normal`` keeping in its room, straight
+        across or veering towards ``along`` (the track's way) by the escape's angles: a
+        box straight across still leaves the way off the line past it."""
+        best = 0.0
+        for a in ESCAPE_ANGLES:
+            d = math.cos(a) * np.asarray(normal) + math.sin(a) * np.asarray(along)
+            best = max(best, math.cos(a) * self._straight_reach(pose, d, need / math.cos(a)))
+            if best >= need - 1e-6:
+                break
+        return min(best, need)
+
+    def _straight_reach(self, pose, direction, need: float) -> float:
+        """How far (<= need) the robot can go along ``direction`` keeping in its room."""
         yaw = math.atan2(direction[1], direction[0])
         xy0 = np.asarray(pose[:2], float)
-        allowed = self._allowed_out(xy0, yaw)
+        allowed = self._bounds(xy0, yaw)
         ok = 0.0
         for d in np.arange(0.05, need + 0.05, 0.05):
             if not self._fits(xy0 + d * np.asarray(direction), yaw, allowed):
@@ -330,28 +317,44 @@ class GiveWay(MissionBehaviour):
         return ok
 
     def _room(self, pose, v: float, w: float) -> bool:
-        """Whether the pose 0.3 s ahead at (v, w) keeps the footprint in the area (a
-        turn in place near the edge sweeps the corners out) and off the map's obstacles."""
+        """Whether the pose 0.3 s ahead at (v, w) keeps in the room (a turn in place near
+        the edge sweeps the corners out)."""
         yaw = pose[2] + 0.3 * w
         xy = np.asarray(pose[:2], float) + 0.3 * v * np.array([math.cos(yaw), math.sin(yaw)])
-        return self._fits(xy, yaw, self._allowed_out(pose[:2], pose[2]))
+        return self._fits(xy, yaw, self._bounds(pose[:2], pose[2]))
 
-    def _allowed_out(self, xy, yaw: float) -> float:
-        """How far the footprint may poke out: the limit, or where it is already (a move
-        that makes it no worse is allowed)."""
-        return max(self.p.give_way_edge_limit, self._outside(xy, yaw) + 1e-6)
+    def _room_now(self) -> Room:
+        """The escape's room; the costmap's obstacles re-read every field_period s, less
+        the cells of the tracks themselves (a person is a track, predicted, not a wall)."""
+        p, now = self.p, self.mission.now()
+        if self._space is None or now - self._space_t >= p.give_way_field_period:
+            grid = self.mission.grid
+            field = None if grid is None else ObstacleField(grid, self._costmap_obstacles(grid))
+            self._space = Room(self.mission.goal.area, p.robot_half_length, p.robot_half_width,
+                              p.give_way_edge_limit, p.give_way_edge_clearance, p.give_way_obstacle_clearance,
+                              field)
+            self._space_t = now
+        return self._space
 
-    def _outside(self, xy, yaw: float) -> float:
-        if self._area is None:
-            self._area = AreaCheck(self.mission.goal.area)
-        p = self.p
-        return self._area.outside_by(footprint_corners(xy[0], xy[1], yaw, p.robot_half_length, p.robot_half_width))
+    def _costmap_obstacles(self, grid):
+        get = getattr(self.world, "obstacles", None)
+        mask = get() if get is not None else None
+        if mask is None or not mask.any():
+            return mask
+        iy, ix = np.nonzero(mask)
+        x, y = grid.cell_to_world(ix, iy)
+        keep = np.ones(len(ix), bool)
+        for tr in self._tracks():
+            keep &= np.hypot(x - tr.position[0], y - tr.position[1]) > float(tr.radius) + 0.3
+        out = np.zeros_like(mask)
+        out[iy[keep], ix[keep]] = True
+        return out
 
-    def _fits(self, xy, yaw: float, allowed: float) -> bool:
-        if self._outside(xy, yaw) > allowed:
-            return False
-        return bool(self.mission.clear_of_map_obstacles(np.asarray(xy).reshape(1, 2),
-                                                        self.p.give_way_obstacle_clearance)[0])
+    def _bounds(self, xy, yaw: float):
+        return self._room_now().bounds(xy, yaw)
+
+    def _fits(self, xy, yaw: float, bounds) -> bool:
+        return self._room_now().fits(xy, yaw, bounds)
 
     def _cmd(self, v: float, w: float) -> None:
         self.nav.nudge(v, w)
@@ -375,6 +378,11 @@ def _direction(track) -> np.ndarray:
     if last is not None and np.hypot(*last) > 0.5:
         return np.asarray(last, float)
     return np.asarray(track.velocity, float)
+
+
+def _unit(v) -> np.ndarray:
+    v = np.asarray(v, float)
+    return v / max(float(np.hypot(*v)), 1e-9)
 
 
 def _wrap(a: float) -> float:

@@ -1,0 +1,85 @@
+"""GiveWay's escape drive keeps in its room (coordinator.escape.Room): the footprint in
+the area, the centre the inscribed radius (0.42 m) inside it and 0.45 m from obstacles
+that only the costmap has (a box the map lacks)."""
+import math
+import os
+import sys
+
+import numpy as np
+import pytest
+
+sys.path.insert(0, os.path.dirname(__file__))
+from coordinator_fakes import AREA, free_grid  # noqa: E402
+from test_mission_give_way import alone, person, tick  # noqa: E402
+
+from coverage_nav.coordinator.escape import ObstacleField, Room  # noqa: E402
+
+BOX = (2.1, 2.9, 1.9, 2.5)            # x0, x1, y0, y1 (m): unmapped, in the costmap only
+
+
+def box_mask(grid, box=BOX):
+    iy, ix = np.mgrid[:grid.height, :grid.width]
+    x, y = grid.cell_to_world(ix, iy)
+    return (x >= box[0]) & (x <= box[1]) & (y >= box[2]) & (y <= box[3])
+
+
+def box_distance(xy, box=BOX) -> float:
+    dx = max(box[0] - xy[0], 0.0, xy[0] - box[1])
+    dy = max(box[2] - xy[1], 0.0, xy[1] - box[3])
+    return math.hypot(dx, dy)
+
+
+def test_room_refuses_the_edge_band_and_the_costmap_box_but_lets_a_pose_there_get_out():
+    grid = free_grid(9.0, origin=(-2.5, -2.5))
+    room = Room(AREA, 0.40, 0.42, 0.05, 0.42, 0.45, ObstacleField(grid, box_mask(grid)))
+    b = room.bounds((2.0, 1.0), 0.0)
+    assert (b.out, b.depth, b.clear) == pytest.approx((0.05, 0.42, 0.45), abs=1e-5)
+    assert room.fits((2.0, 1.0), 0.0, b)
+    assert not room.fits((2.0, 0.40), 0.0, b)           # centre 0.40 m from the edge
+    assert room.fits((2.0, 0.45), math.pi / 2, b)
+    assert not room.fits((2.0, 0.45), math.pi / 4, b)    # corner 0.13 m out
+    assert not room.fits((2.0, 1.50), 0.0, b)           # 0.40 m below the box
+    assert room.fits((2.0, 1.40), 0.0, b)
+    # Already 0.3 m from the edge: may go on at that depth or deeper, no shallower.
+    near = room.bounds((2.0, 0.30), math.pi / 2)
+    assert room.fits((2.5, 0.30), math.pi / 2, near) and room.fits((2.0, 0.6), math.pi / 2, near)
+    assert not room.fits((2.0, 0.25), math.pi / 2, near)
+
+
+def escape_run(start, walk, costmap=True, seconds=10.0):
+    """GiveWay alone (FakeWorld) with the costmap box; (depth, footprint out, box distance)
+    at their worst over the run, and the world."""
+    gw, mission, world, clock = alone([person(*walk)], start=start)
+    world.obstacles = (lambda: box_mask(mission.grid)) if costmap else (lambda: None)
+    room = Room(AREA, 0.40, 0.42, 0.05, 0.42, 0.45)
+    worst = [math.inf, 0.0, math.inf]
+    for _ in range(int(round(seconds / 0.1))):
+        tick(gw, world, clock, 0.1)
+        xy, yaw = world.pose[:2], world.pose[2]
+        worst = [min(worst[0], room.area.depth(xy)), max(worst[1], room.outside(xy, yaw)),
+                 min(worst[2], box_distance(xy))]
+    return worst, gw, world
+
+
+def test_escape_up_towards_the_costmap_box_keeps_its_clearance():
+    # The person comes along y = 1.2 from the right; the robot, 0.2 m above its line, has
+    # the box 0.5 m above it: it gets off the line up and to the left, past the box.
+    walk = ([7.0, 1.2], [-6.0, 1.2])
+    (depth, out, clear), gw, world = escape_run((2.0, 1.4, 0.0), walk)
+    assert gw.events == 1 and world.collisions == 0
+    assert clear >= 0.45 - 0.02 and depth >= 0.42 - 0.02 and out <= 0.05
+    # Facing the box it keeps clear of it too. (It turns in place there and is caught:
+    # turning, it drifts into the box's clearance band and may not go on along it.)
+    (_, _, clear), _, _ = escape_run((2.0, 1.4, math.pi / 2), walk)
+    assert clear >= 0.45 - 0.02
+    # Without the costmap's obstacles it drives into the box's clearance, 0.27 m from it.
+    (_, _, blind), _, _ = escape_run((2.0, 1.4, math.pi / 2), walk, costmap=False)
+    assert blind < 0.3
+
+
+def test_escape_near_the_edge_keeps_the_inscribed_radius_inside():
+    # 0.25 m below the person's line and 0.75 m from the bottom edge: its own side has no
+    # room; it gets out of the way upwards and never nearer the edge than 0.42 m.
+    (depth, out, _), gw, world = escape_run((2.0, 0.75, 0.0), ([7.0, 1.0], [-6.0, 1.0]), costmap=False)
+    assert gw.events >= 1 and world.collisions == 0
+    assert depth >= 0.42 - 0.02 and out <= 0.05
