@@ -44,6 +44,47 @@ mission:
   obstacle_clearance: 0.46     # m, a pose the robot drives on is moved at least this far from obstacles (map and the costmap's unmapped ones) before it is sent; poses where it turns in place: turn_clearance; 0: off (move_base spent ~1 min of recoveries on each pose by an unmapped box)
   solid_extent: 3.0            # m, unmapped obstacles no wider than this are filled to their convex hull for the planner and the pose checks (the lidar sees a box's near faces only: its inside looked free and got poses)
   clear_shift: 0.5             # m, at most this far; a pose needing more (inside an obstacle) is blocked: blocked_wait, one retry, skipped
-  give_way: false              # drive off the path of tracked people (GiveWay); off: the unmapped box of `obstacle` was taken for a walker and the escape left the area by 0.56 m; with it on, `dynamic` had 1-3 collisions instead of 26
+  give_way: true               # drive off the path of tracked people (GiveWay; parameters: give_way below); `dynamic` had 26 collisions with the person without it
   planner_timeout: 120.0       # s (wall), a /plan_coverage call taking longer fails
   server_timeout: 10.0         # s (wall), wait this long for the navigation action server
+give_way:                    # coverage_nav.coordinator.give_way.GiveWayConfig (test_mission_cores checks the two agree)
+  give_way_horizon: 4.0        # s, tracks and the robot predicted this far ahead
+  give_way_margin: 0.25        # m, added to circumradius + track radius: nearer is a threat
+  give_way_clearance: 0.25     # m, the robot drives this far past the threat distance off the track's path line
+  give_way_turn_time: 3.0      # s, with the robot on a track's path line, the track is a threat whichever way it walks while, turned round, it would reach the robot within this long
+  give_way_speed: 0.9          # m/s, largest speed of the escape drive (running ahead of a 1 m/s person)
+  give_way_turn_speed: 1.0     # rad/s, largest turn rate of that drive
+  give_way_edge_limit: 0.05    # m, the footprint never leaves the area by more (the mission's bound: 0.1)
+  give_way_edge_clearance: 0.42  # m, the robot's centre stays this far inside the area (inscribed radius)
+  give_way_obstacle_clearance: 0.45  # m, ... and this far from map and costmap obstacles
+  give_way_field_period: 1.0   # s (sim), the costmap's obstacles are re-read this often while giving way
+  give_way_max_preempts: 3     # times one pose may be pre-empted; then it is skipped once the track has passed
+  give_way_timeout: 30.0       # s (sim), a track waited for longer is ignored as long again
+  robot_circumradius: 0.58     # m, config/robot.yaml's footprint, circumscribed
+  robot_half_length: 0.40      # m, footprint half size along x
+  robot_half_width: 0.42       # m, ... along y
+moving_obstacles:            # the tracker's feed (coverage_nav.ros.moving_obstacles) and coordinator.tracks.TrackerConfig
+  topic: /points_2d            # flat obstacle points in base_link (cloud_filter)
+  stale_after: 0.5             # s (sim), older clouds: no tracks
+  max_range: 15.0              # m, farther points are left out
+  cell: 0.15                   # m, clustering grid; points in 8-connected cells join
+  min_points: 3                # points, smaller clusters are noise
+  max_extent: 2.5              # m, larger clusters (unmapped walls) are not tracked
+  map_clearance: 0.15          # m, points this near an occupied map cell are the map's
+  gate: 0.6                    # m, a cluster farther than this from a track's prediction is not its
+  gate_speed: 2.0              # m/s, ... plus this times the time since the track was last seen
+  merge_margin: 0.2            # m, a track predicted this near a cluster's extent is in it
+  max_age: 0.6                 # s, tracks not seen for longer are dropped
+  min_hits: 4                  # updates before a track is reported
+  min_speed: 0.25              # m/s, slower tracks are not moving ...
+  moving_memory: 3.0           # s, ... unless they were within this long (a person turning round)
+  accel_noise: 3.0             # m/s^2, process noise of the constant-velocity model
+  meas_noise: 0.05             # m, std of a cluster centroid
+  init_speed_std: 1.5          # m/s, a new track's velocity uncertainty
+  min_travel: 1.0              # m, a track is moving only once it got this far from where it was first (or last static) seen
+  static_dwell: 2.5            # s, a cell seen occupied this long (leaky sum) is static: a box, not a walker
+  static_memory: 20.0          # s, time constant of that sum's leak
+  static_fraction: 0.3         # 1, a cluster with this share of its points on static cells is static
+  static_window: 100.0         # m, side of the per-cell evidence grid (at least the map's side + 10)
+  min_radius: 0.15             # m, a track's radius is at least this
+  max_radius: 1.0              # m, ... and at most this

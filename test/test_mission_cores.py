@@ -139,6 +139,21 @@ def test_config_yaml_sets_exactly_the_declared_parameters():
         assert yaml.safe_load(f)["robot_radius"] <= cfg.robot_radius
 
 
+def test_config_yaml_give_way_and_tracker_sections_are_the_declared_defaults():
+    from dataclasses import asdict
+    from coverage_nav.coordinator.give_way import GiveWayConfig
+    from coverage_nav.coordinator.tracks import TrackerConfig
+    from coverage_nav.ros.moving_obstacles import FEED_DEFAULTS
+    with open(os.path.join(ROOT, "config", "coordinator.yaml")) as f:
+        doc = yaml.safe_load(f)
+    assert doc["mission"]["give_way"] is True
+    assert doc["give_way"] == asdict(GiveWayConfig())
+    assert GiveWayConfig.from_dict(doc["give_way"]) == GiveWayConfig()
+    assert doc["moving_obstacles"] == {**FEED_DEFAULTS, **asdict(TrackerConfig())}
+    with pytest.raises(ValueError, match="give_way_horizn"):
+        GiveWayConfig.from_dict({"give_way_horizn": 2.0})
+
+
 def test_config_typo_is_refused_by_name():
     with pytest.raises(ValueError, match="blocked_wiat"):
         MissionConfig.from_dict({"blocked_wiat": 2.0})

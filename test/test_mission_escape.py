@@ -1,12 +1,14 @@
 """GiveWay's escape drive keeps in its room (coordinator.escape.Room): the footprint in
 the area, the centre the inscribed radius (0.42 m) inside it and 0.45 m from obstacles
-that only the costmap has (a box the map lacks)."""
+that only the costmap has (a box the map lacks); a pose pre-empted too often is skipped."""
 import math
 import os
 import sys
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
+from py_trees.common import Status
 
 sys.path.insert(0, os.path.dirname(__file__))
 from coordinator_fakes import AREA, free_grid  # noqa: E402
@@ -83,3 +85,26 @@ def test_escape_near_the_edge_keeps_the_inscribed_radius_inside():
     (depth, out, _), gw, world = escape_run((2.0, 0.75, 0.0), ([7.0, 1.0], [-6.0, 1.0]), costmap=False)
     assert gw.events >= 1 and world.collisions == 0
     assert depth >= 0.42 - 0.02 and out <= 0.05
+
+
+def test_a_pose_pre_empted_max_preempts_times_is_skipped_once_the_track_passed():
+    # A threat standing in front of the robot comes and goes (a box taken for a walker):
+    # each time the pose being driven is pre-empted; the third time it is skipped.
+    threat = SimpleNamespace(id=3, position=np.array([3.0, 2.0]), velocity=np.array([-1.0, 0.0]), radius=0.3)
+    tracks = []
+    gw, mission, world, clock = alone([], start=(1.5, 2.0, 0.0), tracks=tracks)
+    mission.set_plan([[3.0, 3.0, 0.0], [3.0, 1.0, 0.0]])
+    for k in range(1, 4):
+        mission.nav_goal = mission.poses[mission.pose_index]      # DrivePose drives it
+        tracks[:] = [threat]
+        assert Status.RUNNING in tick(gw, world, clock, 0.5)
+        tracks[:] = []
+        assert tick(gw, world, clock, 0.5)[-1] == Status.FAILURE
+        assert mission.pose_index == (0 if k < 3 else 1), k
+    assert mission.poses_skipped_give_way == 1 and mission.poses_skipped == 1
+    assert any("pre-empted 3 times, skipped" in text for _, text in mission.events)
+    # While the planner works (no goal out) nothing is counted.
+    mission.nav_goal = None
+    tracks[:] = [threat]
+    tick(gw, world, clock, 0.5)
+    assert mission.give_way_preempts == {(3.0, 3.0): 3}

@@ -20,10 +20,13 @@ its radius + ``give_way_margin`` it RUNS:
   * waits until the track has passed (moving away from the robot) and nothing threatens.
 
 FAILURE when there is no threat, so the tree goes on (it is the first child of DrivePlan:
-the pose driven before is driven again afterwards).
+the pose driven before is driven again afterwards). A pose pre-empted
+``give_way_max_preempts`` times is skipped once the track has passed (a static thing
+taken for a walker must not hold the mission at one pose; the re-plans get its cells).
 
-Parameters are read from the mission config when it has them (``give_way``, ...), else
-the defaults of ``GiveWayConfig``.
+On when the mission config's ``give_way`` is; the parameters are the mission's
+``give_way_config`` (the node's ``give_way`` section, config/coordinator.yaml), else the
+defaults of ``GiveWayConfig``.
 """
 from __future__ import annotations
 
@@ -40,7 +43,8 @@ from coverage_nav.coordinator.escape import (ESCAPE_ANGLES, AreaCheck, Limits, O
 
 @dataclass
 class GiveWayConfig:
-    give_way: bool = True                # on/off
+    """GiveWay's parameters (units in the comments); config/coordinator.yaml's give_way."""
+
     give_way_horizon: float = 4.0        # s, tracks and robot predicted this far ahead
     give_way_margin: float = 0.25        # m, added to circumradius + track radius for a threat
     give_way_clearance: float = 0.25     # m, the robot drives this far past the threat distance off the path line
@@ -53,6 +57,7 @@ class GiveWayConfig:
     give_way_edge_clearance: float = 0.42  # m, the robot's centre stays this far inside the area (inscribed radius)
     give_way_obstacle_clearance: float = 0.45  # m, ... and this far from map and costmap obstacles
     give_way_field_period: float = 1.0   # s (sim), the costmap's obstacles are re-read this often while giving way
+    give_way_max_preempts: int = 3       # times one pose may be pre-empted; then it is skipped
     give_way_timeout: float = 30.0       # s (sim), a track waited for longer is ignored as long again
     #   (one that never passes, e.g. walking round the robot, must not stop the mission)
     robot_circumradius: float = 0.58     # m, config/robot.yaml's footprint, circumscribed
@@ -60,10 +65,13 @@ class GiveWayConfig:
     robot_half_width: float = 0.42       # m, ... along y
 
     @classmethod
-    def of(cls, mission_config) -> "GiveWayConfig":
-        """The mission config's values where it declares them, else the defaults."""
-        return cls(**{f.name: getattr(mission_config, f.name) for f in fields(cls)
-                      if hasattr(mission_config, f.name)})
+    def from_dict(cls, doc: dict | None) -> "GiveWayConfig":
+        """Unknown keys are refused by name (a typo must not fall back to a default)."""
+        doc = dict(doc or {})
+        unknown = sorted(set(doc) - {f.name for f in fields(cls)})
+        if unknown:
+            raise ValueError(f"give_way: unknown parameter(s) {unknown}")
+        return cls(**doc)
 
 
 # --- geometry (pure functions) ---------------------------------------------------------
@@ -127,12 +135,13 @@ class GiveWay(MissionBehaviour):
 
     def __init__(self, name, mission, planner=None, nav=None, world=None):
         super().__init__(name, mission, planner=planner, nav=nav, world=world)
-        self.p = GiveWayConfig.of(mission.config)
+        self.p = mission.give_way_config or GiveWayConfig()
         self.events = 0                  # give-way manoeuvres started (for tests and logs)
         self.ignored = {}                # track id -> until when it is ignored (waited for too long)
         self._space, self._space_t = None, -math.inf   # escape.Room and when it was built
         self._last = None                # (t, x, y) of the last tick: the robot's speed
         self.track_id = self.side = None
+        self.pose_key = None             # (x, y) of the pose this manoeuvre pre-empted
         self.speed = 0.0                 # m/s along the heading, from the last two ticks
         self.driving = False
 
@@ -189,9 +198,9 @@ class GiveWay(MissionBehaviour):
 
     # the tick ------------------------------------------------------------------------
     def update(self) -> Status:
-        m, p = self.mission, self.p
+        m = self.mission
         pose = self.world.robot_pose()
-        if not p.give_way or pose is None or getattr(self.nav, "nudge", None) is None:
+        if not m.config.give_way or pose is None or getattr(self.nav, "nudge", None) is None:
             return Status.FAILURE
         self.speed = self._robot_speed(pose)
         threats = self._threats(pose, self.speed)
@@ -200,6 +209,7 @@ class GiveWay(MissionBehaviour):
                 return Status.FAILURE
             self._start(threats[0], pose)
         elif self._done(threats, pose):
+            self._skip_if_worn()
             return Status.FAILURE
         # The most urgent threat that wants the robot off its line decides where to go.
         still = [th for th in threats if th.off_the_line]
@@ -215,6 +225,7 @@ class GiveWay(MissionBehaviour):
         m = self.mission
         self.events += 1
         self.since = m.now()
+        self._note_preempt()
         self._space = None                # the costmap as it is now
         self.nav.cancel()
         m.nav_goal = None
@@ -249,6 +260,25 @@ class GiveWay(MissionBehaviour):
         m.log(f"give way: track {self.track_id} passed after {m.now() - self.since:.1f} s")
         self._stop()
         return True
+
+    def _note_preempt(self) -> None:
+        """Counts the pose being driven (a navigation goal is out) as pre-empted once more."""
+        m = self.mission
+        self.pose_key = None
+        if m.nav_goal is None or m.pose_index >= len(m.poses):
+            return                           # standing, e.g. while the planner works
+        self.pose_key = _pose_key(m.poses[m.pose_index])
+        m.give_way_preempts[self.pose_key] = m.give_way_preempts.get(self.pose_key, 0) + 1
+
+    def _skip_if_worn(self) -> None:
+        m, key = self.mission, self.pose_key
+        if key is None or m.give_way_preempts.get(key, 0) < self.p.give_way_max_preempts:
+            return
+        if m.pose_index < len(m.poses) and _pose_key(m.poses[m.pose_index]) == key:
+            m.log(f"give way: pose {m.pose_index} pre-empted {m.give_way_preempts[key]} times, skipped")
+            m.pose_index += 1
+            m.poses_skipped_give_way += 1
+        self.pose_key = None
 
     # driving -------------------------------------------------------------------------
     def _escape(self, track, pose) -> None:
@@ -378,6 +408,10 @@ def _direction(track) -> np.ndarray:
     if last is not None and np.hypot(*last) > 0.5:
         return np.asarray(last, float)
     return np.asarray(track.velocity, float)
+
+
+def _pose_key(pose) -> tuple:
+    return round(float(pose[0]), 2), round(float(pose[1]), 2)
 
 
 def _unit(v) -> np.ndarray:

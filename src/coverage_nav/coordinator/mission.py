@@ -75,9 +75,8 @@ class MissionConfig:
     solid_extent: float = 3.0               # m, unmapped obstacles no wider than this are filled to
     #   their convex hull (the lidar sees a box's near faces only; its inside looked free)
     clear_shift: float = 0.5                # m, at most this far; a pose that needs more is blocked
-    give_way: bool = False                  # GiveWay (coordinator.give_way) drives the robot off the
-    #   path of tracked people; off by default: round the unmapped box of `obstacle` the box was
-    #   taken for a walker and the escape left the area by 0.56 m (dynamic: 26 -> 1 collision)
+    give_way: bool = True                   # GiveWay (coordinator.give_way) drives the robot off the
+    #   path of tracked people (dynamic: 26 -> 0-3 collisions); its parameters: the node's give_way
     planner_timeout: float = 120.0          # s (wall), a /plan_coverage call taking longer fails
     server_timeout: float = 10.0            # s (wall), wait for the navigation server
 
@@ -162,6 +161,8 @@ class MissionState:
     poses_reached: int = 0
     poses_skipped_covered: int = 0
     poses_skipped_failed: int = 0
+    poses_skipped_give_way: int = 0               # pre-empted by GiveWay give_way_max_preempts times
+    give_way_preempts: dict = field(default_factory=dict)  # (x, y) of a pose -> times GiveWay pre-empted it
     failures: np.ndarray | None = None            # uint8, failed poses over each cell
     plans: list = field(default_factory=list)     # one dict per plan, for the report
     events: list = field(default_factory=list)    # (time, text)
@@ -169,6 +170,7 @@ class MissionState:
     state: str = "starting"
     started_at: float | None = None
     clock: object = None                          # () -> seconds (sim time in ROS)
+    give_way_config: object = None                # coordinator.give_way.GiveWayConfig; None: its defaults
     nav_goal: np.ndarray | None = None            # the goal the navigation was last sent
     driven: list = field(default_factory=list)    # [(x, y, yaw)] poses the robot was sent to,
     #   in order, each once (the physical limit counts these, not the skipped ones)
@@ -216,7 +218,7 @@ class MissionState:
 
     @property
     def poses_skipped(self) -> int:
-        return self.poses_skipped_covered + self.poses_skipped_failed
+        return self.poses_skipped_covered + self.poses_skipped_failed + self.poses_skipped_give_way
 
     def note_driven(self) -> None:
         """Records the current pose as driven (once, retries included)."""

@@ -22,6 +22,7 @@ from nav_msgs.msg import OccupancyGrid, Path
 from py_trees.common import Status
 from std_srvs.srv import Trigger
 
+from coverage_nav.coordinator.give_way import GiveWayConfig
 from coverage_nav.coordinator.mission import (MissionConfig, MissionError, MissionGoal,
                                                MissionState, check_goal)
 from coverage_nav.coordinator.report import (boundary_violation, physical_limit_min,
@@ -46,7 +47,9 @@ class Coordinator:
         self.record = bool(rospy.get_param("~record", True))
         self.robot = load_robot_config(rospy.get_param("~robot_config", "") or None)
         self.map_msg = None
-        self.world = RosWorld("map", "base_link", rospy.get_param("~obstacle_topic", ""))
+        self.give_way = GiveWayConfig.from_dict(rospy.get_param("~give_way", {}))
+        self.world = RosWorld("map", "base_link", rospy.get_param("~obstacle_topic", ""),
+                              rospy.get_param("~moving_obstacles", {}))
         self.area_pub = rospy.Publisher("/coverage_area", PolygonStamped, queue_size=1, latch=True)
         self.plan_pub = rospy.Publisher("/coverage_mission/plan", Path, queue_size=1, latch=True)
         self.cmd_pub = rospy.Publisher("/cmd_vel", Twist, queue_size=1)
@@ -98,7 +101,8 @@ class Coordinator:
             return None, None, "aborted"
         grid = msg_to_gridmap(self.map_msg)
         mgoal = self._mission_goal(goal)
-        mission = MissionState(mgoal, grid, self.config, clock=lambda: rospy.get_time())
+        mission = MissionState(mgoal, grid, self.config, clock=lambda: rospy.get_time(),
+                               give_way_config=self.give_way)
         self.world.grid = grid
         self.world.truth = []
         if _valid(mgoal, grid, self.config):
@@ -203,6 +207,7 @@ class Coordinator:
             "boundary_violation_max_m": boundary_violation(m.goal.area, traj, self.robot.footprint) if len(traj) else None,
             "poses_reached": m.poses_reached, "poses_skipped": m.poses_skipped,
             "poses_skipped_covered": m.poses_skipped_covered, "poses_skipped_failed": m.poses_skipped_failed,
+            "poses_skipped_give_way": m.poses_skipped_give_way,
             "replans": m.replans, "events": m.events,
             "plans": [{k: v for k, v in p.items() if k != "poses"} | {"n_poses": len(p["poses"])} for p in m.plans],
         })

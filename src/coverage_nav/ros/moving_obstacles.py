@@ -25,6 +25,7 @@ from coverage_nav.ros.grid_msgs import quaternion_to_yaw
 CLOUD_TOPIC = "/points_2d"      # flat obstacle points in base_link (cloud_filter)
 STALE_AFTER = 0.5               # s (sim), older clouds: no tracks
 MAX_RANGE = 15.0                # m, farther points are left out (no threat within the horizon; saves CPU)
+FEED_DEFAULTS = {"topic": CLOUD_TOPIC, "stale_after": STALE_AFTER, "max_range": MAX_RANGE}
 
 
 class MovingObstacleFeed:
@@ -82,8 +83,7 @@ def feed_from_dict(tf_buffer, map_frame: str, doc: dict | None) -> MovingObstacl
     """A feed from a parameter dict: ``topic``, ``stale_after``, ``max_range`` and any
     ``TrackerConfig`` field; unknown keys are refused by name."""
     doc = dict(doc or {})
-    feed_keys = {"topic": CLOUD_TOPIC, "stale_after": STALE_AFTER, "max_range": MAX_RANGE}
-    own = {k: doc.pop(k, v) for k, v in feed_keys.items()}
+    own = {k: doc.pop(k, v) for k, v in FEED_DEFAULTS.items()}
     names = {f.name for f in fields(TrackerConfig)}
     unknown = sorted(set(doc) - names)
     if unknown:
