@@ -49,7 +49,7 @@ class Coordinator:
         self.map_msg = None
         self.give_way = GiveWayConfig.from_dict(rospy.get_param("~give_way", {}))
         self.world = RosWorld("map", "base_link", rospy.get_param("~obstacle_topic", ""),
-                              rospy.get_param("~moving_obstacles", {}))
+                              rospy.get_param("~moving_obstacles", {}) if self.config.give_way else None)
         self.area_pub = rospy.Publisher("/coverage_area", PolygonStamped, queue_size=1, latch=True)
         self.plan_pub = rospy.Publisher("/coverage_mission/plan", Path, queue_size=1, latch=True)
         self.cmd_pub = rospy.Publisher("/cmd_vel", Twist, queue_size=1)

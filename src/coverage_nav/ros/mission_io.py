@@ -163,12 +163,13 @@ class RosWorld:
 
     def __init__(self, map_frame: str, base_frame: str, obstacle_topic: str, moving_obstacles: dict | None = None):
         """``moving_obstacles``: the feed's settings (``moving_obstacles.feed_from_dict``:
-        topic, stale_after, max_range and the tracker's parameters); None: defaults."""
+        topic, stale_after, max_range and the tracker's parameters); None: no feed, no
+        tracks (GiveWay off: the tracker would cost ~5 ms a cloud for nothing)."""
         self.map_frame, self.base_frame = map_frame, base_frame
         self.lock = threading.Lock()
         self.tf = tf2_ros.Buffer(rospy.Duration(10.0))
         self.tf_listener = tf2_ros.TransformListener(self.tf)
-        self.moving = feed_from_dict(self.tf, map_frame, moving_obstacles)
+        self.moving = None if moving_obstacles is None else feed_from_dict(self.tf, map_frame, moving_obstacles)
         self.grid = None               # the mission's GridMap, set by the node
         self.coverage_msg = None
         self.coverage_stamp = None
@@ -193,11 +194,12 @@ class RosWorld:
     def grid(self, grid) -> None:
         # The tracker ignores returns from the map's walls: a new mission map, new walls.
         self._grid = grid
-        self.moving.set_map(grid)
+        if self.moving is not None:
+            self.moving.set_map(grid)
 
     def moving_obstacles(self) -> list:
         """Tracks faster than the tracker's min_speed; [] when the cloud is stale."""
-        return self.moving.moving()
+        return [] if self.moving is None else self.moving.moving()
 
     def _set(self, msg, name):
         setattr(self, name, msg.data)
@@ -260,7 +262,8 @@ class RosWorld:
     def close(self):
         for s in self.subs:
             s.unregister()
-        self.moving.close()
+        if self.moving is not None:
+            self.moving.close()
 
 
 def stop_robot(pub, times: int = 3) -> None:
