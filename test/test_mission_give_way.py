@@ -1,6 +1,7 @@
 """GiveWay in the mission tree, with the kinematic fakes and people who avoid nothing:
 the robot gets off a person's path and finishes its lane afterwards; without a person
 GiveWay never runs; the footprint stays in the area."""
+import math
 import os
 import sys
 from concurrent.futures import Future
@@ -182,6 +183,17 @@ def test_the_robot_leaves_the_line_on_its_own_side_and_goes_on_once_passed():
     # Off below the line, by the contact distance at least, and back in the area.
     assert 2.2 - world.pose[1] >= 0.58 + 0.3 + 0.25 - 0.01
     assert world.pose[1] > 0.42
+
+
+@pytest.mark.parametrize("yaw, up", [(math.pi / 2, True), (-math.pi / 2, False), (1.2, True)])
+def test_on_the_line_the_robot_leaves_it_on_the_side_it_faces(yaw, up):
+    # 0.05 m off the line of a person coming from 5 m: a robot turning round to the
+    # other side was hit (dynamic_part, twice).
+    gw, mission, world, clock = alone([person([7.0, 2.0], [-6.0, 2.0])], start=(2.0, 2.05, yaw))
+    tick(gw, world, clock, 10.0)
+    assert gw.events == 1 and world.collisions == 0 and world.min_clearance > 0.15
+    off = world.pose[1] - 2.0
+    assert (off if up else -off) >= 0.58 + 0.3 + 0.05
 
 
 def test_a_track_that_never_passes_is_ignored_after_the_timeout():

@@ -312,15 +312,27 @@ class GiveWay(MissionBehaviour):
     def _pick_side(self, pose, s: float, n, want: float, track) -> float:
         """The robot's side of the line, where it gets at least clear of the track's
         body (circumradius + radius + 5 cm: no contact whatever its heading); crossing
-        the line in front of the track is the last resort. On the line, the side where
-        it gets farther off."""
+        the line in front of the track is the last resort. On the line (the line's
+        estimate is good to a few tenths at 5 m), the side the robot faces and has room
+        on: turning round to the other side, a robot on the line is hit (dynamic_part,
+        twice); else the side where it gets farther off."""
         u = _unit(_direction(track))
         reach = {side: self._reach(pose, side * n, u, max(0.0, want - side * s)) for side in (1.0, -1.0)}
-        own = 1.0 if s >= 0 else -1.0
         clear = min(want, self.p.robot_circumradius + float(track.radius) + 0.05)
-        if abs(s) > 0.15 and abs(s) + reach[own] >= clear - 1e-6:
-            return own
-        return max(reach, key=lambda side: side * s + reach[side])
+        enough = {side: side * s + reach[side] >= clear - 1e-6 for side in (1.0, -1.0)}
+        own = 1.0 if s >= 0 else -1.0
+        if abs(s) > 0.15 and enough[own]:
+            side = own
+        else:
+            facing = float(np.array([math.cos(pose[2]), math.sin(pose[2])]) @ n) * (-1.0 if self.speed < -0.1 else 1.0)
+            ahead = 1.0 if facing >= 0 else -1.0
+            if abs(s) <= 0.15 and abs(facing) > 0.3 and enough[ahead]:
+                side = ahead
+            else:
+                side = max(reach, key=lambda k: k * s + reach[k])
+        self.mission.log(f"give way: side {side:+.0f} of track {track.id}'s line, {s:+.2f} m off it, "
+                         f"room {reach[1.0]:.2f} / {reach[-1.0]:.2f} m")
+        return side
 
     def _reach(self, pose, normal, along, need: float) -> float:
         """How far (<= need) the robot can get along ``normal`` keeping in its room, straight

@@ -23,7 +23,8 @@ function so that the node ticks it, the tests tick it and ``--render`` prints it
     PlanWatching (parallel, done when PlanCoverage is): PlanCoverage || GiveWay (never fails)
 
 A RUNNING GiveWay pre-empts the pose being driven (DrivePose.terminate cancels its goal);
-when it fails again (no threat) VisitPose starts over: the same pose is driven again.
+when it fails again (no threat) VisitPose starts over: the same pose is driven again,
+or the next one once this one was pre-empted ``give_way_max_preempts`` times.
 While the planner works the robot stands, often at the end of a lane; the GiveWay
 beside PlanCoverage gets it out of a person's way meanwhile.
 
