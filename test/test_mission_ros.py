@@ -82,6 +82,22 @@ def test_circuit_part_covers_round_the_fountain(tmp_path):
     assert report["true_coverage_percent"] >= MIN_TRUE_COVERAGE_CIRCUIT, summary
 
 
+DYNAMIC_PART = os.path.join(ROOT, "test", "worlds", "dynamic_part.world.yaml")
+DYNAMIC_WALL_S = 360           # s, cap; measured 199 s (13.0 sim min at rtf 4, one 5 m sub-area)
+MIN_DYNAMIC_COVERAGE = 90.0    # %, measured 92.6: poses by the person's line pre-empted 3 times are
+                               # skipped (9 of them), the robot waits ~10 s of each 13 s pass near it
+
+
+@pytest.mark.timeout(DYNAMIC_WALL_S + 150)
+def test_dynamic_part_gives_way_to_the_walking_person_without_a_collision(tmp_path):
+    """A 5 m square the person of `dynamic` crosses every 13 s: GiveWay (on by default)
+    gets the robot off the person's path; run_mission asserts 0 collisions and the
+    footprint at most 0.1 m outside."""
+    report, summary = run_mission(tmp_path, DYNAMIC_PART, DYNAMIC_WALL_S)
+    assert report["mission_state"] == "SUCCEEDED", summary
+    assert report["true_coverage_percent"] >= MIN_DYNAMIC_COVERAGE, summary
+
+
 def test_run_sim_mission_refuses_a_bad_world_file_before_starting_anything(tmp_path):
     world = tmp_path / "bad.world.yaml"
     world.write_text("map: nowhere.yaml\nrobot: {start: [1, 1, 0]}\narea: [[0, 0], [4, 0], [4, 4]]\n")

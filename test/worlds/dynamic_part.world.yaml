@@ -1,5 +1,5 @@
-# The middle of the `dynamic` scenario (maps/dynamic.world.yaml): a 6 m x 6 m area that
-# the same person crosses along y = 5, back and forth, small enough for a CI mission
+# The middle of the `dynamic` scenario (maps/dynamic.world.yaml): a 5 m x 5 m area that
+# the same person crosses along y = 5, back and forth; one 5 m sub-area, small enough for a CI mission
 # (test_mission_ros.py).
 map: ../../maps/dynamic.yaml
 actors:
@@ -13,9 +13,9 @@ actors:
   - [-1.5, 5.0]
   - [11.5, 5.0]
 robot:
-  start: [2.7, 2.7, 0.0]
+  start: [3.2, 3.2, 0.0]
 area:
-- [2.0, 2.0]
-- [8.0, 2.0]
-- [8.0, 8.0]
-- [2.0, 8.0]
+- [2.5, 2.5]
+- [7.5, 2.5]
+- [7.5, 7.5]
+- [2.5, 7.5]
