@@ -16,8 +16,8 @@ from coordinator_fakes import Clock, FakePlanner, FakeWorld, free_grid, lanes  #
 
 from coverage_nav.coordinator.behaviours import PlanAnswer  # noqa: E402
 
-from coverage_nav.coordinator.give_way import (AreaCheck, GiveWay, first_contact,  # noqa: E402
-                                               footprint_corners, lateral_offset)
+from coverage_nav.coordinator.escape import AreaCheck, footprint_corners  # noqa: E402
+from coverage_nav.coordinator.give_way import GiveWay, first_contact, lateral_offset  # noqa: E402
 from coverage_nav.coordinator.mission import MissionConfig, MissionGoal, MissionState  # noqa: E402
 from coverage_nav.coordinator.tree import create_root  # noqa: E402
 from coverage_nav.geometry import rasterize_polygon  # noqa: E402

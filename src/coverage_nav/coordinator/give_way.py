@@ -16,7 +16,8 @@ its radius + ``give_way_margin`` it RUNS:
     room when it is on the line), ``give_way_clearance`` past the contact distance, never
     with the footprint more than ``give_way_edge_limit`` outside the area, its centre nearer
     the area's edge than ``give_way_edge_clearance`` or nearer a map or costmap obstacle
-    than ``give_way_obstacle_clearance`` (``escape.Room``); else it stops (stopping is out of the way: the threat was the robot going on);
+    than ``give_way_obstacle_clearance`` (``escape.Room``); else it stops (stopping is
+    out of the way: the threat was the robot going on);
   * waits until the track has passed (moving away from the robot) and nothing threatens.
 
 FAILURE when there is no threat, so the tree goes on (it is the first child of DrivePlan:
@@ -37,8 +38,7 @@ import numpy as np
 from py_trees.common import Status
 
 from coverage_nav.coordinator.behaviours import MissionBehaviour
-from coverage_nav.coordinator.escape import (ESCAPE_ANGLES, AreaCheck, Limits, ObstacleField, Room,  # noqa: F401 (AreaCheck,
-                                              best_heading, command, footprint_corners)  # corners: for tests)
+from coverage_nav.coordinator.escape import ESCAPE_ANGLES, Limits, ObstacleField, Room, best_heading, command
 
 
 @dataclass
