@@ -54,6 +54,7 @@ give_way:                    # coverage_nav.coordinator.give_way.GiveWayConfig (
   give_way_turn_time: 3.0      # s, with the robot on a track's path line, the track is a threat whichever way it walks while, turned round, it would reach the robot within this long
   give_way_speed: 0.9          # m/s, largest speed of the escape drive (running ahead of a 1 m/s person)
   give_way_turn_speed: 1.0     # rad/s, largest turn rate of that drive
+  give_way_brake: 0.8          # m/s^2, the drive is never faster than stops it in its room at this deceleration (acc_lim_x 1.0)
   give_way_edge_limit: 0.05    # m, the footprint never leaves the area by more (the mission's bound: 0.1)
   give_way_edge_clearance: 0.42  # m, the robot's centre stays this far inside the area (inscribed radius)
   give_way_obstacle_clearance: 0.45  # m, ... and this far from map and costmap obstacles

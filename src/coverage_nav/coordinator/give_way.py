@@ -53,6 +53,8 @@ class GiveWayConfig:
     #   (a person at the end of a walk turns, faster than its velocity estimate follows)
     give_way_speed: float = 0.9          # m/s, largest speed of that drive (running ahead of a 1 m/s person)
     give_way_turn_speed: float = 1.0     # rad/s, largest turn rate of that drive
+    give_way_brake: float = 0.8          # m/s², the drive is never faster than stops it in its room at this
+    #   deceleration (acc_lim_x 1.0; at 0.9 m/s towards the edge it stopped 0.65 m outside)
     give_way_edge_limit: float = 0.05    # m, the footprint never leaves the area by more (the mission's bound: 0.1)
     give_way_edge_clearance: float = 0.42  # m, the robot's centre stays this far inside the area (inscribed radius)
     give_way_obstacle_clearance: float = 0.45  # m, ... and this far from map and costmap obstacles
@@ -287,8 +289,9 @@ class GiveWay(MissionBehaviour):
         s, n = lateral_offset(pose[:2], track.position, _direction(track))
         want = self._distance(track) + p.give_way_clearance
         # The side sticks (no dithering on the line), but never across the line: a robot
-        # already clear on the other side (the line's estimate moved) stays there.
-        if self.side is None or (self.side * s < 0 and abs(s) > 0.3):
+        # already clear on the other side (the line's estimate moved) stays there. (Not
+        # merely over it: one crossing to the side with room starts on the other side.)
+        if self.side is None or (self.side * s < 0 and abs(s) > self._distance(track)):
             self.side = self._pick_side(pose, s, n, want, track)
         if (self.side * s >= want - 0.5 * p.give_way_clearance
                 or self._reach(pose, self.side * n, _unit(_direction(track)), 0.1) < 0.05):
@@ -304,7 +307,7 @@ class GiveWay(MissionBehaviour):
                                         arrived=lambda xy: side * float((np.asarray(xy) - line_p) @ n) >= goal)
         v, w = command(pose[2], heading, reverse, lim)
         gap = want - self.side * s
-        v *= min(1.0, gap / 0.3)
+        v = self._braked(pose, v * min(1.0, gap / 0.3))
         if not self._room(pose, v, w):
             v, w = (0.0, w) if self._room(pose, 0.0, w) else (0.0, 0.0)
         self._cmd(v, w)
@@ -345,6 +348,16 @@ class GiveWay(MissionBehaviour):
             if best >= need - 1e-6:
                 break
         return min(best, need)
+
+    def _braked(self, pose, v: float) -> float:
+        """``v`` capped to what stops the robot, braking at give_way_brake after a tick,
+        before it leaves its room along the way it drives (the rollouts stop at once)."""
+        if abs(v) < 1e-3:
+            return v
+        yaw = pose[2] if v > 0 else pose[2] + math.pi
+        free = self._straight_reach(pose, (math.cos(yaw), math.sin(yaw)), 1.0)
+        cap = math.sqrt(2.0 * self.p.give_way_brake * max(0.0, free - 0.1 * abs(self.speed)))
+        return math.copysign(min(abs(v), cap), v)
 
     def _straight_reach(self, pose, direction, need: float) -> float:
         """How far (<= need) the robot can go along ``direction`` keeping in its room."""
