@@ -1,7 +1,7 @@
-# Part of the `dynamic` scenario (maps/dynamic.world.yaml): a 5 m x 4 m area whose lower
-# strip the same person crosses along y = 5, back and forth (the headland and the lanes
-# below y = 6.2 are near the person's path); one sub-area, small enough for a CI mission
-# (test_mission_ros.py). Centred on the path, the robot gave way most of the time (13-24+ sim min).
+# The middle of the `dynamic` scenario (maps/dynamic.world.yaml): a 5 m x 5 m area the
+# same person crosses along y = 5, back and forth; one sub-area, small enough for a CI
+# mission (test_mission_ros.py). With the path 1 m inside an edge instead, the strip
+# between was a trap: 0.58 m off the path at most, inside the area (1 and 3 collisions).
 map: ../../maps/dynamic.yaml
 actors:
 - type: person
@@ -14,9 +14,9 @@ actors:
   - [-1.5, 5.0]
   - [11.5, 5.0]
 robot:
-  start: [3.2, 7.3, 0.0]
+  start: [3.2, 3.2, 0.0]
 area:
-- [2.5, 4.0]
-- [7.5, 4.0]
-- [7.5, 8.0]
-- [2.5, 8.0]
+- [2.5, 2.5]
+- [7.5, 2.5]
+- [7.5, 7.5]
+- [2.5, 7.5]

@@ -314,14 +314,18 @@ class GiveWay(MissionBehaviour):
 
     def _pick_side(self, pose, s: float, n, want: float, track) -> float:
         """The robot's side of the line, where it gets at least clear of the track's
-        body (circumradius + radius + 5 cm: no contact whatever its heading); crossing
+        body (circumradius + radius + 5 cm + the near-half bias: no contact whatever its
+        heading); crossing
         the line in front of the track is the last resort. On the line (the line's
         estimate is good to a few tenths at 5 m), the side the robot faces and has room
         on: turning round to the other side, a robot on the line is hit (dynamic_part,
         twice); else the side where it gets farther off."""
         u = _unit(_direction(track))
         reach = {side: self._reach(pose, side * n, u, max(0.0, want - side * s)) for side in (1.0, -1.0)}
-        clear = min(want, self.p.robot_circumradius + float(track.radius) + 0.05)
+        # The lidar sees a person's near half: the track's line lies ~2r/pi towards the
+        # robot (dynamic_part: 0.96 m off the estimate was 0.72 m off the walk, a hit).
+        r = float(track.radius)
+        clear = min(want, self.p.robot_circumradius + r + 0.05 + 2.0 * r / math.pi)
         enough = {side: side * s + reach[side] >= clear - 1e-6 for side in (1.0, -1.0)}
         own = 1.0 if s >= 0 else -1.0
         if abs(s) > 0.15 and enough[own]:
