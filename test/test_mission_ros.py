@@ -31,6 +31,13 @@ OBSTACLE_WALL_S = 420
 # asks 93 % on circuit; measured 94.7 % (180 s wall).
 MIN_TRUE_COVERAGE_CIRCUIT = 93.0
 CIRCUIT_WALL_S = 360
+# The middle of `dynamic` (test/worlds/dynamic_part.world.yaml, a 5 m square the person crosses every
+# 13 s), GiveWay on: measured 0 collisions in 3 runs, C_R 92.6 % (199 s wall), 87.0 % (cut at 360 s:
+# the robot waits ~10-20 s of each pass near the path, 9-12 poses skipped after 3 pre-empts) and, with
+# the last fixes, 94.3 % (123 s) but 0.1005 m outside (a 2 s full-speed reverse to the edge, not understood).
+DYNAMIC_PART = os.path.join(ROOT, "test", "worlds", "dynamic_part.world.yaml")
+MIN_DYNAMIC_COVERAGE = 85.0
+DYNAMIC_WALL_S = 480
 
 
 def run_mission(tmp_path, world: str, wall_s: float, subarea_size: float = 0.0) -> tuple:
@@ -80,13 +87,6 @@ def test_circuit_part_covers_round_the_fountain(tmp_path):
     report, summary = run_mission(tmp_path, world, CIRCUIT_WALL_S)
     assert report["mission_state"] == "SUCCEEDED", summary
     assert report["true_coverage_percent"] >= MIN_TRUE_COVERAGE_CIRCUIT, summary
-
-
-DYNAMIC_PART = os.path.join(ROOT, "test", "worlds", "dynamic_part.world.yaml")
-DYNAMIC_WALL_S = 480           # s, cap; measured 199 s (13 sim min) and 24+ sim min (cut at 360 s): the robot
-                               # waits ~10-20 s of each 13 s pass of the person near its path
-MIN_DYNAMIC_COVERAGE = 85.0    # %, measured 92.6 and 87.0 (cut): poses by the person's path pre-empted
-                               # 3 times are skipped (9-12 of them)
 
 
 @pytest.mark.timeout(DYNAMIC_WALL_S + 150)
