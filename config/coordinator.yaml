@@ -29,6 +29,8 @@ mission:
   exclude_after_failures: 2    # failed poses over a cell before it leaves later targets
   unstick_distance: 0.65       # m, a robot nearer the area edge after a failed pose is driven straight off it before the retry (its footprint touches the virtual wall: move_base finds no command there); 0: off
   unstick_speed: 0.2           # m/s, that drive
+  unstick_half: 0.44           # m, half side of the square checked for obstacles ahead of that drive (footprint 0.80 x 0.84 + padding); 0: unchecked (it drove into circuit's fountain 3 times)
+  unstick_look: 0.15           # m, how far ahead (or behind) along the drive
   unstick_time: 4.0            # s (sim), at most this long
   robot_radius: 0.50           # m, planner's radius: lanes this far from the area edge (inscribed 0.42 + padding 0.02 + 1.5 cells; move_base refuses nearer poses)
   approach_distance: 1.5      # m, a pose nearer the edge than turn_clearance and farther than this from the robot is approached through a stop turn_clearance off the edge

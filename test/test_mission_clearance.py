@@ -168,3 +168,18 @@ def test_a_pose_blocked_by_an_obstacle_seen_for_blocked_wait_is_skipped_without_
     # A pose clear of it is driven as before.
     mission.pose_index = 1
     assert tick(check) == Status.SUCCESS and not mission.static_block
+
+
+def test_unstick_does_not_drive_off_the_edge_into_an_obstacle():
+    from coverage_nav.coordinator import behaviours as b
+    wall = patch(1.1, 2.0, half=0.25)              # 0.25 m ahead of the footprint's front
+    for unmapped, drives in ((None, True), (wall, False)):
+        root, mission, world, planner, clock = make(world_kw={"unmapped": unmapped, "drivable": True,
+                                                              "start": (0.3, 2.0, 0.0)})
+        mission.area_mask = np.ones(mission.grid.data.shape, bool)
+        mission.set_plan(np.array([[2.0, 2.0, 0.0]]))
+        leaf = b.Unstick("u", mission, nav=world, world=world)
+        leaf.tick_once()
+        assert (world.nudges > 0) == drives, (unmapped is not None, world.nudges)
+        assert leaf.status == (Status.RUNNING if drives else Status.SUCCESS)
+    assert any("an obstacle ahead" in text for _, text in mission.events)

@@ -457,9 +457,28 @@ class Unstick(MissionBehaviour):
         turn = math.sin(pose[2]) * inward[0] - math.cos(pose[2]) * inward[1]   # inward to the right: < 0
         v = c.unstick_speed if along >= 0 else -c.unstick_speed
         w = 0.0 if abs(along) > 0.3 else -0.3 * math.copysign(1.0, turn) * math.copysign(1.0, v)
+        if self._obstacle_ahead(pose, v):
+            # Off the virtual wall into a real one (the fountain beside circuit's area edge):
+            # the drive is blind to the costmap, so it checks the map and unmapped obstacles.
+            m.log(f"pose {m.pose_index}: an obstacle {'ahead' if v > 0 else 'behind'}, not driving off")
+            self._stop()
+            return Status.SUCCESS
         nudge(v, w)
         self.driving = True
         return Status.RUNNING
+
+    def _obstacle_ahead(self, pose, v: float) -> bool:
+        """The footprint (``unstick_half`` square) moved ``unstick_look`` along the drive
+        covers a map or unmapped obstacle cell inside the area (cells outside it are the
+        virtual walls the drive leaves)."""
+        m, c = self.mission, self.mission.config
+        obstacles = getattr(self.world, "obstacles", None)
+        if c.unstick_half <= 0 or m.grid is None or obstacles is None:
+            return False
+        blocked = clearance.blocked_cells(m.grid, m.solid_obstacles(obstacles())) & m.inside_area()
+        d = math.copysign(c.unstick_look, v)
+        return clearance.square_blocked(pose[0] + d * math.cos(pose[2]), pose[1] + d * math.sin(pose[2]),
+                                        pose[2], c.unstick_half, blocked, m.grid)
 
     def _stop(self) -> None:
         if self.driving and getattr(self.nav, "nudge", None) is not None:

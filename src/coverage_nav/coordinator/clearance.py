@@ -110,3 +110,18 @@ def blocked_cells(grid, obstacles: np.ndarray | None) -> np.ndarray:
     if obstacles is not None and obstacles.shape == blocked.shape:
         blocked |= obstacles
     return blocked
+
+
+def square_blocked(x: float, y: float, yaw: float, half: float, blocked: np.ndarray, grid) -> bool:
+    """A square of half side ``half`` centred at (x, y), turned by ``yaw`` (the footprint
+    with its padding, rounded up to a square), covers a blocked cell (or leaves the grid)."""
+    n = max(2, int(math.ceil(2.0 * half / (0.5 * grid.resolution))) + 1)
+    s = np.linspace(-half, half, n)
+    u, v = np.meshgrid(s, s)
+    c, si = math.cos(yaw), math.sin(yaw)
+    ix, iy = grid.world_to_cell(x + c * u - si * v, y + si * u + c * v)
+    h, w = blocked.shape
+    inside = (ix >= 0) & (iy >= 0) & (ix < w) & (iy < h)
+    if not inside.all():
+        return True
+    return bool(blocked[iy, ix].any())

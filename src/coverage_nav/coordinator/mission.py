@@ -47,6 +47,9 @@ class MissionConfig:
     unstick_distance: float = 0.65          # m, a robot nearer the area edge after a failed pose
     #   is driven straight off it before the retry (move_base finds no command there); 0: off
     unstick_speed: float = 0.2              # m/s, that drive
+    unstick_half: float = 0.44              # m, half side of the square checked for obstacles ahead of
+    #   that drive (footprint 0.80 x 0.84 + padding); 0: unchecked (it drove into circuit's fountain)
+    unstick_look: float = 0.15              # m, how far ahead (or behind) along the drive
     unstick_time: float = 4.0               # s (sim), at most this long
     robot_radius: float = 0.50              # m, for the planner: lanes this far from the area edge
     #   (inscribed 0.42 + footprint padding 0.02 + a cell and a half, so move_base takes the pose)
@@ -179,6 +182,7 @@ class MissionState:
     _free_distance: np.ndarray | None = None      # m, map cell -> nearest non-free cell (lazy)
     blocked: np.ndarray | None = None             # bool, cells blocked when last looked at
     #   (map and costmap obstacles, coordinator.clearance); runs end before a blocked pose
+    _inside: np.ndarray | None = None             # bool, cells inside the area polygon (lazy)
     blocked_since: np.ndarray | None = None       # s, since when each blocked cell has been
     retry_now: bool = False                       # the last try stalled: retry without the wait
     static_block: bool = False                    # the current pose is blocked by cells blocked
@@ -253,6 +257,12 @@ class MissionState:
         if not self.grid.in_bounds(ix, iy):
             return True                                 # off the map: never moves
         return self.now() - float(self.blocked_since[iy, ix]) >= self.config.blocked_wait
+
+    def inside_area(self) -> np.ndarray:
+        """bool grid: cells inside the area polygon (lazy)."""
+        if self._inside is None:
+            self._inside = rasterize_polygon(self.grid, self.goal.area)
+        return self._inside
 
     def solid_obstacles(self, obstacles):
         """The costmap's unmapped obstacles with compact objects filled
