@@ -18,8 +18,9 @@ def lattice(problem):
 
 
 def slow(problem):
-    """The lattice plan after 0.3 s, so that a run can be interrupted half-way."""
-    time.sleep(0.3)
+    """The lattice plan after 1.5 s, so that a run can be interrupted half-way (at 0.3 s
+    a quiet machine finished all six jobs of the CLI test before its Ctrl-C arrived)."""
+    time.sleep(1.5)
     return lattice(problem)
 
 
