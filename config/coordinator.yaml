@@ -46,7 +46,7 @@ mission:
   obstacle_clearance: 0.46     # m, a pose the robot drives on is moved at least this far from obstacles (map and the costmap's unmapped ones) before it is sent; poses where it turns in place: turn_clearance; 0: off (move_base spent ~1 min of recoveries on each pose by an unmapped box)
   solid_extent: 3.0            # m, unmapped obstacles no wider than this are filled to their convex hull for the planner and the pose checks (the lidar sees a box's near faces only: its inside looked free and got poses)
   clear_shift: 0.5             # m, at most this far; a pose needing more (inside an obstacle) is blocked: blocked_wait, one retry, skipped
-  give_way: true               # drive off the path of tracked people (GiveWay; parameters: give_way below); `dynamic` had 26 collisions with the person without it
+  give_way: false              # drive off the path of tracked people (GiveWay; parameters: give_way below); `dynamic` had 26 collisions with the person without it, 0-1 with it; off: round obstacle_part's box it took a box corner for a walker and the robot hit the box (one CI run), and on dynamic_part its escape left the area by 0.10-0.26 m
   planner_timeout: 120.0       # s (wall), a /plan_coverage call taking longer fails
   server_timeout: 10.0         # s (wall), wait this long for the navigation action server
 give_way:                    # coverage_nav.coordinator.give_way.GiveWayConfig (test_mission_cores checks the two agree)

@@ -146,7 +146,7 @@ def test_config_yaml_give_way_and_tracker_sections_are_the_declared_defaults():
     from coverage_nav.ros.moving_obstacles import FEED_DEFAULTS
     with open(os.path.join(ROOT, "config", "coordinator.yaml")) as f:
         doc = yaml.safe_load(f)
-    assert doc["mission"]["give_way"] is True
+    assert doc["mission"]["give_way"] is MissionConfig().give_way is False
     assert doc["give_way"] == asdict(GiveWayConfig())
     assert GiveWayConfig.from_dict(doc["give_way"]) == GiveWayConfig()
     assert doc["moving_obstacles"] == {**FEED_DEFAULTS, **asdict(TrackerConfig())}

@@ -78,8 +78,10 @@ class MissionConfig:
     solid_extent: float = 3.0               # m, unmapped obstacles no wider than this are filled to
     #   their convex hull (the lidar sees a box's near faces only; its inside looked free)
     clear_shift: float = 0.5                # m, at most this far; a pose that needs more is blocked
-    give_way: bool = True                   # GiveWay (coordinator.give_way) drives the robot off the
-    #   path of tracked people (dynamic: 26 -> 0-3 collisions); its parameters: the node's give_way
+    give_way: bool = False                  # GiveWay (coordinator.give_way) drives the robot off the
+    #   path of tracked people (dynamic: 26 -> 0-3 collisions); its parameters: the node's give_way.
+    #   Off by default: in a CI run round obstacle_part's box it took the box's corner for a walker
+    #   and the robot hit the box; on dynamic_part its escape left the area by 0.10-0.26 m
     planner_timeout: float = 120.0          # s (wall), a /plan_coverage call taking longer fails
     server_timeout: float = 10.0            # s (wall), wait for the navigation server
 
