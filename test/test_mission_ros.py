@@ -24,7 +24,8 @@ MISSION_WALL_S = 540           # s, the mission's wall-time cap (run_sim_mission
                                # measured with headlands (22-27 sim min at rtf 4)
 # Round the unmapped box (test/worlds/obstacle_part.world.yaml, 6 m): issue 8 asks 95 % of the
 # reachable part; measured 93.9-94.6 % with 3 m sub-areas (270-293 s wall; 54 % before poses were kept
-# clear of unmapped obstacles), the loss is the area's four corners (turn room), not the box.
+# clear of unmapped obstacles), the loss is the area's four corners (turn room), not the box. As tested
+# (one sub-area): 92.1-93.4 %, 165-212 s wall (92.7 % with GiveWay off, 0 collisions).
 MIN_REACHABLE_OBSTACLE = 91.0
 OBSTACLE_WALL_S = 420
 # The south-west of `circuit` with the fountain's rim (test/worlds/circuit_part.world.yaml): issue 8
