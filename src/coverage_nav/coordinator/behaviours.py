@@ -258,7 +258,7 @@ class ClearOfObstacles(MissionBehaviour):
         if c.obstacle_clearance <= 0:
             m.poses[m.pose_index] = pose
             return Status.SUCCESS
-        m.note_blocked(clearance.blocked_cells(m.grid, m.solid_obstacles(self.world.obstacles())))
+        m.note_blocked(m.blocked_cells(self.world.obstacles()))
         moved = cleared_pose(m, m.pose_index, pose)
         m.static_block = moved is None and m.blocked_for_long(pose[:2], m.clearance_needed(m.pose_index) + 0.05)
         if moved is None:
@@ -332,7 +332,7 @@ class DrivePose(MissionBehaviour):
         if c.obstacle_clearance <= 0 or m.now() - self.checked_at < 1.0:
             return False
         self.checked_at = m.now()
-        m.note_blocked(clearance.blocked_cells(m.grid, m.solid_obstacles(self.world.obstacles())))
+        m.note_blocked(m.blocked_cells(self.world.obstacles()))
         need = m.clearance_needed(m.pose_index) - 0.05
         if clearance.is_clear(self.pose[:2], m.blocked, m.grid, need):
             return False
@@ -475,7 +475,7 @@ class Unstick(MissionBehaviour):
         obstacles = getattr(self.world, "obstacles", None)
         if c.unstick_half <= 0 or m.grid is None or obstacles is None:
             return False
-        blocked = clearance.blocked_cells(m.grid, m.solid_obstacles(obstacles())) & m.inside_area()
+        blocked = m.blocked_cells(obstacles()) & m.inside_area()
         d = math.copysign(c.unstick_look, v)
         return clearance.square_blocked(pose[0] + d * math.cos(pose[2]), pose[1] + d * math.sin(pose[2]),
                                         pose[2], c.unstick_half, blocked, m.grid)

@@ -9,7 +9,7 @@ from dataclasses import dataclass, field, fields
 import numpy as np
 import yaml
 
-from coverage_nav.coordinator.clearance import is_clear, nearest_blocked, solid_obstacles
+from coverage_nav.coordinator.clearance import blocked_cells, is_clear, nearest_blocked, solid_obstacles
 from coverage_nav.coordinator.subareas import split_area
 from coverage_nav.geometry import PolygonError, rasterize_polygon, validate_polygon
 from coverage_nav.gridmap import GridMap
@@ -270,6 +270,11 @@ class MissionState:
         """The costmap's unmapped obstacles with compact objects filled
         (``clearance.solid_obstacles``): what the planner and the pose checks get."""
         return solid_obstacles(obstacles, self.grid, self.config.solid_extent)
+
+    def blocked_cells(self, obstacles) -> np.ndarray:
+        """Cells the robot's body must keep off now: the map's and the costmap's unmapped
+        obstacles (``obstacles``, may be None), compact ones filled."""
+        return blocked_cells(self.grid, self.solid_obstacles(obstacles))
 
     def clearance_needed(self, index: int) -> float:
         """m the robot needs between pose ``index`` and any obstacle: room to turn in
