@@ -197,6 +197,11 @@ def test_a_pose_at_the_edge_reached_from_afar_is_approached_off_the_edge():
     assert m.approach_pose([4.5, 0.58, 0.0], (3.5, 0.58, 0.0)) is None     # near: along the lane
     assert np.allclose(m.approach_pose([4.5, 0.58, 0.0], (4.1, 1.5, 0.0)), [4.5, 0.72, 0.0])  # near, steep
     assert m.approach_pose([4.5, 3.0, 0.0], (0.7, 8.0, 0.0)) is None       # off the edge already
+    # Far, but in the wall's band and along it (a headland run): no stop off the edge
+    # (the robot drove the run diagonally to it); from farther off the wall it is one.
+    assert m.approach_pose([4.5, 0.5, 0.0], (1.3, 0.52, 0.0)) is None
+    assert m.approach_pose([4.5, 0.5, 0.0], (1.3, 0.72, 0.0)) is None
+    assert np.allclose(m.approach_pose([4.5, 0.5, 0.0], (1.3, 1.0, 0.0)), [4.5, 0.72, 0.0])
     assert m.approach_pose([4.5, 0.58, 0.0], None) is None
 
 

@@ -379,8 +379,9 @@ class MissionState:
 
     def approach_pose(self, pose, robot) -> np.ndarray | None:
         """The stop before ``pose`` when the robot (x, y, yaw) is farther than
-        ``approach_distance`` and the pose nearer the area's edge than ``turn_clearance``:
-        the pose moved off the edge (``keep_turn_room``); else None."""
+        ``approach_distance`` (and not in the wall's band, driving along it) and the pose
+        nearer the area's edge than ``turn_clearance``: the pose moved off the edge
+        (``keep_turn_room``); else None."""
         c = self.config
         if robot is None or c.turn_clearance <= 0 or c.approach_distance <= 0:
             return None
@@ -392,10 +393,14 @@ class MissionState:
         if np.allclose(moved[:2], pose[:2]) or far < 0.3:
             return None
         # Nearer: only a way in that heads into the edge (steeper than approach_angle);
-        # along a lane the way is parallel to the wall.
+        # along a lane the way is parallel to the wall. Farther too when the robot is in
+        # the wall's band already (no farther off it than a turn pose) and the way runs
+        # along the wall (a headland run): a stop off the edge first made it drive the
+        # whole run diagonally, 0.5 -> 0.66 m off the wall, leaving the edge's strip.
         _, inward = self.edge_distance(pose[:2])
         into = -float(np.dot(way, inward)) / far
-        if far <= c.approach_distance and into < math.sin(c.approach_angle):
+        in_band = self.edge_distance(robot[:2])[0] <= c.turn_clearance + c.line_tolerance
+        if into < math.sin(c.approach_angle) and (far <= c.approach_distance or in_band):
             return None
         return moved
 
