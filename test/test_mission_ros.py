@@ -16,21 +16,22 @@ import pytest
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
-MIN_TRUE_COVERAGE = 95.0       # %, issue 8 asks 97: measured 97.3 (amcl, headlands, run joining, bends
-                               # driven to, turn room 0.66 m; rtf 4, 2 cores at load 6-9), 96.3-96.5 before
-                               # the last two; a bound of 97 would fail on the run-to-run spread
+MIN_TRUE_COVERAGE = 97.0       # %, issue 8: measured 98.3 and 98.4 (fake, rtf 4) once a far pose along a
+                               # wall got no stop off it (the headland runs had been driven diagonally,
+                               # 0.50 -> 0.66 m off the walls: 96.3-97.6 % before)
 MAX_OUTSIDE = 0.10             # m, issue 8; measured 0.0 in the last 5 runs (keep-out layer, DWA braking)
 MISSION_WALL_S = 540           # s, the mission's wall-time cap (run_sim_mission --timeout): 345-412 s
                                # measured with headlands (22-27 sim min at rtf 4)
 # Round the unmapped box (test/worlds/obstacle_part.world.yaml, 6 m): issue 8 asks 95 % of the
-# reachable part; measured 93.9-94.6 % with 3 m sub-areas (270-293 s wall; 54 % before poses were kept
-# clear of unmapped obstacles), the loss is the area's four corners (turn room), not the box. As tested
-# (one sub-area): 92.1-93.4 %, 165-212 s wall (92.7 % with GiveWay off, 0 collisions).
-MIN_REACHABLE_OBSTACLE = 91.0
+# reachable part. One sub-area, as tested: 92.1-93.4 % (165-212 s wall) before the headland fix,
+# 96.3 % after it (265 s; the whole `obstacle` world, fake localization: 96.8 %). The loss left is the
+# area's four corners (turn room) and the box's far side.
+MIN_REACHABLE_OBSTACLE = 94.0
 OBSTACLE_WALL_S = 420
 # The south-west of `circuit` with the fountain's rim (test/worlds/circuit_part.world.yaml): issue 8
 # asks 93 % on circuit; measured 94.7 % (180 s wall), 93.9 % with 3 wall hits (Unstick drove into the
-# fountain; fixed: it checks obstacles ahead now), then 0 hits (207 s), 93.5 % (160 s, GiveWay off).
+# fountain; fixed: it checks obstacles ahead now), then 0 hits (207 s), 93.5 % (160 s, GiveWay off),
+# 94.1 % (227 s, after the headland fix).
 MIN_TRUE_COVERAGE_CIRCUIT = 92.0      # issue 8: 93; measured 93.5-94.7 on this part (4 runs): 93 would fail on the spread
 CIRCUIT_WALL_S = 360
 # Not in CI: the middle of `dynamic` (test/worlds/dynamic_part.world.yaml, a 5 m square the person
