@@ -24,6 +24,17 @@ def progress_line(fb) -> str:
             f"pose {fb.pose_index}/{fb.pose_count}  {fb.state}")
 
 
+def _wait_done(client, seconds: float, alive) -> None:
+    """Waits up to ``seconds`` (wall) for the cancelled mission to end (its report being
+    written); a second Ctrl-C, e.g. one passed on by scripts/mission_table, does not cut it."""
+    stop = time.time() + seconds
+    while client.simple_state != SimpleGoalState.DONE and time.time() < stop and alive():
+        try:
+            time.sleep(0.2)
+        except KeyboardInterrupt:
+            pass
+
+
 def run_goal(area, algorithm: str, navigation: str, subarea_size: float = 0.0,
              timeout_wall: float = 3600.0, server_wait: float = 60.0, show: bool = True,
              alive=lambda: True):
@@ -46,15 +57,18 @@ def run_goal(area, algorithm: str, navigation: str, subarea_size: float = 0.0,
 
     client.send_goal(goal, feedback_cb=on_feedback)
     end = time.time() + timeout_wall
+    interrupted = False
     while client.simple_state != SimpleGoalState.DONE:
-        time.sleep(0.2)
-        if time.time() > end or rospy.is_shutdown() or not alive():
+        try:
+            time.sleep(0.2)
+        except KeyboardInterrupt:
+            interrupted = True          # Ctrl-C: cancel, so that the report is still written
+        if interrupted or time.time() > end or rospy.is_shutdown() or not alive():
             client.cancel_goal()
-            stop = time.time() + 30.0
-            while client.simple_state != SimpleGoalState.DONE and time.time() < stop and alive():
-                time.sleep(0.2)
+            _wait_done(client, 30.0, alive)
             break
     if show and tty:
         sys.stdout.write("\n")
     state = client.get_state()
-    return STATES.get(state, str(state)), client.get_result(), client.get_goal_status_text()
+    text = client.get_goal_status_text() + ("; interrupted (Ctrl-C)" if interrupted else "")
+    return STATES.get(state, str(state)), client.get_result(), text

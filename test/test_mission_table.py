@@ -1,0 +1,52 @@
+"""scripts/mission_table's child handling, with a stand-in for run_sim_mission: Ctrl-C is
+passed on as SIGINT and waited for (the child writes its report), not a SIGKILL."""
+import importlib.machinery
+import importlib.util
+import os
+import signal
+import sys
+import threading
+import time
+
+import pytest
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+CHILD = """
+import signal, sys, time
+def stop(*_):
+    time.sleep(0.5)                                   # cancelling, writing the report
+    open(sys.argv[1], "w").write("report")
+    sys.exit(1)
+signal.signal(signal.SIGINT, stop)
+time.sleep(60)
+"""
+
+
+def load_mission_table():
+    loader = importlib.machinery.SourceFileLoader("mission_table", os.path.join(ROOT, "scripts", "mission_table"))
+    spec = importlib.util.spec_from_loader("mission_table", loader)
+    module = importlib.util.module_from_spec(spec)
+    loader.exec_module(module)
+    return module
+
+
+def test_ctrl_c_is_passed_on_to_the_mission_which_still_writes_its_report(tmp_path):
+    mt = load_mission_table()
+    report = tmp_path / "report.json"
+    main_thread = threading.main_thread().ident
+    timer = threading.Timer(1.0, lambda: signal.pthread_kill(main_thread, signal.SIGINT))
+    timer.start()
+    t0 = time.time()
+    with open(tmp_path / "runs.log", "w") as log, pytest.raises(KeyboardInterrupt):
+        mt.run_child([sys.executable, "-c", CHILD, str(report)], log, timeout=30)
+    assert report.read_text() == "report"
+    assert time.time() - t0 < 10
+
+
+def test_a_mission_past_its_timeout_is_stopped_with_sigint_too(tmp_path):
+    mt = load_mission_table()
+    report = tmp_path / "report.json"
+    with open(tmp_path / "runs.log", "w") as log:
+        mt.run_child([sys.executable, "-c", CHILD, str(report)], log, timeout=1.0)
+    assert report.read_text() == "report"
