@@ -32,7 +32,7 @@ mission:
   unstick_half: 0.44           # m, half side of the square checked for obstacles ahead of that drive (footprint 0.80 x 0.84 + padding); 0: unchecked (it drove into circuit's fountain 3 times)
   unstick_look: 0.15           # m, how far ahead (or behind) along the drive
   unstick_time: 4.0            # s (sim), at most this long
-  robot_radius: 0.50           # m, planner's radius: lanes this far from the area edge (inscribed 0.42 + padding 0.02 + 1.5 cells; move_base refuses nearer poses)
+  robot_radius: 0.53           # m, planner's radius: lanes this far from the area edge (inscribed 0.42 + padding 0.02 + 0.09: a localization error, a few degrees of yaw and the local costmap's raster of a wall at an angle eat 0.06; with amcl at 0.50 the robot got stuck for good beside a wall, "the footprint at the robot already touches an obstacle")
   approach_distance: 1.5      # m, a pose nearer the edge than turn_clearance and farther than this from the robot is approached through a stop turn_clearance off the edge
   jog_tolerance: 0.08          # m, plan poses off the line of their neighbours by less are dropped (a planner's cell-sized jogs would each be a stop and two turns)
   rejoin_distance: 0.8         # m, a lane whose end turn moved off the edge goes back to the planned line this far from the turn (a lane along a wall stays on it)
@@ -41,7 +41,7 @@ mission:
   corner_turn_clearance: 0.74  # m, the same in a corner of the area (two edges): arriving along one wall the robot stops a few cm short of the pose's offset from the other; at 0.66 it could not turn there (stalls up to 100 s); 0: as turn_clearance
   coverage_radius: 0.58        # m, r_c (config/robot.yaml)
   headland: true               # each sub-area first drives its piece of the area's outline, headland_offset inside it; the planner gets the rest
-  headland_offset: 0.50        # m, from the area edge (inscribed 0.42 + margin; the 0.58 coverage disc still reaches the edge)
+  headland_offset: 0.53        # m, from the area edge (as robot_radius; the 0.58 coverage disc still reaches the edge)
   headland_step: 1.0           # m, pose spacing along the headland
   obstacle_clearance: 0.46     # m, a pose the robot drives on is moved at least this far from obstacles (map and the costmap's unmapped ones) before it is sent; poses where it turns in place: turn_clearance; 0: off (move_base spent ~1 min of recoveries on each pose by an unmapped box)
   solid_extent: 3.0            # m, unmapped obstacles no wider than this are filled to their convex hull for the planner and the pose checks (the lidar sees a box's near faces only: its inside looked free and got poses)

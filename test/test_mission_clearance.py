@@ -183,3 +183,20 @@ def test_unstick_does_not_drive_off_the_edge_into_an_obstacle():
         assert (world.nudges > 0) == drives, (unmapped is not None, world.nudges)
         assert leaf.status == (Status.RUNNING if drives else Status.SUCCESS)
     assert any("an obstacle ahead" in text for _, text in mission.events)
+
+
+def test_unstick_drives_a_robot_parallel_to_the_wall_off_it_past_the_virtual_walls_scan_hits():
+    # The costmap marks the virtual wall's scan hits in the cells the edge runs through
+    # (inside the area by their centres): they are the wall the drive leaves, not an
+    # obstacle ahead. The robot stands 0.47 m off the south edge, heading along it.
+    from coverage_nav.coordinator import behaviours as b
+    grid = free_grid()
+    xs, ys = grid.cell_to_world(*np.meshgrid(np.arange(grid.width), np.arange(grid.height)))
+    scan_hits = (ys > 0.0) & (ys < 0.05) & (xs > 0.0) & (xs < 4.0)
+    root, mission, world, planner, clock = make(world_kw={"unmapped": scan_hits, "drivable": True,
+                                                          "start": (2.0, 0.47, 0.0)})
+    mission.set_plan(np.array([[2.0, 2.0, 0.0]]))
+    leaf = b.Unstick("u", mission, nav=world, world=world)
+    leaf.tick_once()
+    assert world.nudges > 0 and leaf.status == Status.RUNNING
+    assert not any("an obstacle" in text for _, text in mission.events)

@@ -469,13 +469,16 @@ class Unstick(MissionBehaviour):
 
     def _obstacle_ahead(self, pose, v: float) -> bool:
         """The footprint (``unstick_half`` square) moved ``unstick_look`` along the drive
-        covers a map or unmapped obstacle cell inside the area (cells outside it are the
-        virtual walls the drive leaves)."""
+        covers a map or unmapped obstacle cell inside the area, two cells or more from its
+        edge: nearer are the virtual walls the drive leaves (the costmap marks their scan
+        hits in the cells the edge runs through; counted, they kept a robot stuck parallel
+        to a wall from driving off it for good)."""
         m, c = self.mission, self.mission.config
         obstacles = getattr(self.world, "obstacles", None)
         if c.unstick_half <= 0 or m.grid is None or obstacles is None:
             return False
-        blocked = m.blocked_cells(obstacles()) & m.inside_area()
+        inner = cv2.erode(m.inside_area().astype(np.uint8), np.ones((5, 5), np.uint8)).astype(bool)
+        blocked = m.blocked_cells(obstacles()) & inner
         d = math.copysign(c.unstick_look, v)
         return clearance.square_blocked(pose[0] + d * math.cos(pose[2]), pose[1] + d * math.sin(pose[2]),
                                         pose[2], c.unstick_half, blocked, m.grid)

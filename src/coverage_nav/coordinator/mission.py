@@ -51,8 +51,9 @@ class MissionConfig:
     #   that drive (footprint 0.80 x 0.84 + padding); 0: unchecked (it drove into circuit's fountain)
     unstick_look: float = 0.15              # m, how far ahead (or behind) along the drive
     unstick_time: float = 4.0               # s (sim), at most this long
-    robot_radius: float = 0.50              # m, for the planner: lanes this far from the area edge
-    #   (inscribed 0.42 + footprint padding 0.02 + a cell and a half, so move_base takes the pose)
+    robot_radius: float = 0.53              # m, for the planner: lanes this far from the area edge
+    #   (inscribed 0.42 + footprint padding 0.02 + 0.09 for localization error, yaw and the local
+    #   costmap's raster of a wall at an angle; at 0.50 an amcl robot got stuck beside a wall)
     approach_distance: float = 1.5          # m, a pose nearer the edge than turn_clearance and
     #   farther than this from the robot is approached through a stop turn_clearance off the edge
     jog_tolerance: float = 0.08             # m, poses off the line of their neighbours by less are
@@ -69,8 +70,8 @@ class MissionConfig:
     coverage_radius: float = 0.58           # m, r_c (DESIGN §4)
     headland: bool = True                   # each sub-area first drives its piece of the area's
     #   outline, headland_offset inside it (coordinator.edges); the planner gets the rest
-    headland_offset: float = 0.50           # m, from the area edge (inscribed 0.42 + margin; the
-    #   coverage disc, 0.58, still reaches the edge)
+    headland_offset: float = 0.53           # m, from the area edge (as robot_radius; the coverage
+    #   disc, 0.58, still reaches the edge)
     headland_step: float = 1.0              # m, pose spacing along the headland
     obstacle_clearance: float = 0.46        # m, a pose the robot drives on is moved at least this
     #   far from obstacles (map and costmap: coordinator.clearance) before it is sent; a pose where
