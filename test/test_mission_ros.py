@@ -99,3 +99,37 @@ def test_run_sim_mission_refuses_a_bad_world_file_before_starting_anything(tmp_p
     assert proc.returncode != 0
     assert "bad world" in proc.stderr and "nowhere.yaml" in proc.stderr, proc.stderr
     assert not (tmp_path / "out" / "report.json").exists()
+
+
+@pytest.mark.timeout(300)
+def test_ctrl_c_on_run_sim_mission_cancels_the_mission_and_keeps_its_report(tmp_path):
+    import signal
+    import time
+    out = tmp_path / "mission"
+    cmd = [sys.executable, os.path.join(ROOT, "scripts", "run_sim_mission"), "--world", "simple",
+           "--localization", "fake", "--rtf", "4", "--timeout", "240", "--out", str(out), "--no-record"]
+    log = open(tmp_path / "run.log", "w")
+    # SIGINT back to its default in the child: a shell's background job (a CI runner) may
+    # start it ignored, and Python then never raises KeyboardInterrupt.
+    proc = subprocess.Popen(cmd, cwd=ROOT, stdout=log, stderr=subprocess.STDOUT,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    try:
+        deadline = time.time() + 180
+        while time.time() < deadline and "sub-area" not in (tmp_path / "run.log").read_text():
+            time.sleep(1.0)                          # the first progress line: the robot drives
+        time.sleep(15.0)
+        proc.send_signal(signal.SIGINT)
+        assert proc.wait(90) == 1, (tmp_path / "run.log").read_text()[-3000:]
+    finally:
+        if proc.poll() is None:
+            proc.terminate()                         # SIGTERM: it still ends its stack
+            try:
+                proc.wait(60)
+            except subprocess.TimeoutExpired:
+                proc.kill()
+    text = (tmp_path / "run.log").read_text()
+    assert (out / "report.json").is_file(), text[-3000:]
+    report = json.loads((out / "report.json").read_text())
+    assert report["mission_state"] in ("PREEMPTED", "ABORTED"), report["mission_state"]
+    assert 0.0 < report["true_coverage_percent"] < 90.0 and report["collisions"] == 0
+    assert "interrupted" in text

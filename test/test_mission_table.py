@@ -35,11 +35,16 @@ def test_ctrl_c_is_passed_on_to_the_mission_which_still_writes_its_report(tmp_pa
     mt = load_mission_table()
     report = tmp_path / "report.json"
     main_thread = threading.main_thread().ident
+    # Python's own handler, also where this runs with SIGINT ignored (a background job).
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
     timer = threading.Timer(1.0, lambda: signal.pthread_kill(main_thread, signal.SIGINT))
     timer.start()
     t0 = time.time()
-    with open(tmp_path / "runs.log", "w") as log, pytest.raises(KeyboardInterrupt):
-        mt.run_child([sys.executable, "-c", CHILD, str(report)], log, timeout=30)
+    try:
+        with open(tmp_path / "runs.log", "w") as log, pytest.raises(KeyboardInterrupt):
+            mt.run_child([sys.executable, "-c", CHILD, str(report)], log, timeout=30)
+    finally:
+        signal.signal(signal.SIGINT, previous)
     assert report.read_text() == "report"
     assert time.time() - t0 < 10
 
