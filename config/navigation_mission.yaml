@@ -21,7 +21,7 @@ DWAPlannerROS:
 # checks the footprint on, keeps its own inflation.
 global_costmap:
   inflation_layer:
-    inflation_radius: 0.45   # m, cost 0 past 0.45 m off an obstacle cell (just past the padded inscribed 0.44;
-                             # at 0.50 the cells 0.45-0.50 off the edge still cost 138-228). A drive up a
-                             # wall to a goal 0.50 off it: plan 0.475-0.52 off it, robot 0.46-0.51.
+    inflation_radius: 0.50   # m, cost 0 from 0.50 m off an obstacle cell (lanes run 0.53 off the edge). Not
+                             # 0.45: paths may pass an unmapped box 0.45 off it; with amcl (whole obstacle)
+                             # the robot stopped for good with its centre 0.46 m off the box's corner
     cost_scaling_factor: 10.0
