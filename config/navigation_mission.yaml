@@ -16,7 +16,7 @@ DWAPlannerROS:
   xy_goal_tolerance: 0.1     # m, corner stops nearer the pose (less overshoot towards the wall)
 # NavFn's paths follow the global costmap's cost valleys: with the walls' inflation reaching
 # 1 m, a run planned 0.5 m off a virtual wall was driven 0.7 m off it (its edge strip left
-# uncovered). The mission's global costmap inflates only to just past the lanes' distance
+# uncovered). The mission's global costmap inflates only to just short of the lanes' distance
 # from the edge (robot_radius in config/coordinator.yaml); the local costmap, which DWA
 # checks the footprint on, keeps its own inflation.
 global_costmap:

@@ -477,8 +477,7 @@ class Unstick(MissionBehaviour):
         obstacles = getattr(self.world, "obstacles", None)
         if c.unstick_half <= 0 or m.grid is None or obstacles is None:
             return False
-        inner = cv2.erode(m.inside_area().astype(np.uint8), np.ones((5, 5), np.uint8)).astype(bool)
-        blocked = m.blocked_cells(obstacles()) & inner
+        blocked = m.blocked_cells(obstacles()) & m.inner_area()
         d = math.copysign(c.unstick_look, v)
         return clearance.square_blocked(pose[0] + d * math.cos(pose[2]), pose[1] + d * math.sin(pose[2]),
                                         pose[2], c.unstick_half, blocked, m.grid)

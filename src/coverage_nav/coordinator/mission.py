@@ -6,6 +6,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field, fields
 
+import cv2
 import numpy as np
 import yaml
 
@@ -185,7 +186,7 @@ class MissionState:
     _free_distance: np.ndarray | None = None      # m, map cell -> nearest non-free cell (lazy)
     blocked: np.ndarray | None = None             # bool, cells blocked when last looked at
     #   (map and costmap obstacles, coordinator.clearance); runs end before a blocked pose
-    _inside: np.ndarray | None = None             # bool, cells inside the area polygon (lazy)
+    _inner: np.ndarray | None = None              # bool, inner_area() (lazy)
     blocked_since: np.ndarray | None = None       # s, since when each blocked cell has been
     retry_now: bool = False                       # the last try stalled: retry without the wait
     static_block: bool = False                    # the current pose is blocked by cells blocked
@@ -261,11 +262,13 @@ class MissionState:
             return True                                 # off the map: never moves
         return self.now() - float(self.blocked_since[iy, ix]) >= self.config.blocked_wait
 
-    def inside_area(self) -> np.ndarray:
-        """bool grid: cells inside the area polygon (lazy)."""
-        if self._inside is None:
-            self._inside = rasterize_polygon(self.grid, self.goal.area)
-        return self._inside
+    def inner_area(self) -> np.ndarray:
+        """bool grid: cells inside the area polygon two cells or more from its edge (lazy;
+        nearer, the costmap marks the virtual walls' scan hits)."""
+        if self._inner is None:
+            inside = rasterize_polygon(self.grid, self.goal.area).astype(np.uint8)
+            self._inner = cv2.erode(inside, np.ones((5, 5), np.uint8)).astype(bool)
+        return self._inner
 
     def solid_obstacles(self, obstacles):
         """The costmap's unmapped obstacles with compact objects filled
