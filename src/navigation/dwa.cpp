@@ -80,6 +80,7 @@ void gridDistanceField(const Costmap2D& cm, const std::vector<int>& seeds, std::
 
 void DwaPlanner::setFootprint(const Polygon& footprint, uint8_t check_cost) {
   footprint_ = footprint;
+  escape_footprint_ = padFootprint(footprint, kEscapeMargin);
   check_cost_ = check_cost;
 }
 
@@ -232,6 +233,13 @@ DwaPlanner::Status DwaPlanner::rotateToGoal(const Costmap2D& cm, const Pose2D& p
     double w = std::min(p.max_vel_theta, std::sqrt(2.0 * p.acc_lim_theta * left));
     w = std::max(w, p.min_in_place_vel_theta) * dir;
     w = std::clamp(w, vel.w - p.acc_lim_theta * p.sim_period, vel.w + p.acc_lim_theta * p.sim_period);
+    // Still turning the other way past the goal yaw (an overshoot seen late through the
+    // odometry): the window's command would keep it turning away, round the long way; a
+    // stop brakes at the base's limit and the next cycles turn back, if that way is free.
+    if (dir * err > 0 && w * dir < 1e-6 && !blocked(dir * p.min_in_place_vel_theta)) {
+      cmd = {};
+      return Status::Ok;
+    }
     if (std::abs(w) < 1e-6 || blocked(w)) continue;
     cmd = {0.0, w};
     return Status::Ok;
@@ -283,7 +291,7 @@ DwaPlanner::Status DwaPlanner::computeVelocity(const Costmap2D& cm, const Pose2D
   // Already in the inflated band (an overshoot, a pushed robot): no rollout is valid, so
   // drive out first, along the move that lowers the footprint's cost fastest.
   if (collides(cm, pose)) {
-    if (escapeBand(cm, pose, cmd)) return Status::Ok;
+    if (escapeBand(cm, pose, true, cmd)) return Status::Ok;
     cmd = {};
   }
   const Pose2D& goal = plan_.back();
@@ -327,7 +335,19 @@ DwaPlanner::Status DwaPlanner::computeVelocity(const Costmap2D& cm, const Pose2D
   prepareGrids(cm, pose);
   // Never faster than a stop at the goal allows: no overshoot, no swing back (#147).
   const double v_cap = std::min(params_.max_vel_x, goalSpeedCap(goal_dist));
-  if (!search(cm, pose, vel, v_cap, cmd)) return Status::NoValidCommand;
+  if (!search(cm, pose, vel, v_cap, cmd)) {
+    // Clear, but too close to something to turn (a robot parallel to a wall, a few cm off:
+    // every arc dips a corner in, while straight on leads nowhere): drive out of the band
+    // as from inside it, far enough for the search to find arcs again.
+    const std::string why = failure_;
+    if (escapeBand(cm, pose, false, cmd)) {
+      failure_.clear();
+      return Status::Ok;
+    }
+    failure_ = why;
+    return Status::NoValidCommand;
+  }
+  escaping_ = false;
   osc_.record(pose, cmd);
   return Status::Ok;
 }

@@ -13,7 +13,10 @@ namespace {
 
 constexpr float kUnreached = std::numeric_limits<float>::infinity();
 constexpr double kSmoothGoalDistance = 1.0;  // m, see goalDistance()
-constexpr double kEscapeHorizon = 1.0;       // s, how far an escape command is rolled out
+constexpr double kEscapeHorizon = 1.0;       // s, how far a step-by-step escape is rolled out
+constexpr double kEscapeExitHorizon = 3.0;   // s, how long an escape may take to get clear (0.9 m
+                                             // at 0.3 m/s: past a tangent point, 0.84 m of side)
+constexpr int kEscapeHitSlack = 3;           // lethal cells more than at the start, on the way out
 constexpr double kEscapeStep = 0.05;         // s
 constexpr double kEscapeSlack = 0.5;         // penalty (~ one cell's full soft cost) per step
 
@@ -69,12 +72,27 @@ double DwaPlanner::footprintPenalty(const Costmap2D& cm, const Pose2D& pose, int
   return penalty;
 }
 
-bool DwaPlanner::escapeBand(const Costmap2D& cm, const Pose2D& pose, Twist2D& cmd) const {
-  // Straight and gently curved moves, backwards and forwards, rolled out for
-  // kEscapeHorizon with no more lethal cells under the footprint at any step than at the
-  // step before (the soft part of the penalty may wobble by kEscapeSlack): the one that gets
-  // the footprint clear soonest (a straight one unless a curve is two steps sooner), else the
-  // one that lowers the penalty most.
+bool DwaPlanner::clearWithMargin(const Costmap2D& cm, const Pose2D& pose) const {
+  return cm.worldCost(pose.x, pose.y) < kInscribed &&
+         cm.polygonOutlineCost(placeFootprint(escape_footprint_, pose)) < kLethal;
+}
+
+bool DwaPlanner::escapeBand(const Costmap2D& cm, const Pose2D& pose, bool touching, Twist2D& cmd) {
+  // Straight and gently curved moves, backwards and forwards. A move qualifies if
+  //  - it gets the footprint kEscapeMargin clear within kEscapeExitHorizon (or, touching,
+  //    just clear, which ranks after) with never more than kEscapeHitSlack lethal cells
+  //    under it beyond those at the start: a robot parallel to a wall or a rim cannot turn
+  //    off it without one end dipping in (it turns about a point on its axle), and the
+  //    raster of an edge makes the count flicker by a cell as it moves; a move through a
+  //    thin obstacle (a wall's line of scan hits) never qualifies, as the far edge of the
+  //    footprint would cross it; or
+  //  - touching, over kEscapeHorizon it never has more lethal cells under it than at the
+  //    step before (the soft part of the penalty may wobble by kEscapeSlack) and it ends
+  //    with a lower penalty: out of a wall it was pushed into, one step at a time.
+  // The first kind wins, soonest out first (a straight one unless a curve is two steps
+  // sooner, the last escape's move unless another is four sooner); else the one that
+  // lowers the penalty most.
+  if (!touching && clearWithMargin(cm, pose)) return false;  // not in the band: boxed in
   const DwaParams& p = params_;
   const double speed = p.min_vel_x < 0.0 ? std::min(-p.min_vel_x, p.max_vel_x) : 0.3 * p.max_vel_x;
   std::vector<double> vs{speed, 0.5 * speed};
@@ -82,36 +100,52 @@ bool DwaPlanner::escapeBand(const Costmap2D& cm, const Pose2D& pose, Twist2D& cm
   int start_hits = 0;
   const double start = footprintPenalty(cm, pose, &start_hits);
   const int steps = static_cast<int>(std::lround(kEscapeHorizon / kEscapeStep));
+  const int exit_steps = static_cast<int>(std::lround(kEscapeExitHorizon / kEscapeStep));
   double best_key = 1e18, best_pen = start;
   bool found = false;
   for (double v : vs) {
     for (double w : {0.0, 0.3 * p.max_vel_theta, -0.3 * p.max_vel_theta}) {
       Pose2D s = pose;
-      double last = start;
-      int last_hits = start_hits;
-      int exit_step = -1;
-      bool monotone = true;
-      for (int k = 1; k <= steps && monotone && exit_step < 0; ++k) {
+      double last = start, end_pen = start;
+      int last_hits = start_hits, margin_exit = -1, plain_exit = -1;
+      bool monotone = touching, within_slack = true;
+      for (int k = 1; k <= exit_steps && (monotone || within_slack) && margin_exit < 0; ++k) {
         s.x += v * std::cos(s.yaw) * kEscapeStep;
         s.y += v * std::sin(s.yaw) * kEscapeStep;
         s.yaw = wrapAngle(s.yaw + w * kEscapeStep);
         int hits = 0;
         const double pen = footprintPenalty(cm, s, &hits);
-        monotone = hits <= last_hits && pen <= last + kEscapeSlack;
+        within_slack = within_slack && hits <= start_hits + kEscapeHitSlack;
+        monotone = monotone && k <= steps && hits <= last_hits && pen <= last + kEscapeSlack;
+        if (k <= steps) end_pen = pen;
         last = pen;
         last_hits = hits;
-        if (!collides(cm, s)) exit_step = k;  // out: the normal search takes over from here
+        if (plain_exit < 0 && touching && !collides(cm, s)) plain_exit = k;
+        if (within_slack && clearWithMargin(cm, s)) margin_exit = k;
       }
-      if (!monotone || last >= start - 1e-9) continue;
-      const double key = exit_step > 0 ? exit_step + (w != 0.0 ? 1.5 : 0.0) : 1e9 + last;
-      if (key < best_key || (key == best_key && last < best_pen)) {
+      double key;
+      if (margin_exit > 0)
+        key = margin_exit;
+      else if (plain_exit > 0 && within_slack)
+        key = 1e6 + plain_exit;
+      else if (monotone && end_pen < start - 1e-9)
+        key = 1e9 + end_pen;
+      else
+        continue;
+      if (key < 1e9) {
+        if (w != 0.0) key += 1.5;
+        if (escaping_ && v == escape_cmd_.v && w == escape_cmd_.w) key -= 4.0;
+      }
+      if (key < best_key || (key == best_key && end_pen < best_pen)) {
         best_key = key;
-        best_pen = last;
+        best_pen = end_pen;
         cmd = {v, w};
         found = true;
       }
     }
   }
+  escaping_ = found;
+  if (found) escape_cmd_ = cmd;
   return found;
 }
 

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <cmath>
 #include <memory>
 
@@ -38,6 +39,17 @@ Costmap2D scene(const std::vector<std::array<double, 4>>& boxes) {
   stat->setMap(200, 200, 0.05, 0, 0, occ);
   lc.update(0, 0);
   return lc.costmap();
+}
+
+// The same with lethal discs [cx, cy, r] (m): cells whose centre lies inside.
+Costmap2D discScene(const std::vector<std::array<double, 3>>& discs) {
+  std::vector<std::array<double, 4>> cells;
+  for (const auto& d : discs)
+    for (int y = 0; y < 200; ++y)
+      for (int x = 0; x < 200; ++x)
+        if (std::hypot((x + 0.5) * 0.05 - d[0], (y + 0.5) * 0.05 - d[1]) <= d[2])
+          cells.push_back({x * 0.05 + 0.001, y * 0.05 + 0.001, (x + 1) * 0.05 + 0.001, (y + 1) * 0.05 + 0.001});
+  return scene(cells);
 }
 
 DwaPlanner makePlanner() {
@@ -251,6 +263,9 @@ Approach laggedLoop(DwaPlanner& dwa, const Costmap2D& cm, Pose2D pose, Twist2D v
   Twist2D measured = vel, cmd;
   for (; a.t < t_max && a.status != DwaPlanner::Status::GoalReached; a.t += 0.1) {
     a.status = dwa.computeVelocity(cm, pose, measured, cmd);
+    if (std::getenv("DWA_TRACE"))  // DWA_TRACE=1 test_navigation_dwa: the loop, cycle by cycle
+      std::printf("t %.1f pose %.3f %.3f %.3f cmd %.2f %.2f status %d %s\n", a.t, pose.x, pose.y, pose.yaw,
+                  cmd.v, cmd.w, int(a.status), dwa.failure().c_str());
     if (a.status == DwaPlanner::Status::NoValidCommand) ++a.failures, cmd = {};
     measured = vel;  // odometry of the last cycle
     for (int k = 0; k < 10; ++k) {
@@ -354,4 +369,47 @@ TEST(DwaBraking, GetsAnAskewFootprintOutOfAWallCorner) {
   const Approach a = laggedLoop(dwa, cm, pose, {0.0, 0.0}, 40.0);
   EXPECT_EQ(a.status, DwaPlanner::Status::GoalReached);
   EXPECT_LE(a.failures, 2);
+}
+
+TEST(DwaBraking, GetsOffAFountainRimItIsParallelTo) {
+  // Beside a 3 m disc (circuit's fountain), tangent to it, the footprint's side on the rim's
+  // raster: every turn dips one end in (a robot turns about a point on its axle), and a
+  // straight drive clears only once the side has passed the tangent point, 0.4 m on. The
+  // plan goes on round the disc 0.53 m off it.
+  const Costmap2D cm = discScene({{{5.0, 1.0, 3.0}}});
+  DwaPlanner dwa = makePlanner();
+  Path2D plan;
+  for (double a = M_PI / 2; a >= 0.0; a -= 0.01)
+    plan.push_back({5.0 + 3.53 * std::cos(a), 1.0 + 3.53 * std::sin(a), a - M_PI / 2});
+  dwa.setPlan(plan);
+  int trapped = 0;
+  for (double off : {0.40, 0.41, 0.42, 0.43, 0.44}) {
+    const Pose2D pose{5.0, 4.0 + off, 0.0};
+    std::printf("%.2f m off the rim: footprint %s\n", off, dwa.collides(cm, pose) ? "touches" : "clear");
+    if (!dwa.collides(cm, pose)) continue;
+    ++trapped;
+    dwa.setPlan(plan);
+    const Approach a = laggedLoop(dwa, cm, pose, {0.0, 0.0}, 40.0);
+    EXPECT_EQ(a.status, DwaPlanner::Status::GoalReached) << "from " << off << " m off the rim";
+    EXPECT_LE(a.failures, 3) << "from " << off << " m off the rim";
+    EXPECT_LE(a.collisions, 200) << "out within 2 s, from " << off << " m off the rim";
+  }
+  EXPECT_GE(trapped, 2) << "the scene must put the footprint on the rim";
+}
+
+TEST(DwaBraking, GetsOffAWallItIsParallelTo) {
+  // Beside a straight wall, parallel to it, the footprint's side on its first cells, the plan
+  // along it 0.53 m off: no straight drive gets clear, a gentle arc away dips the rear corner
+  // a cell in first.
+  const Costmap2D cm = scene({{{0.0, 6.0, 10.0, 10.0}}});
+  DwaPlanner dwa = makePlanner();
+  for (double off : {0.40, 0.41}) {
+    const Pose2D pose{3.0, 6.0 - off, 0.0};
+    ASSERT_TRUE(dwa.collides(cm, pose)) << off;
+    dwa.setPlan(line(3.0, 5.47, 8.0, 5.47, 0.0));
+    const Approach a = laggedLoop(dwa, cm, pose, {0.0, 0.0}, 30.0);
+    EXPECT_EQ(a.status, DwaPlanner::Status::GoalReached) << "from " << off << " m off the wall";
+    EXPECT_LE(a.failures, 3) << "from " << off << " m off the wall";
+    EXPECT_LE(a.collisions, 200) << "out within 2 s, from " << off << " m off the wall";
+  }
 }

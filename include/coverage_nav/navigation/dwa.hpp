@@ -18,6 +18,10 @@
 namespace coverage_nav {
 namespace nav {
 
+// m: a way out of the inflated band ends with the footprint this far clear of lethal cells,
+// where gentle arcs (radius > ~1.3 m for a 0.84 m long footprint) no longer dip a corner in.
+constexpr double kEscapeMargin = 0.05;
+
 /** Parameters, named as dwa_local_planner names them (reverse_penalty and
  * reverse_only_when_blocked are ours). */
 struct DwaParams {
@@ -129,13 +133,23 @@ class DwaPlanner {
    * plus cost / 254 per other outline cell. `lethal`: the number of those 10s.
    */
   double footprintPenalty(const Costmap2D& cm, const Pose2D& pose, int* lethal = nullptr) const;
-  /** The command that gets a colliding footprint out fastest; false when none helps. */
-  bool escapeBand(const Costmap2D& cm, const Pose2D& pose, Twist2D& cmd) const;
+  /**
+   * The command that gets the footprint out of the inflated band fastest, to where it is
+   * kEscapeMargin clear; false when none helps. `touching`: the footprint at `pose`
+   * collides (else it is clear but not by the margin, and only a margin exit counts).
+   */
+  bool escapeBand(const Costmap2D& cm, const Pose2D& pose, bool touching, Twist2D& cmd);
+  /** True when the footprint padded by kEscapeMargin at `pose` touches nothing lethal. */
+  bool clearWithMargin(const Costmap2D& cm, const Pose2D& pose) const;
   double goalDistance(const Costmap2D& cm, double x, double y) const;
   double gridDistance(const std::vector<float>& grid, const Costmap2D& cm, double x, double y) const;
 
   DwaParams params_;
   Polygon footprint_;
+  Polygon escape_footprint_;  // footprint_ padded by kEscapeMargin
+  // The last escape command, kept while it still qualifies (no dithering between moves).
+  bool escaping_ = false;
+  Twist2D escape_cmd_;
   uint8_t check_cost_ = kInscribed;  // centre costs from here up need a footprint check
   Path2D plan_;
   bool xy_latched_ = false;
