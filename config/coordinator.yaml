@@ -6,6 +6,11 @@ obstacle_topic: /move_base/global_costmap/costmap  # lethal cells the map lacks 
 report_root: results         # missions write results/coverage_mission-<stamp>/ unless told otherwise
 record: true                 # write mission.bag beside the report
 robot_config: ""             # "" = config/robot.yaml (footprint and speed limits for the figures)
+localization_watch:          # coverage_nav.coordinator.localization.LocalizationWatchConfig: a mission aborts (robot stopped) when the localizer's estimate spreads
+  topic: /amcl_pose            # PoseWithCovarianceStamped; "" = no watch (fake localization publishes none: nothing to watch)
+  max_position_std: 0.5        # m, largest standard deviation along any direction
+  max_yaw_std: 0.35            # rad (20 deg)
+  lost_time: 3.0               # s (sim), above a bound this long in a row: lost
 mission:
   algorithm: boustrophedon     # default planner when a goal leaves `algorithm` empty
   navigation: move_base        # default when a goal leaves `navigation` empty: move_base | rl

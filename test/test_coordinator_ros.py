@@ -84,3 +84,36 @@ def test_monitor_publishes_the_area_coverage(stack):
     assert to_cover == 40401, "the 10 x 10 m area at 5 cm"
     assert 0.5 < 100.0 * covered / to_cover < 5.0, "the disc around the start only"
     assert abs(pct - 100.0 * covered / to_cover) < 0.5
+
+
+def test_spread_localization_aborts_the_mission_with_the_figures(stack):
+    # A localizer whose estimate spread to 1.5 m (it lost the robot): the mission must not
+    # start driving; it aborts with the figures, the report written, the robot where it was.
+    import rospy
+    from geometry_msgs.msg import PoseWithCovarianceStamped
+    client, out = stack
+    pub = rospy.Publisher("/amcl_pose", PoseWithCovarianceStamped, queue_size=1, latch=True)
+    msg = PoseWithCovarianceStamped()
+    msg.header.frame_id = "map"
+    cov = [0.0] * 36
+    cov[0], cov[7], cov[35] = 1.5 ** 2, 0.2 ** 2, 0.1 ** 2
+    msg.pose.covariance = cov
+    start = _truth()
+    try:
+        for _ in range(40):  # 4 s wall at rtf 3: over lost_time (3 s sim) in a row
+            msg.header.stamp = rospy.Time.now()
+            pub.publish(msg)
+            time.sleep(0.1)
+        state, text, _ = _run(client, SQUARE, navigation="move_base")
+        assert state == ABORTED and "localization lost" in text and "1.50 m" in text, text
+        with open(os.path.join(out, "report.json")) as f:
+            assert "localization lost" in json.load(f)["reason"]
+        end = _truth()
+        assert abs(end[0] - start[0]) + abs(end[1] - start[1]) < 0.05
+    finally:
+        cov[0] = 0.05 ** 2  # converged again: later goals run
+        msg.pose.covariance = cov
+        msg.header.stamp = rospy.Time.now()
+        pub.publish(msg)
+        time.sleep(0.3)
+        pub.unregister()

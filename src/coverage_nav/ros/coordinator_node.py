@@ -17,12 +17,13 @@ import actionlib
 import numpy as np
 import py_trees
 import rospy
-from geometry_msgs.msg import PolygonStamped, Twist
+from geometry_msgs.msg import PolygonStamped, PoseWithCovarianceStamped, Twist
 from nav_msgs.msg import OccupancyGrid, Path
 from py_trees.common import Status
 from std_srvs.srv import Trigger
 
 from coverage_nav.coordinator.give_way import GiveWayConfig
+from coverage_nav.coordinator.localization import LocalizationWatch, LocalizationWatchConfig
 from coverage_nav.coordinator.mission import (MissionConfig, MissionError, MissionGoal,
                                                MissionState, check_goal)
 from coverage_nav.coordinator.report import (boundary_violation, physical_limit_min,
@@ -54,6 +55,11 @@ class Coordinator:
         self.plan_pub = rospy.Publisher("/coverage_mission/plan", Path, queue_size=1, latch=True)
         self.cmd_pub = rospy.Publisher("/cmd_vel", Twist, queue_size=1)
         rospy.Subscriber("/map", OccupancyGrid, self._on_map, queue_size=1)
+        self.localization = LocalizationWatch(
+            LocalizationWatchConfig.from_dict(rospy.get_param("~localization_watch", {})))
+        if self.localization.config.topic:
+            rospy.Subscriber(self.localization.config.topic, PoseWithCovarianceStamped,
+                             self._on_estimate, queue_size=5)
         self.server = actionlib.SimpleActionServer("/coverage_mission", CoverageMissionAction,
                                                    execute_cb=self.execute, auto_start=False)
         self.server.start()
@@ -61,6 +67,9 @@ class Coordinator:
 
     def _on_map(self, msg):
         self.map_msg = msg
+
+    def _on_estimate(self, msg):
+        self.localization.update(msg.pose.covariance, rospy.get_time())
 
     # --- one mission ---------------------------------------------------------------------
     def execute(self, goal) -> None:
@@ -125,6 +134,10 @@ class Coordinator:
                 mission.state = "cancelled"
                 mission.log("cancelled")
                 return mission, nav, "cancelled"
+            lost = self.localization.lost(rospy.get_time())
+            if lost and mission.abort_reason is None:
+                rospy.logerr("coordinator: %s: stopping the mission", lost)
+                mission.abort(lost)
             root.tick_once()
             if len(mission.plans) > plans_seen:
                 plans_seen = len(mission.plans)
