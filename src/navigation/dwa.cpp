@@ -230,9 +230,7 @@ DwaPlanner::Status DwaPlanner::rotateToGoal(const Costmap2D& cm, const Pose2D& p
   };
   for (const double dir : {err > 0 ? 1.0 : -1.0, err > 0 ? -1.0 : 1.0}) {
     const double left = dir * err > 0 ? std::abs(err) : 2.0 * M_PI - std::abs(err);
-    double w = std::min(p.max_vel_theta, std::sqrt(2.0 * p.acc_lim_theta * left));
-    w = std::max(w, p.min_in_place_vel_theta) * dir;
-    w = std::clamp(w, vel.w - p.acc_lim_theta * p.sim_period, vel.w + p.acc_lim_theta * p.sim_period);
+    const double w = inPlaceRate(left, dir, vel);
     // Still turning the other way past the goal yaw (an overshoot seen late through the
     // odometry): the window's command would keep it turning away, round the long way; a
     // stop brakes at the base's limit and the next cycles turn back, if that way is free.
@@ -263,12 +261,26 @@ bool DwaPlanner::pathHeading(const Pose2D& pose, double& heading) const {
   return true;
 }
 
+double DwaPlanner::inPlaceRate(double left, double dir, const Twist2D& vel) const {
+  // The fastest rate that still stops `left` rad on (braking at half acc_lim_theta: the
+  // other half covers the lag of the odometry and of the base, one cycle each; at the full
+  // rate a quarter turn overshot by 0.12 rad and swung back), within one cycle's
+  // acceleration of the rate the base is at. That is the last command when the odometry
+  // shows the base still ramping up to it: from the odometry's lagging rate the turn
+  // ramped at half its acceleration.
+  const DwaParams& p = params_;
+  double w = std::min(p.max_vel_theta, std::sqrt(p.acc_lim_theta * left));
+  w = std::max(w, p.min_in_place_vel_theta) * dir;
+  const bool ramping = last_cmd_.w * vel.w >= 0.0 && std::abs(last_cmd_.w) > std::abs(vel.w) &&
+                       std::abs(last_cmd_.v) < 1e-6;
+  const double at = ramping ? last_cmd_.w : vel.w;
+  return std::clamp(w, at - p.acc_lim_theta * p.sim_period, at + p.acc_lim_theta * p.sim_period);
+}
+
 bool DwaPlanner::turnInPlace(const Costmap2D& cm, const Pose2D& pose, const Twist2D& vel, double err,
                              Twist2D& cmd) const {
   const DwaParams& p = params_;
-  double w = std::min(p.max_vel_theta, std::sqrt(2.0 * p.acc_lim_theta * std::abs(err)));
-  w = std::max(w, p.min_in_place_vel_theta) * (err > 0 ? 1.0 : -1.0);
-  w = std::clamp(w, vel.w - p.acc_lim_theta * p.sim_period, vel.w + p.acc_lim_theta * p.sim_period);
+  const double w = inPlaceRate(std::abs(err), err > 0 ? 1.0 : -1.0, vel);
   if (std::abs(w) < 1e-6) return false;
   for (double t = p.sim_period; t <= 3.0 * p.sim_period + 1e-9; t += p.sim_period)
     if (collides(cm, {pose.x, pose.y, pose.yaw + w * t})) return false;
@@ -282,6 +294,13 @@ double DwaPlanner::xyTolerance() const {
 
 DwaPlanner::Status DwaPlanner::computeVelocity(const Costmap2D& cm, const Pose2D& pose,
                                                const Twist2D& vel, Twist2D& cmd) {
+  const Status s = controlCycle(cm, pose, vel, cmd);
+  last_cmd_ = cmd;
+  return s;
+}
+
+DwaPlanner::Status DwaPlanner::controlCycle(const Costmap2D& cm, const Pose2D& pose,
+                                            const Twist2D& vel, Twist2D& cmd) {
   cmd = {};
   failure_.clear();
   if (plan_.empty()) {

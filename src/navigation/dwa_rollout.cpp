@@ -210,8 +210,10 @@ void DwaPlanner::scoreTrajectory(const Costmap2D& cm, const Pose2D& pose, Trajec
     return;
   }
   if (reach_time >= 0.0) {
-    // Arrived: the point ahead no longer matters; sooner is better.
-    t.cost = p.path_distance_bias * path_d + p.goal_distance_bias * (goal_d + 0.1 * reach_time) +
+    // Arrived: the point ahead no longer matters, nor how near the goal within the arrival
+    // radius (scored, it made slower rollouts that end a few cm nearer win, every cycle
+    // again: the robot crawled the last metre); sooner is better.
+    t.cost = p.path_distance_bias * path_d + p.goal_distance_bias * 0.1 * reach_time +
              p.occdist_scale * worst + p.reverse_penalty * std::max(0.0, -t.cmd.v);
     return;
   }

@@ -413,3 +413,21 @@ TEST(DwaBraking, GetsOffAWallItIsParallelTo) {
     EXPECT_LE(a.collisions, 200) << "out within 2 s, from " << off << " m off the wall";
   }
 }
+
+TEST(DwaBraking, TurnsInPlaceNearTheRateLimit) {
+  // A quarter turn in place and a goal 3 m to the left, from rest, on the lagged base: at
+  // 2 rad/s^2 and 1 rad/s the turn alone takes 2.07 s; crawling up from the lagging
+  // odometry's rate (half the acceleration) and creeping at the end costs more.
+  const Costmap2D cm = scene({});
+  DwaPlanner dwa = makePlanner();
+  dwa.setPlan(line(5.0, 5.0, 5.0, 5.0, M_PI / 2));
+  const Approach quarter = laggedLoop(dwa, cm, {5.0, 5.0, 0.0}, {0.0, 0.0}, 20.0);
+  ASSERT_EQ(quarter.status, DwaPlanner::Status::GoalReached);
+  dwa.setPlan(line(5.0, 5.0, 5.0, 8.0, M_PI / 2));
+  const Approach left = laggedLoop(dwa, cm, {5.0, 5.0, 0.0}, {0.0, 0.0}, 20.0);
+  ASSERT_EQ(left.status, DwaPlanner::Status::GoalReached);
+  std::printf("quarter turn in place: %.1f s (ideal 2.07); 3 m to the left: %.1f s (ideal %.1f)\n",
+              quarter.t, left.t, 2.07 + 4.0);
+  EXPECT_LE(quarter.t, 3.0);
+  EXPECT_LE(left.t, 7.5);
+}

@@ -119,6 +119,9 @@ class DwaPlanner {
   double xyTolerance() const;
   /** Direction from the robot to the plan ~1 m ahead of its nearest point; false when too close. */
   bool pathHeading(const Pose2D& pose, double& heading) const;
+  Status controlCycle(const Costmap2D& cm, const Pose2D& pose, const Twist2D& vel, Twist2D& cmd);
+  /** Rate (rad/s, signed by `dir`) of an in-place turn with `left` rad to go. */
+  double inPlaceRate(double left, double dir, const Twist2D& vel) const;
   /** In-place turn by `err` (rad) at the fastest rate that stops there; false when blocked. */
   bool turnInPlace(const Costmap2D& cm, const Pose2D& pose, const Twist2D& vel, double err,
                    Twist2D& cmd) const;
@@ -150,6 +153,7 @@ class DwaPlanner {
   // The last escape command, kept while it still qualifies (no dithering between moves).
   bool escaping_ = false;
   Twist2D escape_cmd_;
+  Twist2D last_cmd_;  // the command of the last cycle (the base ramps towards it)
   uint8_t check_cost_ = kInscribed;  // centre costs from here up need a footprint check
   Path2D plan_;
   bool xy_latched_ = false;

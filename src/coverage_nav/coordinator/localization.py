@@ -4,9 +4,10 @@ bounds for ``lost_time``, the mission aborts, the robot stopped, with the figure
 reason. ROS-free: the node feeds it the covariance and the clock.
 
 Only a spread shows here: a filter converged on a wrong pose (kidnapped, or starved of CPU
-and left behind) can look confident. The bounds are loose on purpose: our localizer's
-spread on the scenario worlds stays within ~0.1 m and ~0.05 rad while it tracks the robot
-(see the README), so a spread of several decimetres means it has lost it.
+and left behind) can look confident. The bounds are loose on purpose: on `simple` with
+amcl (2685 estimates of one mission) our localizer's position spread had a median of
+0.013 m and a maximum of 0.28 m, its yaw spread a maximum of 0.09 rad, while its error to
+the ground truth stayed under 0.21 m; a spread of half a metre means it has lost the robot.
 """
 from __future__ import annotations
 

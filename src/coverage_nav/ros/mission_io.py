@@ -15,7 +15,7 @@ import rosbag
 import rospy
 import tf2_ros
 from actionlib_msgs.msg import GoalStatus
-from geometry_msgs.msg import Point32, Pose2D, PolygonStamped, Twist
+from geometry_msgs.msg import Point32, Pose2D, PolygonStamped, PoseWithCovarianceStamped, Twist
 from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
 from nav_msgs.msg import OccupancyGrid, Odometry, Path
 from std_msgs.msg import Float32, UInt32
@@ -279,7 +279,8 @@ class MissionBag:
     TOPICS = {"/map": OccupancyGrid, "/coverage_area": PolygonStamped, "/odom": Odometry,
               "/ground_truth/odom": Odometry, "/coverage/percent": Float32,
               "/ground_truth/coverage_percent": Float32, "/sim/collisions": UInt32,
-              "/cmd_vel": Twist, "/coverage_mission/plan": Path}
+              "/cmd_vel": Twist, "/coverage_mission/plan": Path,
+              "/amcl_pose": PoseWithCovarianceStamped}
 
     def __init__(self, path: str):
         self.bag = rosbag.Bag(path, "w", compression="lz4")
