@@ -88,3 +88,14 @@ class FieldReader:
         if os.path.isabs(relpath):
             return relpath
         return os.path.join(os.path.dirname(os.path.abspath(self.path)), relpath)
+
+
+def dataclass_from_dict(cls, doc: dict | None, section: str):
+    """``cls(**doc)`` for a parameter dataclass; unknown keys are refused by name (a typo
+    must not fall back to a default), ``section`` naming where they came from."""
+    from dataclasses import fields
+    doc = dict(doc or {})
+    unknown = sorted(set(doc) - {f.name for f in fields(cls)})
+    if unknown:
+        raise ValueError(f"{section}: unknown parameter(s) {unknown}")
+    return cls(**doc)

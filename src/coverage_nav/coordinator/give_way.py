@@ -32,11 +32,12 @@ defaults of ``GiveWayConfig``.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 
 import numpy as np
 from py_trees.common import Status
 
+from coverage_nav.config_fields import dataclass_from_dict
 from coverage_nav.coordinator.behaviours import MissionBehaviour
 from coverage_nav.coordinator.escape import ESCAPE_ANGLES, Limits, ObstacleField, Room, best_heading, command
 
@@ -69,11 +70,7 @@ class GiveWayConfig:
     @classmethod
     def from_dict(cls, doc: dict | None) -> "GiveWayConfig":
         """Unknown keys are refused by name (a typo must not fall back to a default)."""
-        doc = dict(doc or {})
-        unknown = sorted(set(doc) - {f.name for f in fields(cls)})
-        if unknown:
-            raise ValueError(f"give_way: unknown parameter(s) {unknown}")
-        return cls(**doc)
+        return dataclass_from_dict(cls, doc, "give_way")
 
 
 # --- geometry (pure functions) ---------------------------------------------------------

@@ -12,9 +12,11 @@ the ground truth stayed under 0.21 m; a spread of half a metre means it has lost
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 
 import numpy as np
+
+from coverage_nav.config_fields import dataclass_from_dict
 
 
 @dataclass
@@ -28,11 +30,7 @@ class LocalizationWatchConfig:
 
     @classmethod
     def from_dict(cls, doc: dict | None) -> "LocalizationWatchConfig":
-        doc = dict(doc or {})
-        unknown = sorted(set(doc) - {f.name for f in fields(cls)})
-        if unknown:
-            raise ValueError(f"localization_watch config: unknown parameter(s) {unknown}")
-        config = cls(**doc)
+        config = dataclass_from_dict(cls, doc, "localization_watch config")
         for name in ("max_position_std", "max_yaw_std", "lost_time"):
             value = getattr(config, name)
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):

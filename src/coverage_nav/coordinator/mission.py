@@ -4,12 +4,13 @@ behaviours of the tree (one object instead of a global blackboard, so tests make
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass, field
 
 import cv2
 import numpy as np
 import yaml
 
+from coverage_nav.config_fields import dataclass_from_dict
 from coverage_nav.coordinator.clearance import blocked_cells, is_clear, nearest_blocked, solid_obstacles
 from coverage_nav.coordinator.subareas import split_area
 from coverage_nav.geometry import PolygonError, rasterize_polygon, validate_polygon
@@ -90,12 +91,7 @@ class MissionConfig:
     @classmethod
     def from_dict(cls, doc: dict | None) -> "MissionConfig":
         """Unknown keys are refused by name (a typo must not fall back to a default)."""
-        doc = dict(doc or {})
-        names = {f.name for f in fields(cls)}
-        unknown = sorted(set(doc) - names)
-        if unknown:
-            raise ValueError(f"coordinator config: unknown parameter(s) {unknown}")
-        return cls(**doc)
+        return dataclass_from_dict(cls, doc, "coordinator config")
 
     @classmethod
     def load(cls, path: str) -> "MissionConfig":
