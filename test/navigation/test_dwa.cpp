@@ -431,3 +431,30 @@ TEST(DwaBraking, TurnsInPlaceNearTheRateLimit) {
   EXPECT_LE(quarter.t, 3.0);
   EXPECT_LE(left.t, 7.5);
 }
+
+TEST(DwaBraking, TurnsAtACornerPoseItArrivesAtAlongAWall) {
+  // A corner of two walls (x >= 9, y < 1): the robot comes along the lower wall 0.53 m off
+  // it at speed to the corner's turn pose, 0.74 m off both walls, where it must face up the
+  // other wall. Stopping a few cm past the pose leaves no room to turn in place (0.58 m
+  // needed from each wall): it must get back into the room first, not stand there
+  // (it does, round about: 8.4 s).
+  const Costmap2D cm = scene({{{9.0, 0.0, 10.0, 10.0}}, {{0.0, 0.0, 10.0, 1.0}}});
+  DwaPlanner dwa = makePlanner();
+  dwa.setPlan(line(4.0, 1.53, 8.26, 1.74, M_PI / 2));
+  const Approach a = laggedLoop(dwa, cm, {4.0, 1.53, 0.0}, {1.0, 0.0}, 20.0);
+  std::printf("corner pose from 1 m/s along the wall: %s after %.1f s, %d cycles without a command\n",
+              a.status == DwaPlanner::Status::GoalReached ? "reached" : "NOT reached", a.t, a.failures);
+  EXPECT_EQ(a.status, DwaPlanner::Status::GoalReached);
+  EXPECT_EQ(a.collisions, 0);
+  EXPECT_LE(a.failures, 3);
+  EXPECT_LE(a.t, 10.0);
+  // Already past it, centre 0.2 m nearer the wall ahead, where neither way round is free.
+  const Pose2D past{8.46, 1.70, 0.35};
+  ASSERT_FALSE(dwa.collides(cm, past));
+  ASSERT_TRUE(dwa.collides(cm, {past.x, past.y, 0.8})) << "the scene must block the turn there";
+  dwa.setPlan(line(8.26, 1.74, 8.26, 1.74, M_PI / 2));
+  const Approach b = laggedLoop(dwa, cm, past, {0.0, 0.0}, 20.0);
+  EXPECT_EQ(b.status, DwaPlanner::Status::GoalReached) << "from just past the pose";
+  EXPECT_EQ(b.collisions, 0);
+  EXPECT_LE(b.t, 10.0);
+}
