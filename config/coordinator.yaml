@@ -41,6 +41,7 @@ mission:
   approach_distance: 1.5      # m, a pose nearer the edge than turn_clearance and farther than this from the robot is approached through a stop turn_clearance off the edge
   jog_tolerance: 0.08          # m, plan poses off the line of their neighbours by less are dropped (a planner's cell-sized jogs would each be a stop and two turns)
   rejoin_distance: 0.8         # m, a lane whose end turn moved off the edge goes back to the planned line this far from the turn (a lane along a wall stays on it)
+  rejoin_angle: 0.15           # rad, ... or farther, so that the way off the line to the moved turn is no steeper than this (from 0.53 m off a wall the robot cannot turn more than a few degrees off it, its rear corner dips in: at 20 deg, 0.59 m before a corner's turn pose, it stood until the stall cut it, 8 times on simple)
   approach_angle: 0.4          # rad, a nearer pose at the edge gets the stop too when the way to it heads into the edge more steeply than this
   turn_clearance: 0.66         # m, poses where the robot turns in place move this far from the area edge (circumscribed 0.58 + padding + cells); 0: off
   corner_turn_clearance: 0.74  # m, the same in a corner of the area (two edges): arriving along one wall the robot stops a few cm short of the pose's offset from the other; at 0.66 it could not turn there (stalls up to 100 s); 0: as turn_clearance

@@ -338,3 +338,27 @@ def test_a_robot_off_the_line_of_a_run_joins_it_at_its_first_pose():
     # turn: that pose is driven to (joined on the outgoing line), not passed 0.5 m early.
     assert m.bends_at(3) and not m.bends_at(2)
     assert not m.joined_run(3, (0.5, 1.8)) and m.joined_run(3, (0.5, 1.38))
+
+
+def test_turn_room_rejoins_the_line_far_enough_for_a_shallow_way_to_a_moved_corner():
+    # simple's south-east sub-area headland: along the south wall 0.53 m off it to the
+    # corner, whose turn pose moves to 0.74 m off both walls. The pose where the robot
+    # leaves the line must be far enough back for the way to the turn to stay within
+    # rejoin_angle of the wall (at 0.8 m it was 20 deg: the robot stood there).
+    import math
+    from coverage_nav.coordinator.mission import rejoin_lanes
+    planned = np.array([[5.0, 0.53, 0.0], [9.47, 0.53, 1.57], [9.47, 5.0, 1.57]])
+    moved = np.array([[5.0, 0.66, 0.0], [9.26, 0.74, 1.57], [9.34, 5.0, 1.57]])
+    out = rejoin_lanes(planned, moved, 0.8, 0.15)
+    i = int(np.argmin(np.hypot(out[:, 0] - 9.26, out[:, 1] - 0.74)))
+    before = out[i - 1]
+    assert abs(before[1] - 0.53) < 1e-9, "back on the planned line"
+    steep = math.atan2(0.74 - 0.53, 9.26 - before[0])
+    assert steep == pytest.approx(0.15, abs=1e-6) and 9.26 - before[0] >= 1.3
+    # The far end of the next run, moved 0.13 m sideways: 0.86 m back.
+    j = int(np.argmin(np.hypot(out[:, 0] - 9.34, out[:, 1] - 5.0)))
+    assert out[j - 1][1] == pytest.approx(5.0 - 0.13 / math.tan(0.15), abs=1e-6)
+    # No bound on the angle: the old 0.8 m.
+    old = rejoin_lanes(planned, moved, 0.8)
+    k = int(np.argmin(np.hypot(old[:, 0] - 9.26, old[:, 1] - 0.74)))
+    assert old[k - 1][0] == pytest.approx(9.47 - 0.8)

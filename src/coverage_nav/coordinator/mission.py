@@ -62,6 +62,9 @@ class MissionConfig:
     #   dropped (a planner's cell-sized jogs would each be a stop and two turns)
     rejoin_distance: float = 0.8            # m, a lane whose end turn moved off the edge goes
     #   back to the planned line this far from the turn (a lane along a wall stays on it)
+    rejoin_angle: float = 0.15              # rad, ... or farther, so that the way off the line to
+    #   the moved turn is no steeper than this (from 0.53 m off a wall the robot cannot turn more
+    #   than a few degrees off it: its rear corner dips in; at 20 deg it stood until the stall cut)
     approach_angle: float = 0.4             # rad, a nearer pose at the edge gets the stop too when
     #   the way to it heads into the edge more steeply than this
     turn_clearance: float = 0.66            # m, poses where the robot turns in place are moved
@@ -415,7 +418,7 @@ class MissionState:
         poses = heading_to_next(simplify(poses, self.config.jog_tolerance))
         moved = keep_turn_room(poses, corner_flags(poses, self.config.corner_angle),
                                self.goal.area, self.config.turn_clearance, self.config.corner_turn_clearance)
-        return rejoin_lanes(poses, moved, self.config.rejoin_distance)
+        return rejoin_lanes(poses, moved, self.config.rejoin_distance, self.config.rejoin_angle)
 
     def clear_of_map_obstacles(self, xy, distance: float) -> np.ndarray:
         """Bool per point: at least ``distance`` m from every occupied or unknown map cell
@@ -451,14 +454,26 @@ def corner_flags(poses: np.ndarray, corner_angle: float) -> np.ndarray:
     return flags
 
 
-def rejoin_lanes(planned: np.ndarray, moved: np.ndarray, distance: float) -> np.ndarray:
+def rejoin_lanes(planned: np.ndarray, moved: np.ndarray, distance: float,
+                 angle: float = 0.0) -> np.ndarray:
     """``moved`` (``planned`` with some poses moved off the edge) with a pose put back on
-    each planned segment ``distance`` from a moved end, where the segment is long enough:
-    the robot turns off the edge but drives the lane where it was planned."""
+    each planned segment ``distance`` from a moved end (farther where the move is sideways:
+    so far that the way to the moved end is no steeper than ``angle``; 0: no such bound),
+    where the segment is long enough: the robot turns off the edge but drives the lane
+    where it was planned."""
     planned = np.asarray(planned, float).reshape(-1, 3)
     moved = np.asarray(moved, float).reshape(-1, 3)
     if distance <= 0 or len(moved) < 2:
         return moved.copy()
+
+    def reach(q, m, u, towards):
+        # How far from the planned end q the line is left for the moved end m: the way
+        # from there to m runs (reach - along) on and `sideways` off the line.
+        d = np.asarray(m, float) - q
+        sideways = abs(float(u[0] * d[1] - u[1] * d[0]))
+        along = towards * float(np.dot(d, u))
+        return max(distance, sideways / math.tan(angle) + along) if angle > 0 else distance
+
     out = [moved[0]]
     for i in range(len(moved) - 1):
         q0, q1 = planned[i, :2], planned[i + 1, :2]
@@ -466,13 +481,16 @@ def rejoin_lanes(planned: np.ndarray, moved: np.ndarray, distance: float) -> np.
         length = math.hypot(*seg)
         m0 = not np.allclose(moved[i, :2], q0)
         m1 = not np.allclose(moved[i + 1, :2], q1)
-        if (m0 or m1) and length > 2.0 * distance + 0.1:
+        if (m0 or m1) and length > 0:
             u = seg / length
-            yaw = math.atan2(u[1], u[0])
-            if m0:
-                out.append(np.array([*(q0 + distance * u), yaw]))
-            if m1:
-                out.append(np.array([*(q1 - distance * u), yaw]))
+            d0 = reach(q0, moved[i, :2], u, 1.0) if m0 else 0.0
+            d1 = reach(q1, moved[i + 1, :2], u, -1.0) if m1 else 0.0
+            if length > d0 + d1 + 0.1 and length > 2.0 * distance + 0.1:
+                yaw = math.atan2(u[1], u[0])
+                if m0:
+                    out.append(np.array([*(q0 + d0 * u), yaw]))
+                if m1:
+                    out.append(np.array([*(q1 - d1 * u), yaw]))
         out.append(moved[i + 1])
     return np.vstack(out)
 
