@@ -109,6 +109,7 @@ bool DwaPlanner::escapeBand(const Costmap2D& cm, const Pose2D& pose, bool touchi
       double last = start, end_pen = start;
       int last_hits = start_hits, margin_exit = -1, plain_exit = -1;
       bool monotone = touching, within_slack = true;
+      bool steady = false;  // monotone over the whole of kEscapeHorizon
       for (int k = 1; k <= exit_steps && (monotone || within_slack) && margin_exit < 0; ++k) {
         s.x += v * std::cos(s.yaw) * kEscapeStep;
         s.y += v * std::sin(s.yaw) * kEscapeStep;
@@ -118,6 +119,7 @@ bool DwaPlanner::escapeBand(const Costmap2D& cm, const Pose2D& pose, bool touchi
         within_slack = within_slack && hits <= start_hits + kEscapeHitSlack;
         monotone = monotone && k <= steps && hits <= last_hits && pen <= last + kEscapeSlack;
         if (k <= steps) end_pen = pen;
+        if (k == steps) steady = monotone;
         last = pen;
         last_hits = hits;
         if (plain_exit < 0 && touching && !collides(cm, s)) plain_exit = k;
@@ -128,7 +130,7 @@ bool DwaPlanner::escapeBand(const Costmap2D& cm, const Pose2D& pose, bool touchi
         key = margin_exit;
       else if (plain_exit > 0 && within_slack)
         key = 1e6 + plain_exit;
-      else if (monotone && end_pen < start - 1e-9)
+      else if ((monotone || steady) && end_pen < start - 1e-9)
         key = 1e9 + end_pen;
       else
         continue;
