@@ -160,7 +160,7 @@ def test_config_typo_is_refused_by_name():
 
 
 def test_turn_room_moves_corner_poses_off_the_walls_only():
-    from coverage_nav.coordinator.mission import corner_flags, keep_turn_room
+    from coverage_nav.coordinator.turn_room import corner_flags, keep_turn_room
     area = [[0.0, 0.0], [10.0, 0.0], [10.0, 10.0], [0.0, 10.0]]
     # A lane along the bottom wall, a turn at its end near the right wall, the next lane.
     poses = np.array([[0.55, 0.55, 0.0], [3.0, 0.55, 0.0], [9.45, 0.55, np.pi / 2],
@@ -249,7 +249,7 @@ def test_target_parts_cut_an_l_of_leftovers_into_squares():
 
 
 def test_simplify_drops_jogs_and_collinear_poses_keeps_turns():
-    from coverage_nav.coordinator.mission import simplify
+    from coverage_nav.coordinator.turn_room import simplify
     lane = np.array([[0.0, 0.0, 0], [1.0, 0.0, 0], [1.05, 0.05, 0], [2.0, 0.05, 0], [3.0, 0.0, 0],
                      [3.0, 1.0, 0], [0.0, 1.0, 0]])
     out = simplify(lane, 0.08)
@@ -346,7 +346,7 @@ def test_turn_room_rejoins_the_line_far_enough_for_a_shallow_way_to_a_moved_corn
     # leaves the line must be far enough back for the way to the turn to stay within
     # rejoin_angle of the wall (at 0.8 m it was 20 deg: the robot stood there).
     import math
-    from coverage_nav.coordinator.mission import rejoin_lanes
+    from coverage_nav.coordinator.turn_room import rejoin_lanes
     planned = np.array([[5.0, 0.53, 0.0], [9.47, 0.53, 1.57], [9.47, 5.0, 1.57]])
     moved = np.array([[5.0, 0.66, 0.0], [9.26, 0.74, 1.57], [9.34, 5.0, 1.57]])
     out = rejoin_lanes(planned, moved, 0.8, 0.15)

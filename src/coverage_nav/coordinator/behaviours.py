@@ -25,7 +25,8 @@ import py_trees
 from py_trees.common import Status
 
 from coverage_nav.coordinator import clearance, edges, gaps
-from coverage_nav.coordinator.mission import MissionError, MissionState, check_goal, keep_turn_room
+from coverage_nav.coordinator.mission import MissionError, MissionState, check_goal
+from coverage_nav.coordinator.turn_room import keep_turn_room
 
 NAV_ACTIVE, NAV_SUCCEEDED, NAV_FAILED, NAV_LOST = "active", "succeeded", "failed", "lost"
 
