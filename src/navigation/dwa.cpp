@@ -4,6 +4,7 @@
 #include <cmath>
 #include <deque>
 #include <limits>
+#include <utility>
 
 #include "coverage_nav/navigation/footprint.hpp"
 
@@ -309,8 +310,10 @@ DwaPlanner::Status DwaPlanner::controlCycle(const Costmap2D& cm, const Pose2D& p
   }
   // Already in the inflated band (an overshoot, a pushed robot): no rollout is valid, so
   // drive out first, along the move that lowers the footprint's cost fastest.
-  if (collides(cm, pose)) {
-    if (escapeBand(cm, pose, true, cmd)) return Status::Ok;
+  const bool was_escaping = std::exchange(escaping_, false);
+  const bool touching = collides(cm, pose);
+  if (touching) {
+    if (escapeBand(cm, pose, true, was_escaping, cmd)) return Status::Ok;
     cmd = {};
   }
   const Pose2D& goal = plan_.back();
@@ -357,16 +360,14 @@ DwaPlanner::Status DwaPlanner::controlCycle(const Costmap2D& cm, const Pose2D& p
   if (!search(cm, pose, vel, v_cap, cmd)) {
     // Clear, but too close to something to turn (a robot parallel to a wall, a few cm off:
     // every arc dips a corner in, while straight on leads nowhere): drive out of the band
-    // as from inside it, far enough for the search to find arcs again.
-    const std::string why = failure_;
-    if (escapeBand(cm, pose, false, cmd)) {
+    // as from inside it, far enough for the search to find arcs again (touching, the
+    // escape above found nothing already).
+    if (!touching && escapeBand(cm, pose, false, was_escaping, cmd)) {
       failure_.clear();
       return Status::Ok;
     }
-    failure_ = why;
     return Status::NoValidCommand;
   }
-  escaping_ = false;
   osc_.record(pose, cmd);
   return Status::Ok;
 }

@@ -77,7 +77,8 @@ bool DwaPlanner::clearWithMargin(const Costmap2D& cm, const Pose2D& pose) const 
          cm.polygonOutlineCost(placeFootprint(escape_footprint_, pose)) < kLethal;
 }
 
-bool DwaPlanner::escapeBand(const Costmap2D& cm, const Pose2D& pose, bool touching, Twist2D& cmd) {
+bool DwaPlanner::escapeBand(const Costmap2D& cm, const Pose2D& pose, bool touching, bool continuing,
+                            Twist2D& cmd) {
   // Straight and gently curved moves, backwards and forwards. A move qualifies if
   //  - it gets the footprint kEscapeMargin clear within kEscapeExitHorizon (or, touching,
   //    just clear, which ranks after) with never more than kEscapeHitSlack lethal cells
@@ -136,7 +137,7 @@ bool DwaPlanner::escapeBand(const Costmap2D& cm, const Pose2D& pose, bool touchi
         continue;
       if (key < 1e9) {
         if (w != 0.0) key += 1.5;
-        if (escaping_ && v == escape_cmd_.v && w == escape_cmd_.w) key -= 4.0;
+        if (continuing && v == last_cmd_.v && w == last_cmd_.w) key -= 4.0;
       }
       if (key < best_key || (key == best_key && end_pen < best_pen)) {
         best_key = key;
@@ -147,7 +148,6 @@ bool DwaPlanner::escapeBand(const Costmap2D& cm, const Pose2D& pose, bool touchi
     }
   }
   escaping_ = found;
-  if (found) escape_cmd_ = cmd;
   return found;
 }
 

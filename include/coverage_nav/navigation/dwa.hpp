@@ -140,8 +140,10 @@ class DwaPlanner {
    * The command that gets the footprint out of the inflated band fastest, to where it is
    * kEscapeMargin clear; false when none helps. `touching`: the footprint at `pose`
    * collides (else it is clear but not by the margin, and only a margin exit counts).
+   * `continuing`: the last cycle's command (last_cmd_) was an escape move, kept while it
+   * still qualifies.
    */
-  bool escapeBand(const Costmap2D& cm, const Pose2D& pose, bool touching, Twist2D& cmd);
+  bool escapeBand(const Costmap2D& cm, const Pose2D& pose, bool touching, bool continuing, Twist2D& cmd);
   /** True when the footprint padded by kEscapeMargin at `pose` touches nothing lethal. */
   bool clearWithMargin(const Costmap2D& cm, const Pose2D& pose) const;
   double goalDistance(const Costmap2D& cm, double x, double y) const;
@@ -150,9 +152,7 @@ class DwaPlanner {
   DwaParams params_;
   Polygon footprint_;
   Polygon escape_footprint_;  // footprint_ padded by kEscapeMargin
-  // The last escape command, kept while it still qualifies (no dithering between moves).
-  bool escaping_ = false;
-  Twist2D escape_cmd_;
+  bool escaping_ = false;  // this cycle's command is an escape move (no dithering between moves)
   Twist2D last_cmd_;  // the command of the last cycle (the base ramps towards it)
   uint8_t check_cost_ = kInscribed;  // centre costs from here up need a footprint check
   Path2D plan_;
