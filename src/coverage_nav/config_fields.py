@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import math
 import os
+from dataclasses import fields
 
 import yaml
 
@@ -93,7 +94,6 @@ class FieldReader:
 def dataclass_from_dict(cls, doc: dict | None, section: str):
     """``cls(**doc)`` for a parameter dataclass; unknown keys are refused by name (a typo
     must not fall back to a default), ``section`` naming where they came from."""
-    from dataclasses import fields
     doc = dict(doc or {})
     unknown = sorted(set(doc) - {f.name for f in fields(cls)})
     if unknown:

@@ -13,8 +13,7 @@ import yaml
 from coverage_nav.config_fields import dataclass_from_dict
 from coverage_nav.coordinator.clearance import blocked_cells, is_clear, nearest_blocked, solid_obstacles
 from coverage_nav.coordinator.subareas import split_area
-from coverage_nav.coordinator.turn_room import (corner_flags, heading_to_next, keep_turn_room, rejoin_lanes,
-                                                signed_area, simplify)
+from coverage_nav.coordinator.turn_room import corner_flags, heading_to_next, keep_turn_room, rejoin_lanes, simplify
 from coverage_nav.geometry import PolygonError, rasterize_polygon, validate_polygon
 from coverage_nav.gridmap import GridMap
 from coverage_nav.planners.base import ALGORITHMS
@@ -294,7 +293,7 @@ class MissionState:
         edge); (inf, (0, 0)) for a degenerate area."""
         ring = np.asarray(self.goal.area, float).reshape(-1, 2)
         best, normal = math.inf, np.zeros(2)
-        ccw = signed_area(ring) > 0
+        ccw = _signed_area(ring) > 0
         for a, b in zip(ring, np.roll(ring, -1, axis=0)):
             d = b - a
             length = math.hypot(*d)
@@ -439,3 +438,8 @@ class MissionState:
 
     def execution_time(self) -> float:
         return 0.0 if self.started_at is None else self.now() - self.started_at
+
+
+def _signed_area(ring: np.ndarray) -> float:
+    x, y = ring[:, 0], ring[:, 1]
+    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))

@@ -111,11 +111,6 @@ def heading_to_next(poses: np.ndarray) -> np.ndarray:
     return out
 
 
-def signed_area(ring: np.ndarray) -> float:
-    x, y = ring[:, 0], ring[:, 1]
-    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
-
-
 def keep_turn_room(poses: np.ndarray, corners: np.ndarray, area, clearance: float,
                    corner_clearance: float = 0.0) -> np.ndarray:
     """Moves every corner pose (the robot stops and turns in place there) at least
