@@ -47,21 +47,45 @@ def _odom_in_map(sim, traj: np.ndarray) -> np.ndarray:
     return out
 
 
+def _replace(path: str, write) -> None:
+    """``write(tmp_path)``, then rename it over ``path``: a write cut short (a kill at
+    shutdown) leaves the last complete file, never a truncated one."""
+    root, ext = os.path.splitext(path)
+    tmp = f"{root}.partial{ext}"
+    write(tmp)
+    os.replace(tmp, path)
+
+
+def _save_data(sim, traj: np.ndarray, pct: float, paths: dict) -> None:
+    def csv(tmp):
+        np.savetxt(tmp, traj, delimiter=",", fmt="%.4f",
+                   header="t,x,y,yaw,odom_x,odom_y,odom_yaw", comments="")
+
+    def summary(tmp):
+        with open(tmp, "w", encoding="utf-8") as f:
+            json.dump({"world": sim.world.path, "time": sim.time, "true_coverage_percent": pct,
+                       "collisions": sim.collisions, "seed": sim.seed,
+                       "collision_log": [list(c) for c in sim.collision_log]}, f, indent=1)
+    _replace(paths["trajectory.csv"], csv)
+    _replace(paths["summary.json"], summary)
+
+
 def save_report(sim, folder: str) -> dict:
-    """Write coverage.png, trajectory.png, trajectory.csv, summary.json into ``folder``;
-    returns {file name: path}."""
+    """Write trajectory.csv, summary.json, coverage.png, trajectory.png into ``folder``
+    (the data first: the figures are slow); returns {file name: path}."""
     os.makedirs(folder, exist_ok=True)
     paths = {n: os.path.join(folder, n) for n in
              ("coverage.png", "trajectory.png", "trajectory.csv", "summary.json")}
     traj = np.array(sim.trajectory, dtype=float).reshape(-1, 7)
     pct = sim.coverage_percent()
+    _save_data(sim, traj, pct, paths)
 
     fig, ax = _figure(sim, f"ground-truth coverage {pct:.1f} %")
     occ = sim.coverage.as_occupancy().astype(float)
     shown = np.ma.masked_where(occ < 0, occ)
     ax.imshow(shown, origin="lower", cmap="RdYlGn", vmin=0, vmax=100, alpha=0.6,
               extent=sim.world.map.extent, interpolation="nearest")
-    fig.savefig(paths["coverage.png"], bbox_inches="tight")
+    _replace(paths["coverage.png"], lambda tmp: fig.savefig(tmp, bbox_inches="tight"))
     plt.close(fig)
 
     fig, ax = _figure(sim, f"trajectory: {sim.time:.1f} s, {sim.collisions} collisions")
@@ -71,13 +95,6 @@ def save_report(sim, folder: str) -> dict:
     for _, x, y, _what in sim.collision_log:
         ax.plot(x, y, "rx", ms=8)
     ax.legend(loc="upper right", fontsize=8)
-    fig.savefig(paths["trajectory.png"], bbox_inches="tight")
+    _replace(paths["trajectory.png"], lambda tmp: fig.savefig(tmp, bbox_inches="tight"))
     plt.close(fig)
-
-    np.savetxt(paths["trajectory.csv"], traj, delimiter=",", fmt="%.4f",
-               header="t,x,y,yaw,odom_x,odom_y,odom_yaw", comments="")
-    with open(paths["summary.json"], "w", encoding="utf-8") as f:
-        json.dump({"world": sim.world.path, "time": sim.time, "true_coverage_percent": pct,
-                   "collisions": sim.collisions, "seed": sim.seed,
-                   "collision_log": [list(c) for c in sim.collision_log]}, f, indent=1)
     return paths
