@@ -152,8 +152,9 @@ bool DwaPlanner::search(const Costmap2D& cm, const Pose2D& pose, const Twist2D& 
   // The goal cap may lie below the window: then it is the only forward speed sampled, and
   // the base brakes at its own limit (stepping down one window from a lagging odometry
   // speed brakes too softly: the robot rolls on past the goal).
-  const double v_hi = std::max(p.min_vel_x, std::min(v_cap, vel.v + p.acc_lim_x * p.sim_period));
-  const double v_lo = std::min(v_hi, std::max(p.min_vel_x, vel.v - p.acc_lim_x * p.sim_period));
+  const double v_at = rampingSpeed(vel);
+  const double v_hi = std::max(p.min_vel_x, std::min(v_cap, v_at + p.acc_lim_x * p.sim_period));
+  const double v_lo = std::min(v_hi, std::max(p.min_vel_x, v_at - p.acc_lim_x * p.sim_period));
   const double w_lo = std::max(-p.max_vel_theta, vel.w - p.acc_lim_theta * p.sim_period);
   const double w_hi = std::min(p.max_vel_theta, vel.w + p.acc_lim_theta * p.sim_period);
   std::vector<double> vs = samples(v_lo, v_hi, p.vx_samples);
@@ -260,6 +261,19 @@ bool DwaPlanner::pathHeading(const Pose2D& pose, double& heading) const {
   if (distance(plan_[j].x, plan_[j].y, pose.x, pose.y) < 0.5 * kHeadingLookahead) return false;
   heading = std::atan2(plan_[j].y - pose.y, plan_[j].x - pose.x);
   return true;
+}
+
+double DwaPlanner::rampingSpeed(const Twist2D& vel) const {
+  // The speed the dynamic window is centred on: the odometry's, or the last command while
+  // the odometry shows the base still ramping up to it. The odometry lags a cycle, so a
+  // window around it ramped at half acc_lim_x (the mission's starts took 1.4 s to 0.8 m/s,
+  // 0.7 at the limit). At most one cycle's step ahead of the odometry: a base held back
+  // (pushing against something) does not let the command run away from it. Forwards only:
+  // backing up is slow and short, and done in tight spots where the window is best left
+  // where the base is (centred on the command, a reverse out of a corner turned the wrong way).
+  const double step = params_.acc_lim_x * params_.sim_period;
+  const bool ramping = vel.v >= 0.0 && last_cmd_.v > vel.v;
+  return ramping ? std::min(last_cmd_.v, vel.v + step) : vel.v;
 }
 
 double DwaPlanner::inPlaceRate(double left, double dir, const Twist2D& vel) const {

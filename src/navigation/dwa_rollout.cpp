@@ -231,7 +231,12 @@ void DwaPlanner::scoreTrajectory(const Costmap2D& cm, const Pose2D& pose, Trajec
   if (align_d == kUnreached) align_d = far;
   if (front_d == kUnreached) front_d = far;
   const double align_scale = near_goal_ ? 0.0 : p.path_distance_bias;
-  t.cost = p.path_distance_bias * path_d + p.goal_distance_bias * goal_d +
+  // It has not arrived within the horizon: that time counts as for an arrival at its end,
+  // on top of the distance still to go (without it a rollout ending 7 cm short of the goal
+  // beat one reaching it 0.1 s before the horizon: from 1.7 m out the robot slowed to
+  // 0.3 m/s and sped up again).
+  const double unarrived = p.goal_distance_bias * 0.1 * p.sim_time;
+  t.cost = unarrived + p.path_distance_bias * path_d + p.goal_distance_bias * goal_d +
            align_scale * align_d + p.goal_distance_bias * front_d + p.occdist_scale * worst +
            p.reverse_penalty * std::max(0.0, -t.cmd.v);
 }

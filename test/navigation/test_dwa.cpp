@@ -429,7 +429,22 @@ TEST(DwaBraking, TurnsInPlaceNearTheRateLimit) {
   std::printf("quarter turn in place: %.1f s (ideal 2.07); 3 m to the left: %.1f s (ideal %.1f)\n",
               quarter.t, left.t, 2.07 + 4.0);
   EXPECT_LE(quarter.t, 3.0);
-  EXPECT_LE(left.t, 7.5);
+  EXPECT_LE(left.t, 7.0);
+}
+
+TEST(DwaBraking, DrivesAStraightLegNearTheAccelerationLimit) {
+  // 4 m straight on from rest, on the lagged base: at 1 m/s^2 and 1 m/s the ideal run takes
+  // 5.0 s (1 s up, 3 s at full speed, 1 s down). From the lagging odometry's speed the
+  // window ramped up at half the acceleration (the mission's starts took 1.4 s to 0.8 m/s).
+  const Costmap2D cm = scene({});
+  DwaPlanner dwa = makePlanner();
+  dwa.setPlan(line(1.0, 5.0, 5.0, 5.0, 0.0));
+  const Approach a = laggedLoop(dwa, cm, {1.0, 5.0, 0.0}, {0.0, 0.0}, 20.0);
+  ASSERT_EQ(a.status, DwaPlanner::Status::GoalReached);
+  std::printf("4 m straight from rest: %.1f s (ideal 5.0)\n", a.t);
+  EXPECT_EQ(a.collisions, 0);
+  EXPECT_LE(a.max_x, 5.0 + 0.1);
+  EXPECT_LE(a.t, 5.6);
 }
 
 TEST(DwaBraking, TurnsAtACornerPoseItArrivesAtAlongAWall) {

@@ -120,6 +120,8 @@ class DwaPlanner {
   /** Direction from the robot to the plan ~1 m ahead of its nearest point; false when too close. */
   bool pathHeading(const Pose2D& pose, double& heading) const;
   Status controlCycle(const Costmap2D& cm, const Pose2D& pose, const Twist2D& vel, Twist2D& cmd);
+  /** Speed (m/s) the window's linear range is centred on (see dwa.cpp). */
+  double rampingSpeed(const Twist2D& vel) const;
   /** Rate (rad/s, signed by `dir`) of an in-place turn with `left` rad to go. */
   double inPlaceRate(double left, double dir, const Twist2D& vel) const;
   /** In-place turn by `err` (rad) at the fastest rate that stops there; false when blocked. */
