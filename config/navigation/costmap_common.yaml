@@ -14,9 +14,6 @@ obstacle_layer:
     clearing: true
     obstacle_range: 5.0      # m, returns farther away are not marked
     raytrace_range: 6.0      # m, free space cleared up to this distance
-    raytrace_min_range: 0.75 # m, and from this distance on: nearer lies the body box whose returns
-                             # cloud_filter crops (footprint + 0.1 m, half-diagonal 0.72 m), where an
-                             # empty beam proves nothing (it cleared the unmapped box's corner)
     inf_is_valid: true       # no return: the ray is free up to raytrace_range
     expected_update_rate: 0.25 # s, an older scan makes the costmap stale: the robot stops (2.5 scan
                              # periods at 10 Hz; + one control period + lag must stay within 0.5 s)

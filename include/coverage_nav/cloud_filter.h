@@ -99,6 +99,11 @@ class CloudFilter {
   const CloudFilterParams& params() const { return params_; }
   const GroundEstimator& ground() const { return ground_; }
   const FilterCounts& counts() const { return counts_; }
+  /// The last call's obstacle returns in the height band (target frame), before the
+  /// VoxelGrid: what /scan is binned from. Binned from `flat`, one point per 5 cm cell,
+  /// bins nearer than ~3 m (1 deg < 5 cm) lost their return to a neighbour and read "free":
+  /// the ray cleared the costmap through the obstacle (a box's corner vanished).
+  const Cloud& band() const { return band_; }
 
  private:
   void transformAndCrop(const Cloud& in, const Eigen::Isometry3f& sensor_to_target, const std::vector<uint8_t>& mask,

@@ -89,7 +89,7 @@ FilterResult benchFilter(int channels, int columns, int iterations) {
     const auto t0 = Clock::now();
     readCloud(msg, cloud, why);
     filter.filter(cloud, mount, obstacles, flat);
-    binScan(flat, res.scan, res.ranges);
+    binScan(filter.band(), res.scan, res.ranges);
     writeCloud(flat, msg.header, out2d);
     writeCloud(obstacles, msg.header, out3d);
     const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();

@@ -165,7 +165,7 @@ class CloudFilterNode {
     scan.scan_time = np_.scan_time;
     scan.range_min = sp_.range_min;
     scan.range_max = sp_.range_max;
-    binScan(flat_, sp_, scan.ranges);
+    binScan(filter_->band(), sp_, scan.ranges);  // not flat_: see CloudFilter::band()
     scan_pub_.publish(scan);
     sensor_msgs::PointCloud2 out;
     writeCloud(flat_, h, out);

@@ -127,16 +127,9 @@ void ObstacleLayer::raytrace(const Observation& obs, const Point2D& end) {
   int tx, ty;
   grid_.worldToMap(obs.origin.x + ex, obs.origin.y + ey, tx, ty);
   // The end cell itself is left alone: it holds the return (marking decides about it).
-  // Cells within raytrace_min_range of the origin neither: a box corner beside the robot
-  // has its returns cropped with the body, and the empty beam would clear it (the robot
-  // then turned its corner into the box).
-  const double min_r2 = obs.raytrace_min_range * obs.raytrace_min_range;
   walkLine(ox, oy, tx, ty, [&](int x, int y) {
     if (!grid_.inside(x, y) || (x == tx && y == ty)) return false;
-    double wx, wy;
-    grid_.mapToWorld(x, y, wx, wy);
-    const double dx = wx - obs.origin.x, dy = wy - obs.origin.y;
-    if (dx * dx + dy * dy >= min_r2) write(x, y, kFreeSpace);
+    write(x, y, kFreeSpace);
     return true;
   });
 }

@@ -263,6 +263,34 @@ TEST(ScanBinner, MatchesABruteForceReferenceWithin1cm) {
   EXPECT_GT(seen, 350);  // the yard's walls surround the robot: every bin sees one
 }
 
+TEST(ScanBinner, AWallNearbyFillsEveryBinItSpans) {
+  // A box face 1.0 m ahead spans 60 one-degree bins (1.7 cm each at that range). Binned
+  // from the filter's band every one reads ~1 m; binned from the 5 cm flat grid a third of
+  // them read +inf (free), and the costmap's ray through such a bin clears the face.
+  syn::Scene scene = syn::defaultScene(32, 512);
+  scene.boxes = {syn::Box{{1.0f, -0.6f, 0.f}, {1.5f, 0.6f, 1.5f}}};
+  const syn::Scan scan = syn::render(scene);
+  CloudFilter filter;
+  Cloud obstacles, flat;
+  filter.filter(scan.cloud, sensorMount(), obstacles, flat);
+  ScanParams sp;
+  std::vector<float> from_band, from_flat;
+  binScan(filter.band(), sp, from_band);
+  binScan(flat, sp, from_flat);
+  int spanned = 0, band_empty = 0, flat_empty = 0;
+  for (int i = 0; i < sp.size(); ++i) {
+    const double a = sp.angle_min + (i + 0.5) * sp.angle_increment;
+    if (std::abs(std::tan(a)) > 0.55 || std::cos(a) <= 0.0) continue;  // bins well inside the face
+    ++spanned;
+    band_empty += !(from_band[i] < 1.2f);
+    flat_empty += !(from_flat[i] < 1.2f);
+    EXPECT_NEAR(from_band[i], 1.0 / std::cos(a), 0.06) << "bin " << i;
+  }
+  EXPECT_GE(spanned, 55);
+  EXPECT_EQ(band_empty, 0);
+  EXPECT_GT(flat_empty, 5) << "the flat grid no longer drops bins: this test shows nothing";
+}
+
 TEST(ScanBinner, EmptyBinsAreInfOrRangeMaxPlusEpsilon) {
   Cloud c;
   c.push_back(pcl::PointXYZ(2.f, 0.f, 0.f));

@@ -218,32 +218,6 @@ TEST(ObstacleLayer, MarksReturnsAndRaytraceClears) {
   EXPECT_LT(s.lc.costmap().worldCost(3.0, 2.5), kInscribed);
 }
 
-TEST(ObstacleLayer, RaysDoNotClearWithinTheirMinimumRange) {
-  // A box corner 0.6 m beside the sensor was seen; now its returns are cropped with the
-  // robot's body and the beam through it is empty: it stays marked with raytrace_min_range
-  // 0.75, is cleared without it, and a corner 1.5 m off is cleared either way.
-  for (double min_range : {0.0, 0.75}) {
-    Stack s(100, 0.05);
-    Observation seen;
-    seen.origin = {2.0, 2.0};
-    seen.hits = {{2.6, 2.0}, {3.5, 2.0}};
-    seen.obstacle_range = 4.0;
-    seen.raytrace_range = 5.0;
-    seen.raytrace_min_range = min_range;
-    s.obs->addObservation(seen);
-    s.lc.update(0, 0);
-    ASSERT_EQ(s.obs->grid().worldCost(2.6, 2.0), kLethal);
-    ASSERT_EQ(s.obs->grid().worldCost(3.5, 2.0), kLethal);
-    Observation empty = seen;
-    empty.hits.clear();
-    empty.free_ends = {{7.0, 2.0}};
-    s.obs->addObservation(empty);
-    s.lc.update(0, 0);
-    EXPECT_EQ(s.obs->grid().worldCost(2.6, 2.0), min_range > 0.0 ? kLethal : kFreeSpace) << min_range;
-    EXPECT_EQ(s.obs->grid().worldCost(3.5, 2.0), kFreeSpace) << min_range;
-  }
-}
-
 TEST(ObstacleLayer, IgnoresReturnsBeyondObstacleRangeAndFreeRaysClear) {
   Stack s(100, 0.05);
   Observation o;

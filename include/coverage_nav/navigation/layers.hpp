@@ -71,9 +71,6 @@ struct Observation {
   std::vector<Point2D> free_ends; // rays that returned nothing (inf_is_valid): clear only
   double obstacle_range = 2.5;    // m, hits farther than this are not marked
   double raytrace_range = 3.0;    // m, rays are cleared up to this distance
-  double raytrace_min_range = 0.0;// m, ... and from this one (Nav2's name): nearer cells are
-                                  // where the sensor pipeline drops returns (the robot's body
-                                  // box), so a ray cannot show them free and must not clear them
   bool marking = true;
   bool clearing = true;
 };

@@ -99,11 +99,6 @@ void CostmapROS::addObstacleLayer(ros::NodeHandle& lnh) {
       throw ConfigError(snh.getNamespace() + "/data_type: only LaserScan is supported, got '" + type + "'");
     src->obstacle_range = param(snh, "obstacle_range", param(lnh, "obstacle_range", src->obstacle_range));
     src->raytrace_range = param(snh, "raytrace_range", param(lnh, "raytrace_range", src->raytrace_range));
-    src->raytrace_min_range =
-        param(snh, "raytrace_min_range", param(lnh, "raytrace_min_range", src->raytrace_min_range));
-    if (!(src->raytrace_min_range >= 0.0 && src->raytrace_min_range < src->raytrace_range))
-      throw ConfigError(snh.getNamespace() + "/raytrace_min_range: must be in [0, raytrace_range), got " +
-                        std::to_string(src->raytrace_min_range));
     src->inf_is_valid = param(snh, "inf_is_valid", src->inf_is_valid);
     src->marking = param(snh, "marking", src->marking);
     src->clearing = param(snh, "clearing", src->clearing);
@@ -195,7 +190,6 @@ bool CostmapROS::toObservation(const Source& src, const sensor_msgs::LaserScan& 
   obs.origin = {sensor.x, sensor.y};
   obs.obstacle_range = src.obstacle_range;
   obs.raytrace_range = src.raytrace_range;
-  obs.raytrace_min_range = src.raytrace_min_range;
   obs.marking = src.marking;
   obs.clearing = src.clearing;
   const double c = std::cos(sensor.yaw), s = std::sin(sensor.yaw);

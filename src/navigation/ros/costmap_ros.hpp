@@ -54,7 +54,7 @@ class CostmapROS {
  private:
   struct Source {
     std::string name, topic;
-    double obstacle_range = 2.5, raytrace_range = 3.0, raytrace_min_range = 0.0, expected_update_rate = 0.0;
+    double obstacle_range = 2.5, raytrace_range = 3.0, expected_update_rate = 0.0;
     bool inf_is_valid = false, marking = true, clearing = true;
     ros::Time last_msg;
     ros::Subscriber sub;
