@@ -186,6 +186,22 @@ def test_replans_stop_at_max_replans():
     assert mission.subarea_index == 1
 
 
+def test_a_replan_that_drives_no_pose_is_the_last():
+    # The first plan leaves the area's upper part uncovered; every re-plan offers only
+    # poses over the covered lower part (each adds nothing): the same plan would come back
+    # until max_replans. One such re-plan ends the sub-area.
+    def lower_half(target, n):
+        poses = lanes(np.ones_like(target), free_grid())
+        low = poses[poses[:, 1] < 2.0]
+        return PlanAnswer(True, low, "lower half")
+
+    root, mission, world, planner, clock = make(planner_answer=lower_half, subarea_size=0.0, max_replans=5)
+    assert run(root, world, clock) == Status.SUCCESS
+    assert len(planner.requests) == 2, [t for t, e in mission.events]
+    assert mission.poses_skipped_covered >= len(mission.plans[1]["poses"]) - 1
+    assert any("drove no pose" in e for _, e in mission.events)
+
+
 def test_failed_cells_leave_the_target_after_exclude_after_failures():
     never = lambda p, a: abs(p[0] - 2.0) < 0.7 and abs(p[1] - 2.0) < 0.7  # noqa: E731
     root, mission, world, planner, clock = make(world_kw={"fail": never, "parked": patch(2.0, 2.0)},

@@ -86,10 +86,16 @@ class AllSubAreasDone(MissionBehaviour):
 
 
 class ReplansLeft(MissionBehaviour):
-    """FAILURE once the sub-area had its first plan and ``max_replans`` re-plans."""
+    """FAILURE once the sub-area had its first plan and ``max_replans`` re-plans, or when
+    its last plan drove no pose and gave none up: the same target would bring the same
+    plan back (simple's runs stood 4-20 s at a time re-planning thus)."""
 
     def update(self) -> Status:
         m = self.mission
+        if m.replans_here > 0 and m.plan_mark == m.progress():
+            m.log(f"sub-area {m.subarea_index}: its last plan drove no pose (each would add "
+                  "too little): no re-plan")
+            return Status.FAILURE
         return Status.SUCCESS if m.replans_here <= m.config.max_replans else Status.FAILURE
 
 
@@ -179,6 +185,7 @@ class PlanCoverage(MissionBehaviour):
         if m.replans_here > 0:
             m.replans += 1
         m.replans_here += 1
+        m.plan_mark = m.progress()
         m.set_plan(poses)
         return Status.SUCCESS
 

@@ -191,6 +191,7 @@ class MissionState:
     retry_now: bool = False                       # the last try stalled: retry without the wait
     static_block: bool = False                    # the current pose is blocked by cells blocked
     #   for blocked_wait already (a box, not a passer-by): skipped without the wait
+    plan_mark: tuple | None = None                # progress() when the current coverage plan came
 
     def now(self) -> float:
         return float(self.clock()) if self.clock else 0.0
@@ -227,6 +228,12 @@ class MissionState:
     @property
     def poses_skipped(self) -> int:
         return self.poses_skipped_covered + self.poses_skipped_failed + self.poses_skipped_give_way
+
+    def progress(self) -> tuple:
+        """What a plan's driving can change for the next target: poses driven, poses given
+        up (their cells count a failure more). A plan that changed neither (every pose
+        added too little to be driven) would be planned again, and again."""
+        return (len(self.driven), self.poses_skipped_failed, self.poses_skipped_give_way)
 
     def note_driven(self) -> None:
         """Records the current pose as driven (once, retries included)."""
