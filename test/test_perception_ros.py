@@ -152,7 +152,7 @@ def score(records, height, obstacles, flat):
 
 
 def reference_scan(flat, n):
-    """pointcloud_to_laserscan's binning of /points_2d, computed here with the configured
+    """pointcloud_to_laserscan's binning of /points_2d (/scan's bound), computed here with the configured
     geometry (the message's float32 angles would shift bin edges by 1e-7 rad)."""
     a0, a1, inc = CF["angle_min"], CF["angle_max"], CF["angle_increment"]
     ref = np.full(n, np.inf)
@@ -201,10 +201,16 @@ def run_filter(pub, inboxes, clouds_, tilt_deg):
         n_flat += len(flat)
         ranges = np.asarray(scan.ranges)
         assert len(ranges) == 360
+        # /scan is binned from the band's returns before the voxel grid: every bin that
+        # /points_2d fills is filled, never farther; mostly the same return (a 5 cm cell keeps
+        # its nearest point, which may lie in the next bin: then this one's may be a far
+        # return behind the near one, metres on; that bin read wrongly "far" before).
         ref = reference_scan(flat, len(ranges))
-        assert np.array_equal(np.isinf(ranges), np.isinf(ref))
         fin = np.isfinite(ref)
-        assert fin.sum() > 100 and np.abs(ranges[fin] - ref[fin]).max() <= 0.01
+        assert fin.sum() > 100 and np.all(np.isfinite(ranges[fin]))
+        gap = ref[fin] - ranges[fin]
+        assert gap.min() >= -1e-3 and np.median(gap) <= 0.01 and np.mean(gap <= 0.1) >= 0.9, \
+            (gap.min(), np.median(gap), np.mean(gap <= 0.1))
     return kept, leaked / n_flat, n_flat
 
 
