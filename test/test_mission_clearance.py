@@ -135,12 +135,10 @@ def test_a_box_seen_from_one_corner_is_filled_and_large_or_open_groups_are_not()
     xs, ys = grid.cell_to_world(*np.meshgrid(np.arange(grid.width), np.arange(grid.height)))
     seen = faces & ((xs < 1.55) | (ys < 1.55))                  # the two faces a robot at (0, 0) sees
     solid = clearance.solid_obstacles(seen, grid, max_extent=3.0)
-    # The L's enclosing rectangle is the box: its middle and its unseen far corner are
-    # blocked now (the L's hull, a triangle, left the far half free).
-    for x, y in ((1.8, 1.8), (2.4, 2.4)):
-        i, j = grid.world_to_cell(x, y)
-        assert not seen[j, i] and solid[j, i], (x, y)
-    assert solid.sum() >= 0.9 * box.sum() and (solid & ~box).sum() <= 0.05 * box.sum()
+    # The hull of the L is the triangle under the diagonal: the box's middle is blocked now.
+    i, j = grid.world_to_cell(1.8, 1.8)
+    assert not seen[j, i] and solid[j, i]
+    assert solid.sum() >= 0.45 * box.sum() and not (solid & ~box).any()
     # A 4.2 m wall the map lacks (wider than max_extent) stays a line.
     wall = (np.abs(ys - 3.5) < 0.03) & (xs > 0.0) & (xs < 4.2)
     assert (clearance.solid_obstacles(wall | seen, grid, 3.0) & ~box).sum() == wall.sum()

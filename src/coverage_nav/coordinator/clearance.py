@@ -78,10 +78,8 @@ def solid_obstacles(obstacles: np.ndarray | None, grid, max_extent: float = 3.0)
     a lidar marks only the faces it sees, so an unmapped box seen from one corner is an
     L of cells whose inside looks free, and a planner puts poses there. Each 8-connected
     group of cells (gaps of a cell bridged) no wider than ``max_extent`` m becomes its
-    smallest enclosing rectangle (any angle): an L is the two faces of a box, whose far
-    corner the lidar has not seen yet (its convex hull, a triangle, left the far half free,
-    and re-plans put poses there: waited for, skipped, detoured for). Larger groups (a wall
-    the map lacks, the virtual walls' outside) stay as they are. None stays None."""
+    convex hull; larger groups (a wall the map lacks, the virtual walls' outside) stay as
+    they are. None stays None."""
     if obstacles is None or not obstacles.any():
         return obstacles
     import cv2
@@ -100,9 +98,8 @@ def solid_obstacles(obstacles: np.ndarray | None, grid, max_extent: float = 3.0)
         ys, xs = np.nonzero((labels[box] == k) & obstacles[box])
         if len(xs) < 3:
             continue
-        points = np.c_[xs + cols.start, ys + rows.start].astype(np.float32)
-        rect = cv2.boxPoints(cv2.minAreaRect(points))
-        cv2.fillConvexPoly(filled, np.round(rect).astype(np.int32), 1)
+        hull = cv2.convexHull(np.c_[xs + cols.start, ys + rows.start].astype(np.int32))
+        cv2.fillConvexPoly(filled, hull, 1)
     return out | filled.astype(bool)
 
 
