@@ -4,7 +4,7 @@
      roslaunch coverage_nav localization.launch map:=$(find coverage_nav)/maps/circuit.yaml -->
 <launch>
   <arg name="map" default=""/>                <!-- a map_server YAML to serve on /map; empty: /map is served elsewhere -->
-  <arg name="scan" default="scan"/>           <!-- the unbounded scan (not /scan_bounded) -->
+  <arg name="scan" default="scan_cells"/>     <!-- unbounded (not /scan_bounded), binned from /points_2d: see cloud_filter_node -->
   <arg name="initial_pose_x" default="0.0"/>  <!-- m, map frame -->
   <arg name="initial_pose_y" default="0.0"/>  <!-- m -->
   <arg name="initial_pose_a" default="0.0"/>  <!-- rad -->

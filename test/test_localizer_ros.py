@@ -39,7 +39,8 @@ def replay(ros, bag, world, initial=None, global_localization=False, extra_args=
     from geometry_msgs.msg import PoseWithCovarianceStamped
     from std_srvs.srv import Empty
     rospy.set_param("/use_sim_time", True)
-    args = [f"map:={ROOT}/maps/{world}.yaml"]
+    # The bags' /scan was binned from /points_2d, as the localizer's /scan_cells is now.
+    args = [f"map:={ROOT}/maps/{world}.yaml", "scan:=scan"]
     if initial is not None:
         args += [f"initial_pose_x:={initial[0]}", f"initial_pose_y:={initial[1]}",
                  f"initial_pose_a:={initial[2]}"]

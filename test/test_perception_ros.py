@@ -190,6 +190,7 @@ def run_filter(pub, inboxes, clouds_, tilt_deg):
         msg = array_to_pointcloud2(rec, rospy.Time.now(), "os_sensor")
         assert publish_until(pub, msg, inboxes["/points_obstacles"])
         assert wait_for(lambda: inboxes["/scan"].get(msg.header.stamp) and
+                        inboxes["/scan_cells"].get(msg.header.stamp) and
                         inboxes["/points_2d"].get(msg.header.stamp))
         obstacles = xyz_of(inboxes["/points_obstacles"].get(msg.header.stamp))
         flat = xyz_of(inboxes["/points_2d"].get(msg.header.stamp))
@@ -211,6 +212,10 @@ def run_filter(pub, inboxes, clouds_, tilt_deg):
         gap = ref[fin] - ranges[fin]
         assert gap.min() >= -1e-3 and np.median(gap) <= 0.01 and np.mean(gap <= 0.1) >= 0.9, \
             (gap.min(), np.median(gap), np.mean(gap <= 0.1))
+        # /scan_cells (the localizer's) is /points_2d binned, as pointcloud_to_laserscan would.
+        cells = np.asarray(inboxes["/scan_cells"].get(msg.header.stamp).ranges)
+        assert np.array_equal(np.isinf(cells), np.isinf(ref))
+        assert np.abs(cells[fin] - ref[fin]).max() <= 0.01
     return kept, leaked / n_flat, n_flat
 
 
@@ -220,7 +225,7 @@ def test_cloud_filter_keeps_obstacles_and_drops_ground_self_and_dust(ros, source
     clouds_ = clouds(source)
     set_static_tf(make_transform(rospy.Time(0), "base_link", "os_sensor", 0.0, 0.0, 0.0, MOUNT_Z))
     inboxes = {t: Inbox(t, c) for t, c in (("/points_obstacles", PointCloud2), ("/points_2d", PointCloud2),
-                                            ("/scan", LaserScan))}
+                                            ("/scan", LaserScan), ("/scan_cells", LaserScan))}
     stage = Inbox("/cloud_filter/debug/obstacles", PointCloud2)   # debug: each stage's cloud
     pub = rospy.Publisher("/ouster/points", PointCloud2, queue_size=5)
     proc = launch_perception(ros, f"perception_filter_{source}", virtual_boundary="false", debug="true")

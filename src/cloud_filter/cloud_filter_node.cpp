@@ -108,6 +108,7 @@ class CloudFilterNode {
     if (!bad.empty()) throw std::invalid_argument("cloud_filter parameters: " + bad);
     filter_ = std::make_unique<CloudFilter>(fp_);
     scan_pub_ = nh.advertise<sensor_msgs::LaserScan>("scan", 5);
+    cells_pub_ = nh.advertise<sensor_msgs::LaserScan>("scan_cells", 5);
     flat_pub_ = nh.advertise<sensor_msgs::PointCloud2>("points_2d", 5);
     obstacles_pub_ = nh.advertise<sensor_msgs::PointCloud2>("points_obstacles", 5);
     if (np_.debug) {
@@ -167,6 +168,12 @@ class CloudFilterNode {
     scan.range_max = sp_.range_max;
     binScan(filter_->band(), sp_, scan.ranges);  // not flat_: see CloudFilter::band()
     scan_pub_.publish(scan);
+    // The localizer's scan: /points_2d binned (one return per 5 cm cell), sparser near the
+    // robot. With the whole /scan the localizer lost the robot beside the unmapped box of
+    // `obstacle` (spread 0.65 m, twice; the mission aborts): the box's near returns, every
+    // bin of them, outvote the map. A beam-skipping model (amcl's do_beamskip) is the fix.
+    binScan(flat_, sp_, scan.ranges);
+    cells_pub_.publish(scan);
     sensor_msgs::PointCloud2 out;
     writeCloud(flat_, h, out);
     flat_pub_.publish(out);
@@ -191,7 +198,7 @@ class CloudFilterNode {
   tf2_ros::Buffer tf_;
   tf2_ros::TransformListener listener_;
   ros::Subscriber sub_;
-  ros::Publisher scan_pub_, flat_pub_, obstacles_pub_;
+  ros::Publisher scan_pub_, cells_pub_, flat_pub_, obstacles_pub_;
   std::vector<ros::Publisher> debug_pubs_;
   Cloud cloud_, obstacles_, flat_;
   FilterStages stages_;
