@@ -22,6 +22,11 @@ constexpr double kEscapeSlack = 0.5;         // penalty (~ one cell's full soft 
 
 }  // namespace
 
+double DwaPlanner::timeCost(double t) const {
+  // Seconds to the goal weigh as a tenth of a metre still to go each.
+  return params_.goal_distance_bias * 0.1 * t;
+}
+
 double DwaPlanner::goalSpeedCap(double d) const {
   // sqrt(a d), not sqrt(2 a d): half the deceleration suffices, the rest covers the lag of
   // the odometry and of the base (one control cycle each).
@@ -215,7 +220,7 @@ void DwaPlanner::scoreTrajectory(const Costmap2D& cm, const Pose2D& pose, Trajec
     // Arrived: the point ahead no longer matters, nor how near the goal within the arrival
     // radius (scored, it made slower rollouts that end a few cm nearer win, every cycle
     // again: the robot crawled the last metre); sooner is better.
-    t.cost = p.path_distance_bias * path_d + p.goal_distance_bias * 0.1 * reach_time +
+    t.cost = p.path_distance_bias * path_d + timeCost(reach_time) +
              p.occdist_scale * worst + p.reverse_penalty * std::max(0.0, -t.cmd.v);
     return;
   }
@@ -235,8 +240,7 @@ void DwaPlanner::scoreTrajectory(const Costmap2D& cm, const Pose2D& pose, Trajec
   // on top of the distance still to go (without it a rollout ending 7 cm short of the goal
   // beat one reaching it 0.1 s before the horizon: from 1.7 m out the robot slowed to
   // 0.3 m/s and sped up again).
-  const double unarrived = p.goal_distance_bias * 0.1 * p.sim_time;
-  t.cost = unarrived + p.path_distance_bias * path_d + p.goal_distance_bias * goal_d +
+  t.cost = timeCost(p.sim_time) + p.path_distance_bias * path_d + p.goal_distance_bias * goal_d +
            align_scale * align_d + p.goal_distance_bias * front_d + p.occdist_scale * worst +
            p.reverse_penalty * std::max(0.0, -t.cmd.v);
 }

@@ -128,6 +128,8 @@ class DwaPlanner {
   bool turnInPlace(const Costmap2D& cm, const Pose2D& pose, const Twist2D& vel, double err,
                    Twist2D& cmd) const;
   void scoreTrajectory(const Costmap2D& cm, const Pose2D& pose, Trajectory& t) const;
+  /** Cost of `t` s until the goal is reached (a rollout's arrival, or its whole horizon). */
+  double timeCost(double t) const;
   /** Highest forward speed (m/s) from which the robot still stops within `d` (m) of the goal. */
   double goalSpeedCap(double d) const;
   /** True when braking from (v, w) at the acceleration limits, starting at `s`, touches nothing. */
