@@ -15,7 +15,7 @@ mission:
   algorithm: boustrophedon     # default planner when a goal leaves `algorithm` empty
   navigation: move_base        # default when a goal leaves `navigation` empty: move_base | rl
   navigation_servers: {move_base: /move_base, rl: /rl_controller}  # MoveBase action per kind
-  subarea_size: 5.0            # m, side of the sub-area tiles (a goal's 0 means this)
+  subarea_size: 5.0            # m, about the side of the sub-area tiles: each extent cut into the nearest whole number of equal tiles (a goal's 0 means this)
   sliver_fraction: 0.3         # 1, tiles smaller than this x subarea_size^2 join a neighbour
   max_replans: 3               # re-plans per sub-area after its first plan
   blocked_wait: 5.0            # s (sim), wait before retrying a pose the navigation refused

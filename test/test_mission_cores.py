@@ -52,8 +52,18 @@ def test_non_convex_area_tiles_follow_its_shape():
     assert all(s.shape.within(Polygon(c_shape).buffer(1e-6)) for s in subs)
     # Row after row, each row entered from the end nearer the last tile.
     assert [s.row for s in subs] == sorted(s.row for s in subs)
+    # 10 m / 4.5 m: two tiles of 5 m each way (not 4.5 + 4.5 + a 1 m strip).
     assert [(s.row, s.col) for s in split_area(c_shape, 4.5, start=(9, 1))] == [
-        (0, 1), (0, 0), (1, 0), (2, 1)]
+        (0, 1), (0, 0), (1, 0), (1, 1)]
+
+
+def test_tiles_are_equal_and_nearest_to_the_asked_size():
+    # 6.5 m with 5 m tiles: one tile (the old 5 m + 1.5 m cut gave a strip of turns);
+    # 13 m: three of 4.33 m; 12 m: two of 6 m.
+    assert len(split_area([[0, 0], [6.5, 0], [6.5, 6.5], [0, 6.5]], 5.0)) == 1
+    subs = split_area([[0, 0], [13, 0], [13, 12], [0, 12]], 5.0)
+    assert len(subs) == 6
+    assert all(abs(s.shape.area - 13.0 / 3 * 6.0) < 1e-9 for s in subs)
 
 
 def test_zero_or_huge_size_is_one_subarea():

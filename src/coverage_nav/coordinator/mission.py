@@ -27,7 +27,7 @@ class MissionConfig:
     navigation: str = "move_base"           # default MoveBase server kind: move_base | rl
     navigation_servers: dict = field(default_factory=lambda: {"move_base": "/move_base",
                                                               "rl": "/rl_controller"})
-    subarea_size: float = 5.0               # m, side of the sub-area tiles (0 in a goal: this)
+    subarea_size: float = 5.0               # m, about the side of the sub-area tiles (0 in a goal: this)
     sliver_fraction: float = 0.3            # 1, tiles smaller than this x size² join a neighbour
     max_replans: int = 3                    # plans per sub-area after the first
     blocked_wait: float = 5.0               # s (sim), wait before retrying a pose that failed

@@ -1,5 +1,5 @@
-"""Sub-areas of a coverage polygon: square tiles clipped to it, slivers merged, visited in
-a boustrophedon (snake) order.
+"""Sub-areas of a coverage polygon: equal tiles of about the asked size clipped to it,
+slivers merged, visited in a boustrophedon (snake) order.
 
 The paper cuts the area into smaller sub-areas so that what an obstacle made the robot
 miss is re-planned soon, while the robot is still near it, instead of at the very end.
@@ -38,15 +38,23 @@ def _pieces(geom):
     return [g for g in getattr(geom, "geoms", []) if g.geom_type == "Polygon" and g.area > 0]
 
 
+def _tile_count(extent: float, size: float) -> int:
+    """Tiles along an extent: the whole number that makes them nearest to ``size`` (from
+    2/3 to 3/2 of it). Cutting at every ``size`` instead left a strip of what remained:
+    on a 6.5 m area with 5 m tiles, a 1.5 m wide sub-area whose lanes were all turns."""
+    return max(1, int(math.floor(extent / size + 0.5)))
+
+
 def _tiles(area: Polygon, size: float) -> list:
-    """[(row, col, piece)] of the size x size grid anchored at the area's lower-left corner."""
+    """[(row, col, piece)] of the grid of equal tiles of about size x size over the area's
+    bounding box."""
     xmin, ymin, xmax, ymax = area.bounds
-    cols = max(1, math.ceil((xmax - xmin) / size - 1e-9))
-    rows = max(1, math.ceil((ymax - ymin) / size - 1e-9))
+    cols, rows = _tile_count(xmax - xmin, size), _tile_count(ymax - ymin, size)
+    w, h = (xmax - xmin) / cols, (ymax - ymin) / rows
     out = []
     for r in range(rows):
         for c in range(cols):
-            cell = box(xmin + c * size, ymin + r * size, xmin + (c + 1) * size, ymin + (r + 1) * size)
+            cell = box(xmin + c * w, ymin + r * h, xmin + (c + 1) * w, ymin + (r + 1) * h)
             out += [(r, c, p) for p in _pieces(area.intersection(cell))]
     return out
 
@@ -97,8 +105,10 @@ def split_area(points, size: float, sliver_fraction: float = 0.3, start=None) ->
 
     Args:
         points: [[x, y], ...] polygon in the map frame.
-        size: m, side of the square tiles; <= 0 or larger than the area: one sub-area.
-        sliver_fraction: pieces smaller than this fraction of size² join a neighbour.
+        size: m, about the side of the tiles (each extent is cut into the whole number of
+            equal tiles nearest to it); <= 0 or over 1.5x the area's extents: one sub-area.
+        sliver_fraction: pieces smaller than this fraction of size² join a neighbour
+            (a non-convex area's tiles can still be cut small).
         start: optional (x, y): the snake starts in the corner nearest to it.
     Returns:
         [SubArea] in visiting order.
