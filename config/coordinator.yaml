@@ -15,7 +15,7 @@ mission:
   algorithm: boustrophedon     # default planner when a goal leaves `algorithm` empty
   navigation: move_base        # default when a goal leaves `navigation` empty: move_base | rl
   navigation_servers: {move_base: /move_base, rl: /rl_controller}  # MoveBase action per kind
-  subarea_size: 5.0            # m, about the side of the sub-area tiles: each extent cut into the nearest whole number of equal tiles (a goal's 0 means this)
+  subarea_size: 10.0           # m, about the side of the sub-area tiles: each extent cut into the nearest whole number of equal tiles (a goal's 0 means this)
   sliver_fraction: 0.3         # 1, tiles smaller than this x subarea_size^2 join a neighbour
   max_replans: 3               # re-plans per sub-area after its first plan
   blocked_wait: 5.0            # s (sim), wait before retrying a pose the navigation refused
@@ -52,6 +52,16 @@ mission:
   obstacle_clearance: 0.46     # m, a pose the robot drives on is moved at least this far from obstacles (map and the costmap's unmapped ones) before it is sent; poses where it turns in place: turn_clearance; 0: off (move_base spent ~1 min of recoveries on each pose by an unmapped box)
   solid_extent: 3.0            # m, unmapped obstacles no wider than this are filled to their convex hull for the planner and the pose checks (the lidar sees a box's near faces only: its inside looked free and got poses)
   clear_shift: 0.5             # m, at most this far; a pose needing more (inside an obstacle) is blocked: blocked_wait, one retry, skipped
+  u_turn_arcs: true            # a lane change (U-turn) is a half circle of the lane width, driven without stopping (coordinator/arcs.py), where its footprint fits the area
+  arc_min_width: 0.4           # m, lane widths driven as arcs: from this ...
+  arc_max_width: 1.6           # m, ... to this (wider: stop and turn in place)
+  arc_margin: 0.05             # m, the footprint along the arc grown by this stays in the area; its centre circumradius + this off obstacles
+  arc_pull_back: 0.6           # m, lane ends move back at most this far for an arc's room (the headland covers the edge they leave)
+  arc_entry: 0.15              # m, the arc starts this near the lane's end, the robot still moving
+  arc_rate: 1.0                # rad/s, yaw rate on the arc (max_vel_theta)
+  robot_half_length: 0.40      # m, footprint half size along x (config/robot.yaml)
+  robot_half_width: 0.42       # m, ... along y
+  robot_circumradius: 0.58     # m, ... circumscribed
   give_way: false              # drive off the path of tracked people (GiveWay; parameters: give_way below); `dynamic` had 26 collisions with the person without it, 0-1 with it; off: round obstacle_part's box it took a box corner for a walker and the robot hit the box (one CI run), and on dynamic_part its escape left the area by 0.10-0.26 m
   planner_timeout: 120.0       # s (wall), a /plan_coverage call taking longer fails
   server_timeout: 10.0         # s (wall), wait this long for the navigation action server

@@ -114,6 +114,11 @@ class ComputeTarget(MissionBehaviour):
         if solid is not None and solid.shape == excluded.shape:
             excluded = excluded | solid
         todo = gaps.uncovered(region, covered, excluded)
+        if m.replans_here == 0 and todo.any():
+            # The first plan of a sub-area covers all of it: the headland's ragged inner
+            # border (its discs' scallops) as the target's edge tilted the lanes and cut
+            # rows of jogs into them. Poses the headland covered are skipped as driven.
+            todo = region & ~excluded
         rc_px = c.coverage_radius / m.grid.resolution
         target = gaps.grow_gaps(todo, m.area_mask & ~excluded, 2.0 * rc_px, c.min_gap_cells)
         if int((target & todo).sum()) < c.min_gap_cells:
@@ -174,6 +179,8 @@ class PlanCoverage(MissionBehaviour):
             answer = PlanAnswer(False, np.zeros((0, 3)), f"planner call failed: {exc}")
         # Where the robot turns in place it needs its circumscribed circle inside the walls.
         poses = m.turn_room(answer.poses) if answer.success else np.asarray(answer.poses).reshape(-1, 3)
+        # Its U-turns become arcs where they fit (the lane ends moved back for room).
+        poses, arcs = m.arc_turns(poses) if answer.success else (poses, {})
         m.plans.append({"subarea": m.subarea_index, "replan": m.replans_here,
                         "success": bool(answer.success), "message": answer.message,
                         "poses": np.asarray(poses).reshape(-1, 3).tolist(),
@@ -186,7 +193,7 @@ class PlanCoverage(MissionBehaviour):
             m.replans += 1
         m.replans_here += 1
         m.plan_mark = m.progress()
-        m.set_plan(poses)
+        m.set_plan(poses, arcs)
         return Status.SUCCESS
 
     def terminate(self, new_status: Status) -> None:
@@ -299,21 +306,26 @@ class DrivePose(MissionBehaviour):
         # heading: arriving at speed and at an angle, the robot would end in the walls'
         # inscribed zone, where move_base finds no command out.
         robot = self.world.robot_pose()
-        self.approach = m.approach_pose(self.pose, robot)
+        # An arc (DriveArc) just brought the robot here, moving: on along the lane.
+        self.landed, m.arc_landed = m.arc_landed == m.pose_index, None
+        self.approach = None if self.landed else m.approach_pose(self.pose, robot)
         goal = self.pose if self.approach is None else self.approach
         # Off the line of the run this pose starts, the robot first joins it at the pose.
         # So is a pose where the path bends a little (a run's end): driven to, not cut.
-        self.joining = not self.corner and self.approach is None and (
+        self.joining = not self.corner and self.approach is None and not self.landed and (
             m.off_run(m.pose_index, robot) or m.bends_at(m.pose_index))
         if not self.corner and self.approach is None and not self.joining:
             # On a straight run the goal is the run's end (the next corner): the robot
             # drives the run at speed instead of slowing for every pose on it; the poses
             # on the way still count as each is passed.
             goal = m.run_end(m.pose_index, robot)
-        self._send(goal)
         self.sent_at = self.checked_at = self.moved_at = m.now()
         self.moved_from = robot
-        self.active = True
+        # Landed: reached already; the next pose's goal follows at once (no goal here:
+        # its stop would be what the arc saved).
+        self.active = not self.landed
+        if self.active:
+            self._send(goal)
 
     def _stalled(self) -> bool:
         """The robot has neither moved ``stall_distance`` nor turned ``stall_angle`` for
@@ -362,15 +374,36 @@ class DrivePose(MissionBehaviour):
         m.nav_goal = goal
 
     def _passed(self) -> bool:
-        if self.corner or self.approach is not None:
+        if self.approach is not None:
             return False
         pose = self.world.robot_pose()
         if pose is None:
             return False
         m = self.mission
+        if self.landed or self._at_arc(pose):
+            return True
+        if self.corner:
+            return False
         if self.joining:
             return m.joined_run(m.pose_index, pose)
         return math.hypot(pose[0] - self.pose[0], pose[1] - self.pose[1]) <= m.config.pass_distance
+
+    def _at_arc(self, pose) -> bool:
+        """The pose is a lane's end whose U-turn is an arc and the robot is within
+        ``arc_entry`` of it, still heading along the lane: DriveArc takes over from here
+        (the goal is not cancelled, so the robot does not stop: DriveArc cancels it)."""
+        m = self.mission
+        turn = m.arcs.get(m.pose_index)
+        if turn is None or getattr(self.nav, "nudge", None) is None \
+                or not np.allclose(self.pose[:2], turn.start, atol=1e-6):
+            return False
+        if abs(math.remainder(pose[2] - turn.heading, 2 * math.pi)) > 0.35:
+            return False
+        along = (pose[0] - turn.start[0]) * math.cos(turn.heading) + (pose[1] - turn.start[1]) * math.sin(turn.heading)
+        if math.hypot(pose[0] - turn.start[0], pose[1] - turn.start[1]) > m.config.arc_entry and along < 0:
+            return False
+        m.arc_pending = turn
+        return True
 
     def update(self) -> Status:
         m = self.mission
@@ -386,6 +419,8 @@ class DrivePose(MissionBehaviour):
             self._send(self.pose)
             return Status.RUNNING
         if status == NAV_SUCCEEDED or self._passed():
+            if status == NAV_SUCCEEDED and m.pose_index in m.arcs and m.arc_pending is None:
+                m.log(f"pose {m.pose_index}: stopped at the lane's end, not on its arc")
             self.active = False
             m.poses_reached += 1
             return Status.SUCCESS

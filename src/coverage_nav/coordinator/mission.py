@@ -11,6 +11,7 @@ import numpy as np
 import yaml
 
 from coverage_nav.config_fields import dataclass_from_dict
+from coverage_nav.coordinator.arcs import plan_u_turns
 from coverage_nav.coordinator.clearance import blocked_cells, is_clear, nearest_blocked, solid_obstacles
 from coverage_nav.coordinator.subareas import split_area
 from coverage_nav.coordinator.turn_room import corner_flags, heading_to_next, keep_turn_room, rejoin_lanes, simplify
@@ -27,7 +28,9 @@ class MissionConfig:
     navigation: str = "move_base"           # default MoveBase server kind: move_base | rl
     navigation_servers: dict = field(default_factory=lambda: {"move_base": "/move_base",
                                                               "rl": "/rl_controller"})
-    subarea_size: float = 5.0               # m, about the side of the sub-area tiles (0 in a goal: this)
+    subarea_size: float = 10.0              # m, about the side of the sub-area tiles (0 in a goal: this);
+    #   5 m tiles cut `simple` into 4 with 4 m lanes, 2 headlands a side and 3 plans each: 8.5-9.0 sim
+    #   min against 5.2 as one
     sliver_fraction: float = 0.3            # 1, tiles smaller than this x size² join a neighbour
     max_replans: int = 3                    # plans per sub-area after the first
     blocked_wait: float = 5.0               # s (sim), wait before retrying a pose that failed
@@ -85,6 +88,20 @@ class MissionConfig:
     solid_extent: float = 3.0               # m, unmapped obstacles no wider than this are filled to
     #   their convex hull (the lidar sees a box's near faces only; its inside looked free)
     clear_shift: float = 0.5                # m, at most this far; a pose that needs more is blocked
+    u_turn_arcs: bool = True                # a lane change (a U-turn) is driven as a half circle of
+    #   the lane width, without stopping (coordinator.arcs), where its footprint fits the area
+    arc_min_width: float = 0.4              # m, lane widths driven as arcs: from this ...
+    arc_max_width: float = 1.6              # m, ... to this (wider: stops and turns in place)
+    arc_margin: float = 0.05                # m, the footprint along the arc, grown by this, stays in
+    #   the area and its centre circumradius + this off the map's and costmap's obstacles
+    arc_pull_back: float = 0.6              # m, at most this far the lane ends move back for an arc's
+    #   room (the headland run covers the edge they leave)
+    arc_entry: float = 0.15                 # m, the arc starts this near the lane's end (the robot
+    #   still moving, at about the arc's speed)
+    arc_rate: float = 1.0                   # rad/s, yaw rate on the arc (max_vel_theta)
+    robot_half_length: float = 0.40         # m, footprint half size along x (config/robot.yaml)
+    robot_half_width: float = 0.42          # m, ... along y
+    robot_circumradius: float = 0.58        # m, ... circumscribed
     give_way: bool = False                  # GiveWay (coordinator.give_way) drives the robot off the
     #   path of tracked people (dynamic: 26 -> 0-3 collisions); its parameters: the node's give_way.
     #   Off by default: in a CI run round obstacle_part's box it took the box's corner for a walker
@@ -192,6 +209,13 @@ class MissionState:
     static_block: bool = False                    # the current pose is blocked by cells blocked
     #   for blocked_wait already (a box, not a passer-by): skipped without the wait
     plan_mark: tuple | None = None                # progress() when the current coverage plan came
+    arcs: dict = field(default_factory=dict)      # pose index of a lane's end -> arcs.UTurn to the next
+    arc_pending: object = None                    # the UTurn DrivePose handed to DriveArc (its lane's
+    #   end passed at arc_entry, the robot still moving)
+    arcs_planned: int = 0                         # U-turns the plans got as arcs, all plans
+    arcs_driven: int = 0                          # ... and those driven round to the end
+    arc_landed: int | None = None                 # pose index an arc ended at (the next lane's start):
+    #   DrivePose counts it reached and drives on to the lane's end without stopping there
 
     def now(self) -> float:
         return float(self.clock()) if self.clock else 0.0
@@ -242,10 +266,38 @@ class MissionState:
             self._driven_key = key
             self.driven.append(tuple(float(v) for v in self.poses[self.pose_index]))
 
-    def set_plan(self, poses) -> None:
+    def set_plan(self, poses, arcs=None) -> None:
         self.poses = np.asarray(poses, float).reshape(-1, 3)
         self.corners = corner_flags(self.poses, self.config.corner_angle)
         self.pose_index = 0
+        self.arcs = dict(arcs or {})
+        self.arcs_planned += len(self.arcs)
+        self.arc_pending = self.arc_landed = None
+
+    def arc_turns(self, poses) -> tuple:
+        """(poses, {index: UTurn}): the plan's U-turns that fit as arcs (coordinator.arcs),
+        their lane ends moved back for room where the area's edge is near (a headland runs
+        there) and not elsewhere (by an obstacle nothing would cover what they left)."""
+        c = self.config
+        poses = np.asarray(poses, float).reshape(-1, 3)
+        if not c.u_turn_arcs or len(poses) < 4 or self.grid is None:
+            return poses, {}
+        need = c.robot_circumradius + c.arc_margin
+
+        blocked = None if self.blocked is None else self.blocked & self.inner_area()
+
+        def clear(xy):
+            ok = self.clear_of_map_obstacles(xy, need)
+            if blocked is not None:
+                ok &= np.array([is_clear(p, blocked, self.grid, need) for p in xy], bool)
+            return ok
+
+        near_edge = c.headland_offset + c.coverage_radius + c.arc_max_width / 2
+        pull = c.arc_pull_back if c.headland else 0.0
+        return plan_u_turns(poses, self.goal.area, clear, min_width=c.arc_min_width,
+                            max_width=c.arc_max_width, half_length=c.robot_half_length,
+                            half_width=c.robot_half_width, margin=c.arc_margin,
+                            max_pull_back=lambda xy: pull if self.edge_distance(xy)[0] <= near_edge else 0.0)
 
     def note_blocked(self, blocked: np.ndarray) -> None:
         """The cells blocked now; keeps since when each has been blocked."""

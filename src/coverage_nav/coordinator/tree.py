@@ -16,6 +16,8 @@ function so that the node ticks it, the tests tick it and ``--render`` prints it
                        cancelled, robot off the person's path, waiting until it has passed
       AllPosesDone?
       loop over VisitPose:
+        DriveArc         the U-turn from the last lane's end as a half circle, when DrivePose
+                         handed one over (SUCCESS at once otherwise, and when it gives up)
         ReachOrSkip (selector): PoseCovered? | (ClearOfObstacles -> DrivePose)
                                 | (BlockedWait -> Unstick -> ClearOfObstacles -> DrivePose) | SkipPose
         then NextPose
@@ -40,6 +42,7 @@ from py_trees.composites import Parallel, Selector, Sequence
 from py_trees.decorators import EternalGuard, FailureIsRunning, SuccessIsRunning
 
 from coverage_nav.coordinator import behaviours as b
+from coverage_nav.coordinator.drive_arc import DriveArc
 from coverage_nav.coordinator.give_way import GiveWay
 from coverage_nav.coordinator.mission import MissionState
 
@@ -56,7 +59,8 @@ def _drive_plan(leaf) -> py_trees.behaviour.Behaviour:
             leaf(b.ClearOfObstaclesAgain, "ClearOfObstaclesAgain"),
             leaf(b.DrivePose, "DrivePoseAgain")]),
         leaf(b.SkipPose, "SkipPose")])
-    visit = Sequence("VisitPose", memory=True, children=[reach_or_skip, leaf(b.NextPose, "NextPose")])
+    visit = Sequence("VisitPose", memory=True, children=[
+        leaf(DriveArc, "DriveArc"), reach_or_skip, leaf(b.NextPose, "NextPose")])
     return Selector("DrivePlan", memory=False, children=[
         leaf(GiveWay, "GiveWay"),
         leaf(b.AllPosesDone, "AllPosesDone?"),
@@ -70,6 +74,23 @@ def _watching(leaf, name: str, work) -> py_trees.behaviour.Behaviour:
     watch = FailureIsRunning(name + "Watch", leaf(GiveWay, "GiveWay"))
     return Parallel(name, policy=ParallelPolicy.SuccessOnSelected([work], synchronise=False),
                     children=[work, watch])
+
+
+class _MissionSequence(Sequence):
+    """The root: stopped (a cancelled mission), it also cancels a navigation goal no leaf
+    owns any more, one a passed pose handed over to the next that was not sent yet."""
+
+    def __init__(self, name, mission, nav, children):
+        super().__init__(name, memory=True, children=children)
+        self.mission, self.nav = mission, nav
+
+    def terminate(self, new_status) -> None:
+        super().terminate(new_status)
+        m = self.mission
+        if new_status == py_trees.common.Status.INVALID and m.nav_goal is not None \
+                and self.nav is not None and self.nav.status() == b.NAV_ACTIVE:
+            self.nav.cancel()
+            m.nav_goal = None
 
 
 def create_root(mission: MissionState, planner, nav, world) -> py_trees.behaviour.Behaviour:
@@ -95,7 +116,7 @@ def create_root(mission: MissionState, planner, nav, world) -> py_trees.behaviou
         leaf(b.AllSubAreasDone, "AllSubAreasDone?"),
         SuccessIsRunning("NextRound", cover_subarea)])
     guard = EternalGuard("UntilAborted", loop, condition=lambda: mission.abort_reason is None)
-    return Sequence("CoverageMission", memory=True, children=[
+    return _MissionSequence("CoverageMission", mission, nav, children=[
         leaf(b.CheckGoal, "CheckGoal"),
         leaf(b.SplitArea, "SplitArea"),
         guard])

@@ -221,7 +221,8 @@ class Coordinator:
             "poses_reached": m.poses_reached, "poses_skipped": m.poses_skipped,
             "poses_skipped_covered": m.poses_skipped_covered, "poses_skipped_failed": m.poses_skipped_failed,
             "poses_skipped_give_way": m.poses_skipped_give_way,
-            "replans": m.replans, "events": m.events,
+            "replans": m.replans, "arcs_driven": m.arcs_driven, "arcs_planned": m.arcs_planned,
+            "events": m.events,
             "plans": [{k: v for k, v in p.items() if k != "poses"} | {"n_poses": len(p["poses"])} for p in m.plans],
         })
         coverages = {}
