@@ -87,3 +87,55 @@ def test_a_robot_far_off_the_circle_is_lost():
     turn = turns[1]
     _, _, state = ArcTracker(turn).command((turn.centre[0] - 2.0, turn.centre[1], 0.0))
     assert state == "lost"
+
+
+# The tree round a U-turn, on the kinematic fake (coordinator_fakes): two lanes of a
+# 4 m square, the arc at x = 2.6 bulging to 3.05 (+0.47 of footprint and margin): room
+# enough without a pull-back.
+TWO_LANES = np.array([[0.7, 1.0, 0.0], [2.6, 1.0, 0.0], [2.6, 1.9, math.pi], [0.7, 1.9, math.pi]])
+
+
+def _two_lanes(target, n):
+    from coverage_nav.coordinator.behaviours import PlanAnswer
+    if n:
+        return PlanAnswer(True, np.zeros((0, 3)), "nothing left")
+    return PlanAnswer(True, TWO_LANES.copy(), "two lanes")
+
+
+def _mission(unmapped=None):
+    from py_trees.common import Status
+    from test_coordinator_tree import DT, make
+    root, mission, world, planner, clock = make(
+        planner_answer=_two_lanes, subarea_size=0.0, max_replans=1,
+        world_kw={"drivable": True, "start": (0.7, 1.0, 0.0), "unmapped": unmapped})
+    xs = []
+    for _ in range(600):
+        root.tick_once()
+        if root.status != Status.RUNNING:
+            break
+        world.step(DT)
+        clock.t += DT
+        xs.append(world.pose[0])
+    assert root.status == Status.SUCCESS, mission.events
+    return mission, world, np.array(xs)
+
+
+def test_the_tree_drives_a_u_turn_as_an_arc_and_the_next_lane_without_stopping():
+    mission, world, xs = _mission()
+    assert mission.arcs_planned == 1 and mission.arcs_driven == 1, mission.events
+    assert world.nudges >= 20                      # ~3 s of direct commands at 10 Hz
+    assert 2.95 <= xs.max() <= 3.2, xs.max()       # round the half circle (r = 0.45), not beyond
+    assert mission.poses_reached >= 3 and mission.poses_skipped_failed == 0   # the first: covered at the start
+    # No goal was sent for the arc's end (B): the lanes' start, A, then the last lane's end.
+    assert not any(abs(g[0] - 2.6) < 1e-6 and abs(g[1] - 1.9) < 1e-6 for g in world.sent), world.sent
+
+
+def test_an_obstacle_on_the_arc_hands_the_u_turn_back_to_the_navigation():
+    from coordinator_fakes import free_grid
+    grid = free_grid()
+    xs_, ys_ = grid.cell_to_world(*np.meshgrid(np.arange(grid.width), np.arange(grid.height)))
+    box = (np.abs(xs_ - 3.35) < 0.1) & (np.abs(ys_ - 1.45) < 0.1)   # beyond the lane ends
+    mission, world, xs = _mission(unmapped=box)
+    assert mission.arcs_driven == 0
+    assert any("arc blocked by an obstacle" in t for _, t in mission.events), mission.events
+    assert mission.poses_reached >= 3 and xs.max() < 2.7       # stop, turn, go: never round
