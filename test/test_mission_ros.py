@@ -16,7 +16,8 @@ import pytest
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
-MIN_TRUE_COVERAGE = 96.5       # %, issue 8 asks 97: measured 98.3 and 98.4 (fake, rtf 4) once a far pose
+MIN_TRUE_COVERAGE = 96.5       # %, issue 8 asks 97: with U-turn arcs and one 10 m sub-area 97.1 (amcl,
+                               # 5.2 sim min); before: measured 98.3 and 98.4 (fake, rtf 4) once a far pose
                                # along a wall got no stop off it (the headland runs had been driven
                                # diagonally, 0.50 -> 0.66 m off the walls: 96.3-97.6 % before), 97.8 and
                                # 97.9 with the lanes 0.53 m off the walls; runs of one code spread by ~1.3
@@ -28,7 +29,8 @@ MISSION_WALL_S = 540           # s, the mission's wall-time cap (run_sim_mission
 # 96.3 % after it (265 s), 94.3 % with the lanes 0.53 m off the walls (186 s). The whole `obstacle`
 # world: 97.1 % (fake) and 97.5 % (amcl). The loss left is the corners (turn room) and the box's far side.
 # With /scan binned before the voxel grid (b1a50a8: the box no longer half-vanishes beside the
-# robot) and the DWA's ramp and arrival time: 92.9-93.4 % in five runs (91-116 s wall).
+# robot) and the DWA's ramp and arrival time: 92.9-93.4 % in five runs (91-116 s wall); with the
+# U-turn arcs and the first plan over the whole sub-area 93.2 % (119 s).
 MIN_REACHABLE_OBSTACLE = 91.5
 OBSTACLE_WALL_S = 420
 # The south-west of `circuit` with the fountain's rim (test/worlds/circuit_part.world.yaml): issue 8
@@ -37,7 +39,8 @@ OBSTACLE_WALL_S = 420
 # 94.1 % (227 s, after the headland fix), 93.8 % (176 s, lanes 0.53 m off the walls).
 MIN_TRUE_COVERAGE_CIRCUIT = 91.5      # issue 8: 93; measured 93.5-94.7 on this part (4 runs), 92.7 and 92.9
 # since /scan is binned before the voxel grid (b1a50a8): the rim reads whole beside the robot, which
-# keeps farther off it (its strip is the loss); 93 would fail on the spread
+# keeps farther off it (its strip is the loss); 93 would fail on the spread. One equal tile instead of
+# 5 m + a 1.5 m strip: 94.6 % (88 s); with the U-turn arcs 94.0 % (92 s)
 CIRCUIT_WALL_S = 360
 # Not in CI: the middle of `dynamic` (test/worlds/dynamic_part.world.yaml, a 5 m square the person
 # crosses every 13 s), GiveWay on. 0 collisions in each of its runs, but the true footprint went
