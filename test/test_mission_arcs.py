@@ -102,12 +102,14 @@ def _two_lanes(target, n):
     return PlanAnswer(True, TWO_LANES.copy(), "two lanes")
 
 
-def _mission(unmapped=None):
+def _mission(unmapped=None, odometry_age=None):
     from py_trees.common import Status
     from test_coordinator_tree import DT, make
     root, mission, world, planner, clock = make(
         planner_answer=_two_lanes, subarea_size=0.0, max_replans=1,
         world_kw={"drivable": True, "start": (0.7, 1.0, 0.0), "unmapped": unmapped})
+    if odometry_age is not None:
+        world.odometry_age = lambda: odometry_age
     xs = []
     for _ in range(600):
         root.tick_once()
@@ -139,3 +141,10 @@ def test_an_obstacle_on_the_arc_hands_the_u_turn_back_to_the_navigation():
     assert mission.arcs_driven == 0
     assert any("arc blocked by an obstacle" in t for _, t in mission.events), mission.events
     assert mission.poses_reached >= 3 and xs.max() < 2.7       # stop, turn, go: never round
+
+
+def test_stale_odometry_never_drives_an_arc():
+    mission, world, xs = _mission(odometry_age=1.0)
+    assert mission.arcs_driven == 0 and world.nudges == 0
+    assert any("stale odometry" in t for _, t in mission.events), mission.events
+    assert mission.poses_reached >= 3 and xs.max() < 2.7

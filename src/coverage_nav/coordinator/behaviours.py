@@ -222,7 +222,10 @@ class AllPosesDone(MissionBehaviour):
 
 class PoseCovered(MissionBehaviour):
     """SUCCESS (the pose is skipped) when it would add less than ``skip_new_fraction`` of
-    its coverage disc to what is still to cover."""
+    its coverage disc to what is still to cover; ``transit_new_fraction`` when it is
+    farther than ``transit_distance`` from the robot (the drive there covers nothing: a
+    planner's gap poses along an edge the headland nearly covered, joined by diagonals
+    across the area, cost long transits for slivers; a re-plan takes what is left)."""
 
     def update(self) -> Status:
         m, c = self.mission, self.mission.config
@@ -230,9 +233,13 @@ class PoseCovered(MissionBehaviour):
         if covered is None or m.target is None:
             return Status.FAILURE
         todo = m.target & ~covered
+        pose = m.poses[m.pose_index]
         new, total = gaps.pose_new_cells(todo.shape, m.grid.resolution, m.grid.origin,
-                                         m.poses[m.pose_index], c.coverage_radius, todo)
-        if total and new < c.skip_new_fraction * total:
+                                         pose, c.coverage_radius, todo)
+        robot = self.world.robot_pose()
+        far = robot is not None and math.hypot(pose[0] - robot[0], pose[1] - robot[1]) > c.transit_distance
+        fraction = max(c.skip_new_fraction, c.transit_new_fraction) if far else c.skip_new_fraction
+        if total and new < fraction * total:
             m.poses_skipped_covered += 1
             return Status.SUCCESS
         return Status.FAILURE

@@ -4,8 +4,8 @@ DrivePose hands a lane's end over at ``arc_entry`` with the robot still moving
 (``mission.arc_pending``); this leaf cancels the navigation goal and commands the base
 straight (as Unstick does) along the arc, then leaves the next lane to the navigation
 without a stop. It checks the arc against the costmap's obstacles before it starts and
-twice a second on the way; an obstacle, a robot off the circle or a timeout stop the
-robot and hand the pose back to the navigation (stop, turn, go, as without arcs).
+twice a second on the way; an obstacle, a robot off the circle, stale odometry or a
+timeout stop the robot and hand the pose back to the navigation (stop, turn, go, as without arcs).
 SUCCESS in every case: the arc is a shortcut, never a reason to give a pose up.
 """
 from __future__ import annotations
@@ -25,6 +25,7 @@ class DriveArc(py_trees.behaviour.Behaviour):
     """SUCCESS at once when no arc is pending; else RUNNING while the arc is driven."""
 
     CHECK_PERIOD = 0.5     # s (sim), obstacles along the rest of the arc re-read this often
+    STALE_ODOMETRY = 0.5   # s (sim), older /odom: the base or its driver is gone, stop (the sim's watchdog)
 
     def __init__(self, name: str, mission: MissionState, planner=None, nav=None, world=None):
         super().__init__(name)
@@ -67,6 +68,9 @@ class DriveArc(py_trees.behaviour.Behaviour):
         robot = self.world.robot_pose()
         if robot is None:
             return self._hand_back("without a robot pose")
+        age = getattr(self.world, "odometry_age", lambda: None)()
+        if age is not None and age > self.STALE_ODOMETRY:
+            return self._hand_back(f"on stale odometry ({age:.1f} s old)")
         if not self.driving:
             if self._blocked_ahead(robot):
                 return self._hand_back("blocked by an obstacle")

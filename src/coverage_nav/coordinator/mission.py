@@ -48,6 +48,8 @@ class MissionConfig:
     join_distance: float = 0.15             # m, that nearness
     corner_angle: float = 0.5               # rad, turns sharper than this are driven to exactly
     skip_new_fraction: float = 0.03         # 1, a pose adding less of its disc is skipped
+    transit_distance: float = 2.5           # m, a pose farther from the robot ...
+    transit_new_fraction: float = 0.12      # 1, ... is skipped when it adds less than this
     min_gap_cells: int = 12                 # cells, smaller uncovered crumbs are not re-planned
     exclude_after_failures: int = 2         # failed poses over a cell before it is dropped
     unstick_distance: float = 0.65          # m, a robot nearer the area edge after a failed pose

@@ -182,7 +182,9 @@ class RosWorld:
                      rospy.Subscriber("/coverage/percent", Float32, self._set, "believed_percent"),
                      rospy.Subscriber("/ground_truth/odom", Odometry, self._on_truth, queue_size=5),
                      rospy.Subscriber("/ground_truth/coverage_percent", Float32, self._set, "true_percent"),
-                     rospy.Subscriber("/sim/collisions", UInt32, self._set, "collisions")]
+                     rospy.Subscriber("/sim/collisions", UInt32, self._set, "collisions"),
+                     rospy.Subscriber("/odom", Odometry, self._on_odom, queue_size=1)]
+        self.odom_stamp = None
         if obstacle_topic:
             self.subs.append(rospy.Subscriber(obstacle_topic, OccupancyGrid, self._on_obstacles, queue_size=1))
 
@@ -218,6 +220,14 @@ class RosWorld:
             return
         p = msg.pose.pose
         self.truth.append((t, p.position.x, p.position.y, quaternion_to_yaw(p.orientation)))
+
+    def _on_odom(self, msg):
+        self.odom_stamp = msg.header.stamp.to_sec()
+
+    def odometry_age(self):
+        """s since the base's last /odom (None before the first): DriveArc, which drives
+        the base straight, stops on stale odometry."""
+        return None if self.odom_stamp is None else rospy.Time.now().to_sec() - self.odom_stamp
 
     def robot_pose(self):
         try:
