@@ -31,7 +31,7 @@ mission:
   corner_angle: 0.5            # rad, poses where the path turns more are driven to exactly
   skip_new_fraction: 0.03      # 1, a pose adding less than this of its disc is skipped
   transit_distance: 2.5        # m, a pose farther from the robot ...
-  transit_new_fraction: 0.12   # 1, ... is skipped when it adds less than this (the drive there covers nothing; a re-plan takes what is left)
+  transit_new_fraction: 0.0    # 1, ... is skipped when it adds less than this (the drive there covers nothing); 0: off. 0.12 saved time on simple (4.6-6.0 sim min) but covered less (96.5 % amcl; obstacle_part 92.2 % reachable: gaps by the box skipped)
   min_gap_cells: 12            # cells, smaller uncovered crumbs are not re-planned
   exclude_after_failures: 2    # failed poses over a cell before it leaves later targets
   unstick_distance: 0.65       # m, a robot nearer the area edge after a failed pose is driven straight off it before the retry (its footprint touches the virtual wall: move_base finds no command there); 0: off

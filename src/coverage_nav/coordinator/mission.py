@@ -49,7 +49,9 @@ class MissionConfig:
     corner_angle: float = 0.5               # rad, turns sharper than this are driven to exactly
     skip_new_fraction: float = 0.03         # 1, a pose adding less of its disc is skipped
     transit_distance: float = 2.5           # m, a pose farther from the robot ...
-    transit_new_fraction: float = 0.12      # 1, ... is skipped when it adds less than this
+    transit_new_fraction: float = 0.0       # 1, ... is skipped when it adds less than this; 0: off
+    #   (as skip_new_fraction). At 0.12 simple took 4.6-6.0 sim min instead of 5.2-8.4, but covered
+    #   96.5 % with amcl and obstacle_part 92.2 % of its reachable part: gaps by the box were skipped
     min_gap_cells: int = 12                 # cells, smaller uncovered crumbs are not re-planned
     exclude_after_failures: int = 2         # failed poses over a cell before it is dropped
     unstick_distance: float = 0.65          # m, a robot nearer the area edge after a failed pose
