@@ -1,7 +1,7 @@
 """The whole coverage mission end to end: scripts/run_sim_mission on its own roscore, the
 simulator, perception, the real (C++) move_base, planner, monitor and coordinator, on the
-`simple` world and parts of `obstacle` (the unmapped box) and `circuit` (the fountain) at
-rtf 4 with fake localization, judged by the simulator's ground truth.
+`simple`, `obstacle` (the unmapped box) and `circuit` (the fountain) worlds at rtf 4 with
+fake localization, judged by the simulator's ground truth.
 
 Bounds are a little below what was measured (README, mission table): C_R is the sim's
 true coverage, `boundary_violation_max_m` how far the true footprint went outside the
@@ -24,24 +24,18 @@ MIN_TRUE_COVERAGE = 96.5       # %, issue 8 asks 97: with U-turn arcs and one 10
 MAX_OUTSIDE = 0.10             # m, issue 8; measured 0.0 in the last 5 runs (keep-out layer, DWA braking)
 MISSION_WALL_S = 540           # s, the mission's wall-time cap (run_sim_mission --timeout): 345-412 s
                                # measured with headlands (22-27 sim min at rtf 4)
-# Round the unmapped box (test/worlds/obstacle_part.world.yaml, 6 m): issue 8 asks 95 % of the
-# reachable part. One sub-area, as tested: 92.1-93.4 % (165-212 s wall) before the headland fix,
-# 96.3 % after it (265 s), 94.3 % with the lanes 0.53 m off the walls (186 s). The whole `obstacle`
-# world: 97.1 % (fake) and 97.5 % (amcl). The loss left is the corners (turn room) and the box's far side.
-# With /scan binned before the voxel grid (b1a50a8: the box no longer half-vanishes beside the
-# robot) and the DWA's ramp and arrival time: 92.9-93.4 % in five runs (91-116 s wall); with the
-# U-turn arcs and the first plan over the whole sub-area 93.2 % (119 s).
-MIN_REACHABLE_OBSTACLE = 91.5
-OBSTACLE_WALL_S = 420
-# The south-west of `circuit` with the fountain's rim (test/worlds/circuit_part.world.yaml): issue 8
-# asks 93 % on circuit; measured 94.7 % (180 s wall), 93.9 % with 3 wall hits (Unstick drove into the
-# fountain; fixed: it checks obstacles ahead now), then 0 hits (207 s), 93.5 % (160 s, GiveWay off),
-# 94.1 % (227 s, after the headland fix), 93.8 % (176 s, lanes 0.53 m off the walls).
-MIN_TRUE_COVERAGE_CIRCUIT = 91.5      # issue 8: 93; measured 93.5-94.7 on this part (4 runs), 92.7 and 92.9
-# since /scan is binned before the voxel grid (b1a50a8): the rim reads whole beside the robot, which
-# keeps farther off it (its strip is the loss); 93 would fail on the spread. One equal tile instead of
-# 5 m + a 1.5 m strip: 94.6 % (88 s); with the U-turn arcs 94.0 % (92 s)
-CIRCUIT_WALL_S = 360
+# The whole `obstacle` world (10 m square, the unmapped 1.5 m box): issue 8 asks 95 % of the
+# reachable part. With U-turn arcs and one 10 m sub-area: 97.3 % (fake, 11.7 sim min, 180 s wall),
+# 96.3 % (amcl, 188 s). Until then only its 6 m middle fitted CI (test/worlds/obstacle_part:
+# 92.2-93.5 % of its reachable part, tested at 91.5; the edge strip and corners weigh more on a
+# small square); the whole world took 5.5 min (21.4 sim min).
+MIN_REACHABLE_OBSTACLE = 95.0
+OBSTACLE_WALL_S = 480
+# The whole `circuit` (14 m x 13 m round the mapped fountain): issue 8 asks 93 %. One sub-area with
+# arcs: 98.3 % (17.1 sim min, 260 s wall) and 97.1 % (19.9, 303 s). Its south-west part
+# (test/worlds/circuit_part, 6.5 m, tested at 91.5 until now) covers 94.0-94.6 %.
+MIN_TRUE_COVERAGE_CIRCUIT = 93.0
+CIRCUIT_WALL_S = 600
 # Not in CI: the middle of `dynamic` (test/worlds/dynamic_part.world.yaml, a 5 m square the person
 # crosses every 13 s), GiveWay on. 0 collisions in each of its runs, but the true footprint went
 # 0.1005 m and 0.261 m outside (issue 8: 0.1) in two of the last three (GiveWay's escape drive; cause
@@ -81,9 +75,8 @@ def test_simple_boustrophedon_with_move_base_covers_the_square_inside_its_walls(
 
 
 @pytest.mark.timeout(OBSTACLE_WALL_S + 150)
-def test_obstacle_part_goes_round_the_unmapped_box_and_covers_what_is_reachable(tmp_path):
-    world = os.path.join(ROOT, "test", "worlds", "obstacle_part.world.yaml")
-    report, summary = run_mission(tmp_path, world, OBSTACLE_WALL_S, subarea_size=0.0)
+def test_obstacle_goes_round_the_unmapped_box_and_covers_what_is_reachable(tmp_path):
+    report, summary = run_mission(tmp_path, "obstacle", OBSTACLE_WALL_S)
     assert report["mission_state"] == "SUCCEEDED", summary
     assert report["true_coverage_reachable_percent"] >= MIN_REACHABLE_OBSTACLE, summary
     # The box was found, not driven into: poses by it were skipped or moved, and re-planned.
@@ -91,9 +84,8 @@ def test_obstacle_part_goes_round_the_unmapped_box_and_covers_what_is_reachable(
 
 
 @pytest.mark.timeout(CIRCUIT_WALL_S + 150)
-def test_circuit_part_covers_round_the_fountain(tmp_path):
-    world = os.path.join(ROOT, "test", "worlds", "circuit_part.world.yaml")
-    report, summary = run_mission(tmp_path, world, CIRCUIT_WALL_S)
+def test_circuit_covers_round_the_fountain(tmp_path):
+    report, summary = run_mission(tmp_path, "circuit", CIRCUIT_WALL_S)
     assert report["mission_state"] == "SUCCEEDED", summary
     assert report["true_coverage_percent"] >= MIN_TRUE_COVERAGE_CIRCUIT, summary
 
