@@ -1,6 +1,7 @@
 """The mission tree ticked tick by tick with scripted stand-ins (no ROS): sub-areas one
 after the other, re-planning what was missed, waiting for and skipping blocked poses,
 skipping covered poses, max_replans, pose timeout, cancel, bad goals."""
+import math
 import os
 import sys
 
@@ -304,3 +305,17 @@ def test_real_boustrophedon_planner_through_the_tree_covers_the_area():
     root, mission, world, planner, clock = make(planner_answer=real)
     assert run(root, world, clock) == Status.SUCCESS
     assert world.coverage.percent() >= 99.0
+
+
+def test_a_plan_starting_where_the_robot_stands_is_not_driven_to_that_start():
+    # Planners begin a plan at the start they were given: that pose is the robot itself (a
+    # turn in place, often where it has no room). It is dropped; the rest is driven.
+    def from_the_start(target, n):
+        if n:
+            return PlanAnswer(True, np.zeros((0, 3)), "nothing left")
+        return PlanAnswer(True, np.array([[0.52, 0.48, 2.0], [2.0, 0.5, 0.0], [3.0, 0.5, 0.0]]), "from the start")
+
+    root, mission, world, planner, clock = make(planner_answer=from_the_start, subarea_size=0.0)
+    assert run(root, world, clock) == Status.SUCCESS
+    assert len(mission.plans[0]["poses"]) == 2
+    assert world.sent and all(math.hypot(g[0] - 0.5, g[1] - 0.5) > 0.3 for g in world.sent), world.sent

@@ -107,7 +107,7 @@ def _mission(unmapped=None, odometry_age=None):
     from test_coordinator_tree import DT, make
     root, mission, world, planner, clock = make(
         planner_answer=_two_lanes, subarea_size=0.0, max_replans=1,
-        world_kw={"drivable": True, "start": (0.7, 1.0, 0.0), "unmapped": unmapped})
+        world_kw={"drivable": True, "start": (0.3, 0.6, 0.0), "unmapped": unmapped})
     if odometry_age is not None:
         world.odometry_age = lambda: odometry_age
     xs = []
@@ -127,7 +127,7 @@ def test_the_tree_drives_a_u_turn_as_an_arc_and_the_next_lane_without_stopping()
     assert mission.arcs_planned == 1 and mission.arcs_driven == 1, mission.events
     assert world.nudges >= 20                      # ~3 s of direct commands at 10 Hz
     assert 2.95 <= xs.max() <= 3.2, xs.max()       # round the half circle (r = 0.45), not beyond
-    assert mission.poses_reached >= 3 and mission.poses_skipped_failed == 0   # the first: covered at the start
+    assert mission.poses_reached >= 3 and mission.poses_skipped_failed == 0
     # No goal was sent for the arc's end (B): the lanes' start, A, then the last lane's end.
     assert not any(abs(g[0] - 2.6) < 1e-6 and abs(g[1] - 1.9) < 1e-6 for g in world.sent), world.sent
 

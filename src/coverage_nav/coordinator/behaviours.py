@@ -155,6 +155,9 @@ class PlanHeadland(MissionBehaviour):
         return Status.SUCCESS
 
 
+START_ECHO = 0.3    # m, a plan's first pose this near the robot's pose at the request is its start
+
+
 class PlanCoverage(MissionBehaviour):
     """Asks the planner for the target; FAILURE when it has no plan (the sub-area is as
     covered as it gets) or does not answer within ``planner_timeout``."""
@@ -163,6 +166,7 @@ class PlanCoverage(MissionBehaviour):
         m = self.mission
         m.state = "planning"
         pose = self.world.robot_pose() or (0.0, 0.0, 0.0)
+        self.start = pose
         self.future = self.planner.request(m.target, pose, m.solid_obstacles(self.world.obstacles()))
         self.sent_at = m.now()
 
@@ -177,8 +181,14 @@ class PlanCoverage(MissionBehaviour):
             answer = self.future.result()
         except Exception as exc:  # noqa: BLE001 - a failed call is a failed plan, never a crash
             answer = PlanAnswer(False, np.zeros((0, 3)), f"planner call failed: {exc}")
+        poses = np.asarray(answer.poses, float).reshape(-1, 3)
+        if answer.success and len(poses) > 1 and math.hypot(*(poses[0, :2] - np.asarray(self.start[:2]))) < START_ECHO:
+            # The plan's first pose is the start it was given (planners begin at it, or at the
+            # nearest free cell): driving "to" it is a turn in place where the robot stands,
+            # often in a wall's band at a headland's end, where it stalled 8 s (6 of 11 runs).
+            poses = poses[1:]
         # Where the robot turns in place it needs its circumscribed circle inside the walls.
-        poses = m.turn_room(answer.poses) if answer.success else np.asarray(answer.poses).reshape(-1, 3)
+        poses = m.turn_room(poses) if answer.success else poses
         # Its U-turns become arcs where they fit (the lane ends moved back for room).
         poses, arcs = m.arc_turns(poses) if answer.success else (poses, {})
         m.plans.append({"subarea": m.subarea_index, "replan": m.replans_here,
