@@ -17,7 +17,7 @@ Everything here is plain geometry; ``ArcTracker`` is the control law the coordin
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from matplotlib.path import Path
@@ -95,13 +95,13 @@ def footprint_points(poses: np.ndarray, half_length: float, half_width: float) -
     return np.column_stack([x.ravel(), y.ravel()])
 
 
-def arc_fits(turn: UTurn, area, half_length: float, half_width: float, margin: float,
+def arc_fits(turn: UTurn, outline: Path, half_length: float, half_width: float, margin: float,
              clear_of_obstacles) -> bool:
-    """The footprint (grown by ``margin``) along the arc stays inside polygon ``area`` and
-    ``clear_of_obstacles(xy) -> bool array`` holds at every arc pose."""
+    """The footprint (grown by ``margin``) along the arc stays inside the area's ``outline``
+    and ``clear_of_obstacles(xy) -> bool array`` holds at every arc pose."""
     poses = turn.poses()
     corners = footprint_points(poses, half_length + margin, half_width + margin)
-    if not Path(np.asarray(area, float)).contains_points(corners).all():
+    if not outline.contains_points(corners).all():
         return False
     return bool(np.all(clear_of_obstacles(poses[:, :2])))
 
@@ -116,6 +116,7 @@ def plan_u_turns(poses: np.ndarray, area, clear_of_obstacles, *, min_width: floa
 
     Returns (poses copy, {index of A: UTurn})."""
     poses = np.array(poses, float).reshape(-1, 3)
+    outline = Path(np.asarray(area, float))
     turns = {}
     for i in range(1, len(poses) - 2):
         if i - 1 in turns:
@@ -127,12 +128,12 @@ def plan_u_turns(poses: np.ndarray, area, clear_of_obstacles, *, min_width: floa
                    math.hypot(*(poses[i, :2] - poses[i - 1, :2])) - min_lane,
                    math.hypot(*(poses[i + 2, :2] - poses[i + 1, :2])) - min_lane)
         into = np.array([math.cos(turn.heading), math.sin(turn.heading)])
-        for k in range(int(math.floor(max(room, -1.0) / step + 1e-9)) + 1):
+        steps = int(math.floor(room / step + 1e-9)) + 1 if room >= 0 else 0
+        for k in range(steps):
             back = k * step
-            moved = UTurn(start=turn.start - back * into, end=turn.end - back * into,
-                          centre=turn.centre - back * into, radius=turn.radius,
-                          heading=turn.heading, side=turn.side)
-            if arc_fits(moved, area, half_length, half_width, margin, clear_of_obstacles):
+            moved = replace(turn, start=turn.start - back * into, end=turn.end - back * into,
+                            centre=turn.centre - back * into)
+            if arc_fits(moved, outline, half_length, half_width, margin, clear_of_obstacles):
                 poses[i, :2] = moved.start
                 poses[i + 1, :2] = poses[i + 1, :2] - back * into
                 turns[i] = moved

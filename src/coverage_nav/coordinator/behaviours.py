@@ -246,9 +246,11 @@ class PoseCovered(MissionBehaviour):
         pose = m.poses[m.pose_index]
         new, total = gaps.pose_new_cells(todo.shape, m.grid.resolution, m.grid.origin,
                                          pose, c.coverage_radius, todo)
-        robot = self.world.robot_pose()
-        far = robot is not None and math.hypot(pose[0] - robot[0], pose[1] - robot[1]) > c.transit_distance
-        fraction = max(c.skip_new_fraction, c.transit_new_fraction) if far else c.skip_new_fraction
+        fraction = c.skip_new_fraction
+        if c.transit_new_fraction > fraction:        # off by default: no TF lookup every tick
+            robot = self.world.robot_pose()
+            if robot is not None and math.hypot(pose[0] - robot[0], pose[1] - robot[1]) > c.transit_distance:
+                fraction = c.transit_new_fraction
         if total and new < fraction * total:
             m.poses_skipped_covered += 1
             return Status.SUCCESS
