@@ -75,7 +75,8 @@ give_way:                    # coverage_nav.coordinator.give_way.GiveWayConfig (
   give_way_speed: 0.9          # m/s, largest speed of the escape drive (running ahead of a 1 m/s person)
   give_way_turn_speed: 1.0     # rad/s, largest turn rate of that drive
   give_way_brake: 0.8          # m/s^2, the drive is never faster than stops it in its room at this deceleration (acc_lim_x 1.0)
-  give_way_edge_limit: 0.05    # m, the footprint never leaves the area by more (the mission's bound: 0.1)
+  give_way_latency: 0.3        # s, the robot goes on this long at its speed before a brake takes (late ticks at rtf 4)
+  give_way_edge_limit: 0.0     # m, the footprint never leaves the area by more (the mission's bound: 0.1; 0.05 ended 0.09 outside)
   give_way_edge_clearance: 0.42  # m, the robot's centre stays this far inside the area (inscribed radius)
   give_way_obstacle_clearance: 0.45  # m, ... and this far from map and costmap obstacles
   give_way_field_period: 1.0   # s (sim), the costmap's obstacles are re-read this often while giving way

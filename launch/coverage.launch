@@ -14,6 +14,7 @@
   <arg name="record" default="true"/>               <!-- mission.bag beside each report -->
   <arg name="report_dir" default=""/>               <!-- "" = results/coverage_mission-<stamp> -->
   <arg name="lane_spacing" default="1.7"/>          <!-- x r_c between boustrophedon lanes (< 2) -->
+  <arg name="give_way" default=""/>                 <!-- true | false: GiveWay for moving people; "" = config/coordinator.yaml -->
 
   <node if="$(eval map != '')" pkg="coverage_nav" type="map_server" name="map_server" args="$(arg map)"/>
 
@@ -48,5 +49,6 @@
     <param name="mission/navigation" value="$(arg navigation)"/>
     <param name="record" value="$(arg record)"/>
     <param name="report_dir" value="$(arg report_dir)"/>
+    <param if="$(eval give_way != '')" name="mission/give_way" type="bool" value="$(arg give_way)"/>
   </node>
 </launch>

@@ -14,6 +14,7 @@
   <arg name="record" default="true"/>
   <arg name="report_dir" default=""/>
   <arg name="seed" default=""/>
+  <arg name="give_way" default=""/>                 <!-- true | false; "" = config/coordinator.yaml -->
 
   <include file="$(find coverage_nav)/launch/sim.launch">
     <arg name="world" value="$(arg world)"/>
@@ -33,5 +34,6 @@
     <arg name="initial_pose_a" value="$(arg initial_pose_a)"/>
     <arg name="record" value="$(arg record)"/>
     <arg name="report_dir" value="$(arg report_dir)"/>
+    <arg name="give_way" value="$(arg give_way)"/>
   </include>
 </launch>

@@ -196,6 +196,22 @@ def test_on_the_line_the_robot_leaves_it_on_the_side_it_faces(yaw, up):
     assert (off if up else -off) >= 0.58 + 0.3 + 0.05
 
 
+def test_a_person_turning_round_does_not_send_the_robot_across_its_line():
+    # 0.3 m below the line of a person just past it, who turns round after 1 s: the line's
+    # normal flips with its walking direction, the robot's side must not (kept as a sign
+    # of that normal, it drove up across the line into the person: dynamic_part).
+    walker = SimpleNamespace(id=3, position=np.array([3.3, 2.2]), velocity=np.array([1.0, 0.0]), radius=0.3)
+    gw, mission, world, clock = alone([], start=(2.0, 1.9, 0.0), tracks=[walker])
+    tick(gw, world, clock, 1.0)
+    assert gw.status == Status.RUNNING and world.pose[1] < 1.9
+    walker.velocity = np.array([-1.0, 0.0])
+    highest = world.pose[1]
+    for _ in range(40):
+        tick(gw, world, clock, 0.1)
+        highest = max(highest, world.pose[1])
+    assert highest < 1.9 and 2.2 - world.pose[1] >= 0.58 + 0.3 + 0.25 - 0.15
+
+
 def test_a_track_that_never_passes_is_ignored_after_the_timeout():
     stuck = [SimpleNamespace(id=7, position=np.array([3.5, 2.0]), velocity=np.array([-1.0, 0.0]), radius=0.3)]
     gw, mission, world, clock = alone([], start=(1.5, 2.0, 0.0), tracks=stuck)

@@ -36,20 +36,22 @@ OBSTACLE_WALL_S = 480
 # (test/worlds/circuit_part, 6.5 m, tested at 91.5 until now) covers 94.0-94.6 %.
 MIN_TRUE_COVERAGE_CIRCUIT = 93.0
 CIRCUIT_WALL_S = 600
-# Not in CI: the middle of `dynamic` (test/worlds/dynamic_part.world.yaml, a 5 m square the person
-# crosses every 13 s), GiveWay on. 0 collisions in each of its runs, but the true footprint went
-# 0.1005 m and 0.261 m outside (issue 8: 0.1) in two of the last three (GiveWay's escape drive; cause
-# not found): a test failing one run in two would only block every landing. Run it by hand with
-# scripts/run_sim_mission --world test/worlds/dynamic_part.world.yaml --timeout 480.
+# The middle of `dynamic` (test/worlds/dynamic_part.world.yaml, a 5 m square the person crosses
+# every 13 s along y = 5, back and forth, avoiding nothing), GiveWay on (run_sim_mission --give-way
+# on): issue 8 asks zero collisions with the person. Without GiveWay 4 collisions; with it 0 (93.8 %,
+# 6.4 sim min, 101 s wall), the escape's reverse ending 0.09 m outside until its brake allowed for
+# late ticks (give_way_latency) and its room kept the footprint inside (give_way_edge_limit 0).
+MIN_TRUE_COVERAGE_DYNAMIC = 88.0
+DYNAMIC_WALL_S = 300
 
 
-def run_mission(tmp_path, world: str, wall_s: float, subarea_size: float = 0.0) -> tuple:
+def run_mission(tmp_path, world: str, wall_s: float, subarea_size: float = 0.0, extra=()) -> tuple:
     """run_sim_mission in a subprocess (fake localization, rtf 4); (report, summary)."""
     out = str(tmp_path / "mission")
     cmd = [sys.executable, os.path.join(ROOT, "scripts", "run_sim_mission"), "--world", world,
            "--algorithm", "boustrophedon", "--navigation", "move_base", "--localization", "fake",
            "--rtf", "4", "--timeout", str(wall_s), "--out", out, "--no-record",
-           "--subarea-size", str(subarea_size)]
+           "--subarea-size", str(subarea_size), *extra]
     proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=wall_s + 120)
     tail = (proc.stdout[-2000:] + proc.stderr[-3000:])
     report_path = os.path.join(out, "report.json")
@@ -88,6 +90,18 @@ def test_circuit_covers_round_the_fountain(tmp_path):
     report, summary = run_mission(tmp_path, "circuit", CIRCUIT_WALL_S)
     assert report["mission_state"] == "SUCCEEDED", summary
     assert report["true_coverage_percent"] >= MIN_TRUE_COVERAGE_CIRCUIT, summary
+
+
+@pytest.mark.timeout(DYNAMIC_WALL_S + 150)
+def test_dynamic_gives_way_to_the_walking_person_without_a_collision(tmp_path):
+    world = os.path.join(ROOT, "test", "worlds", "dynamic_part.world.yaml")
+    report, summary = run_mission(tmp_path, world, DYNAMIC_WALL_S, extra=("--give-way", "on"))
+    # run_mission asserted 0 collisions (the person included) and <= 0.1 m outside.
+    assert report["parameters"]["give_way"] is True, summary
+    gave_way = [e for e in report["events"] if "give way: track" in e[1]]
+    assert len(gave_way) >= 3, (summary, report["events"][:20])    # the person crossed the robot's way
+    assert report["mission_state"] == "SUCCEEDED", summary
+    assert report["true_coverage_percent"] >= MIN_TRUE_COVERAGE_DYNAMIC, summary
 
 
 def test_run_sim_mission_refuses_a_bad_world_file_before_starting_anything(tmp_path):

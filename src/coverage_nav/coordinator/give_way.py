@@ -56,7 +56,10 @@ class GiveWayConfig:
     give_way_turn_speed: float = 1.0     # rad/s, largest turn rate of that drive
     give_way_brake: float = 0.8          # m/s², the drive is never faster than stops it in its room at this
     #   deceleration (acc_lim_x 1.0; at 0.9 m/s towards the edge it stopped 0.65 m outside)
-    give_way_edge_limit: float = 0.05    # m, the footprint never leaves the area by more (the mission's bound: 0.1)
+    give_way_latency: float = 0.3        # s, the robot goes on this long at its speed before a brake takes
+    #   (tree ticks are late at rtf 4: with 0.1 s it reversed 0.04-0.09 m past its room)
+    give_way_edge_limit: float = 0.0     # m, the footprint never leaves the area by more (the mission's bound: 0.1;
+    #   with 0.05 a reverse at 0.9 m/s ended 0.09 m outside)
     give_way_edge_clearance: float = 0.42  # m, the robot's centre stays this far inside the area (inscribed radius)
     give_way_obstacle_clearance: float = 0.45  # m, ... and this far from map and costmap obstacles
     give_way_field_period: float = 1.0   # s (sim), the costmap's obstacles are re-read this often while giving way
@@ -139,7 +142,9 @@ class GiveWay(MissionBehaviour):
         self.ignored = {}                # track id -> until when it is ignored (waited for too long)
         self._space, self._space_t = None, -math.inf   # escape.Room and when it was built
         self._last = None                # (t, x, y) of the last tick: the robot's speed
+        self._gaps = []                  # s (sim) between the last ticks: how late a brake may take
         self.track_id = self.side = None
+        self._line_normal = None         # the track line's normal (map frame) at the last tick
         self.pose_key = None             # (x, y) of the pose this manoeuvre pre-empted
         self.speed = 0.0                 # m/s along the heading, from the last two ticks
         self.driving = False
@@ -148,6 +153,8 @@ class GiveWay(MissionBehaviour):
     def _robot_speed(self, pose) -> float:
         now = self.mission.now()
         last, self._last = self._last, (now, pose[0], pose[1])
+        if last is not None and now > last[0]:
+            self._gaps = (self._gaps + [now - last[0]])[-30:]
         if last is None or now - last[0] <= 1e-6 or now - last[0] > 1.0:
             return 0.0
         d = np.array([pose[0] - last[1], pose[1] - last[2]])
@@ -236,7 +243,7 @@ class GiveWay(MissionBehaviour):
         self._follow(tr, pose)
 
     def _follow(self, track, pose) -> None:
-        self.track_id, self.side = track.id, None
+        self.track_id, self.side, self._line_normal = track.id, None, None
 
     def _done(self, threats, pose) -> bool:
         """No threat left and the track waited for has passed (or is gone); or timed out."""
@@ -288,8 +295,13 @@ class GiveWay(MissionBehaviour):
         # The side sticks (no dithering on the line), but never across the line: a robot
         # already clear on the other side (the line's estimate moved) stays there. (Not
         # merely over it: one crossing to the side with room starts on the other side.)
+        if self.side is not None and self._line_normal is not None and float(n @ self._line_normal) < 0.0:
+            # The track turned round: its line's normal flipped, the robot's side did not
+            # (kept as a sign, it sent the robot across the line into the person: dynamic_part).
+            self.side = -self.side
         if self.side is None or (self.side * s < 0 and abs(s) > self._distance(track)):
             self.side = self._pick_side(pose, s, n, want, track)
+        self._line_normal = n
         if (self.side * s >= want - 0.5 * p.give_way_clearance
                 or self._reach(pose, self.side * n, _unit(_direction(track)), 0.1) < 0.05):
             self._stop()                     # far enough off the line, or no room: wait there
@@ -351,14 +363,20 @@ class GiveWay(MissionBehaviour):
         return min(best, need)
 
     def _braked(self, pose, v: float) -> float:
-        """``v`` capped to what stops the robot, braking at give_way_brake after a tick,
+        """``v`` capped to what stops the robot, braking at give_way_brake after give_way_latency,
         before it leaves its room along the way it drives (the rollouts stop at once)."""
         if abs(v) < 1e-3:
             return v
         yaw = pose[2] if v > 0 else pose[2] + math.pi
         free = self._straight_reach(pose, (math.cos(yaw), math.sin(yaw)), 1.0)
-        cap = math.sqrt(2.0 * self.p.give_way_brake * max(0.0, free - 0.1 * abs(self.speed)))
+        cap = math.sqrt(2.0 * self.p.give_way_brake * max(0.0, free - self.latency() * abs(self.speed)))
         return math.copysign(min(abs(v), cap), v)
+
+    def latency(self) -> float:
+        """s (sim) until the next command may take: give_way_latency, or the longest of the
+        last ticks' intervals (at rtf 4 a costmap re-read held the tree 0.7 s while the robot
+        reversed at 0.8 m/s: it stopped 0.13 m outside)."""
+        return max([self.p.give_way_latency] + self._gaps)
 
     def _straight_reach(self, pose, direction, need: float) -> float:
         """How far (<= need) the robot can go along ``direction`` keeping in its room."""
