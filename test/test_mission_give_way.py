@@ -212,6 +212,24 @@ def test_a_person_turning_round_does_not_send_the_robot_across_its_line():
     assert highest < 1.9 and 2.2 - world.pose[1] >= 0.58 + 0.3 + 0.25 - 0.15
 
 
+@pytest.mark.parametrize("yaw, w", [(math.pi / 2, 0.0), (math.pi / 2 + 0.4, 1.0)])
+def test_the_escape_reverses_no_faster_than_stops_it_in_its_room_after_a_late_tick(yaw, w):
+    # The robot's centre 1.2 m above the south edge, reversing towards it; the tree's ticks
+    # came 0.5 s apart: going on that long at v, then braking at give_way_brake, it must
+    # stop before its room ends (the footprint inside, the centre 0.42 m in).
+    gw, mission, world, clock = alone([], start=(2.0, 1.2, yaw))
+    gw._gaps = [0.5]
+    a, lat = gw.p.give_way_brake, gw.latency()
+    pose = (2.0, 1.2, yaw)
+    back = yaw + math.pi + w * lat
+    free = gw._straight_reach(pose, (math.cos(back), math.sin(back)), 1.5)
+    assert 0.3 < free < 1.4                          # the room behind ends within the look-ahead
+    v = gw._braked(pose, -0.9, w)
+    assert -0.9 < v < 0.0
+    assert abs(v) * lat + v * v / (2.0 * a) <= free + 1e-6
+    assert gw._braked(pose, 0.9, w) > abs(v)         # away from the edge: faster
+
+
 def test_a_track_that_never_passes_is_ignored_after_the_timeout():
     stuck = [SimpleNamespace(id=7, position=np.array([3.5, 2.0]), velocity=np.array([-1.0, 0.0]), radius=0.3)]
     gw, mission, world, clock = alone([], start=(1.5, 2.0, 0.0), tracks=stuck)

@@ -16,11 +16,10 @@ import pytest
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
-MIN_TRUE_COVERAGE = 96.5       # %, issue 8 asks 97: with U-turn arcs and one 10 m sub-area 97.1 (amcl,
-                               # 5.2 sim min); before: measured 98.3 and 98.4 (fake, rtf 4) once a far pose
-                               # along a wall got no stop off it (the headland runs had been driven
-                               # diagonally, 0.50 -> 0.66 m off the walls: 96.3-97.6 % before), 97.8 and
-                               # 97.9 with the lanes 0.53 m off the walls; runs of one code spread by ~1.3
+MIN_TRUE_COVERAGE = 97.0       # %, issue 8. Measured with fake localization: 98.0 and 97.8 (clean-clone CI
+                               # runs of 7f45cac and 6b4b9fc), 97.8 (e322682); with amcl 97.1-97.9. Before the
+                               # U-turn arcs and one 10 m sub-area 97.2-98.4 (a far pose along a wall gets no
+                               # stop off it: the headland runs had been driven diagonally, 96.3-97.6 % before)
 MAX_OUTSIDE = 0.10             # m, issue 8; measured 0.0 in the last 5 runs (keep-out layer, DWA braking)
 MISSION_WALL_S = 540           # s, the mission's wall-time cap (run_sim_mission --timeout): 345-412 s
                                # measured with headlands (22-27 sim min at rtf 4)

@@ -316,7 +316,7 @@ class GiveWay(MissionBehaviour):
                                         arrived=lambda xy: side * float((np.asarray(xy) - line_p) @ n) >= goal)
         v, w = command(pose[2], heading, reverse, lim)
         gap = want - self.side * s
-        v = self._braked(pose, v * min(1.0, gap / 0.3))
+        v = self._braked(pose, v * min(1.0, gap / 0.3), w)
         if not self._room(pose, v, w):
             v, w = (0.0, w) if self._room(pose, 0.0, w) else (0.0, 0.0)
         self._cmd(v, w)
@@ -362,14 +362,22 @@ class GiveWay(MissionBehaviour):
                 break
         return min(best, need)
 
-    def _braked(self, pose, v: float) -> float:
-        """``v`` capped to what stops the robot, braking at give_way_brake after give_way_latency,
-        before it leaves its room along the way it drives (the rollouts stop at once)."""
+    def _braked(self, pose, v: float, w: float = 0.0) -> float:
+        """``v`` capped to what stops the robot in its room along the way it drives: it goes
+        on at the commanded speed for ``latency()`` s (the next tick may be that late), then
+        brakes at give_way_brake, v L + v^2 / 2a <= free. (Capped on the current speed
+        instead, a drive starting from rest got its full speed 0.7 m from the edge and
+        ended 0.12 m outside.) ``free`` is the nearer of the room straight ahead and along
+        the heading the turn at ``w`` reaches after the latency (reversing while turning,
+        the way ahead swung to a corner 0.4 m off)."""
         if abs(v) < 1e-3:
             return v
-        yaw = pose[2] if v > 0 else pose[2] + math.pi
-        free = self._straight_reach(pose, (math.cos(yaw), math.sin(yaw)), 1.0)
-        cap = math.sqrt(2.0 * self.p.give_way_brake * max(0.0, free - self.latency() * abs(self.speed)))
+        a, lat = self.p.give_way_brake, self.latency()
+        free = math.inf
+        for turn in (0.0, w * lat):
+            yaw = pose[2] + turn + (0.0 if v > 0 else math.pi)
+            free = min(free, self._straight_reach(pose, (math.cos(yaw), math.sin(yaw)), 1.5))
+        cap = -a * lat + math.sqrt((a * lat) ** 2 + 2.0 * a * free)
         return math.copysign(min(abs(v), cap), v)
 
     def latency(self) -> float:
