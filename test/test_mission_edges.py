@@ -2,8 +2,9 @@
 import math
 
 import numpy as np
+import pytest
 
-from coverage_nav.coordinator.edges import headland_pieces, headland_rings, order_pieces, resample
+from coverage_nav.coordinator.edges import headland_pieces, headland_rings, open_ring, order_pieces, resample
 
 SQUARE = [[0, 0], [10, 0], [10, 10], [0, 10]]
 L_SHAPE = [[0, 0], [8, 0], [8, 3], [3, 3], [3, 8], [0, 8]]
@@ -59,3 +60,24 @@ def test_pieces_are_driven_nearest_first_from_their_nearer_end():
     assert np.allclose(poses[:3, :2], a[::-1])            # a's near end is (2, 0)
     assert np.allclose(poses[3:, :2], b[::-1])            # then b from (8, 0)
     assert np.allclose(poses[:2, 2], math.pi) and np.allclose(poses[3, 2], 0.0)
+
+
+@pytest.mark.parametrize("start, first, way", [
+    ((1.0, 1.0, 0.0), (1.5, 0.5), (1.0, 0.0)),          # heading east: along the south edge
+    ((1.0, 1.0, math.pi / 2), (0.5, 1.5), (0.0, 1.0)),  # heading north: up the west edge, clockwise
+    ((5.0, 9.0, math.pi), (4.5, 9.5), (-1.0, 0.0)),     # heading west by the north edge
+])
+def test_a_closed_ring_is_entered_ahead_of_the_robot_and_driven_round_back_to_the_entry(start, first, way):
+    # The whole square's headland is one closed ring; from a start 0.5 m inside its corner
+    # the ring's own first vertex (that corner) was behind the robot: move_base stood 8 s.
+    (ring,) = headland_pieces(SQUARE, SQUARE, 0.5, 1.0)
+    path = open_ring(ring, start)
+    assert np.allclose(path[0], path[-1])
+    assert np.hypot(*(path[0] - first)) <= 0.3, path[:3]
+    step = path[1] - path[0]
+    assert np.dot(step / np.hypot(*step), way) > 0.99
+    # All of the ring, once: its length is unchanged, no step shorter than 0.1 m.
+    steps = np.hypot(*np.diff(path, axis=0).T)
+    assert math.isclose(steps.sum(), 4 * 9.0, abs_tol=1e-6) and steps.min() > 0.1 - 1e-9
+    poses = order_pieces([ring], start)
+    assert np.allclose(poses[:, :2], path)

@@ -11,13 +11,14 @@ coordinator's ``turn_room`` gives them), so the planner is left only the inside.
     headland_rings(area, offset)              -> [(N, 2) closed rings], ccw
     headland_pieces(area, tile, offset, step) -> [(N, 2) polylines], the rings within a tile
     order_pieces(pieces, start)               -> (N, 3) poses, nearest piece first
+    open_ring(ring, start)                    -> (N, 2) the closed ring entered ahead of the robot
 """
 from __future__ import annotations
 
 import math
 
 import numpy as np
-from shapely.geometry import LineString, Polygon
+from shapely.geometry import LineString, Point, Polygon
 from shapely.geometry.polygon import orient
 
 
@@ -80,11 +81,61 @@ def _merge(geom):
     return linemerge(lines)
 
 
+TURN_COST = 1.0     # m, what entering a ring heading 90 degrees off the robot's heading costs
+
+
+def _is_ring(piece: np.ndarray) -> bool:
+    return len(piece) >= 4 and bool(np.allclose(piece[0], piece[-1]))
+
+
+def _entry_cost(robot, point, tangent) -> float:
+    """Metres to ``point``, plus TURN_COST per (1 - cos) of the turn from the robot's
+    heading to the bearing of the point and to the ring's way there: an entry ahead
+    of the robot, driven on the way it heads, is cheap; one beside or behind it is not."""
+    way = point - robot[:2]
+    dist = float(math.hypot(*way))
+    heading = np.array([math.cos(robot[2]), math.sin(robot[2])])
+    bearing = 1.0 - float(way @ heading) / max(dist, 1e-9)
+    along = 1.0 - float(tangent @ heading)
+    return dist + TURN_COST * (bearing + along)
+
+
+def open_ring(ring: np.ndarray, start, step: float = 0.25) -> np.ndarray:
+    """The closed ``ring`` as a polyline from an entry point back round to it, driven the
+    way the robot at ``start`` (x, y, yaw) heads: the entry (every ``step`` m along the
+    ring, both ways round) with the least ``_entry_cost``. The strip beside the robot is
+    driven last, on the way round. (From a ring's own first vertex, a corner 0.37 m
+    behind a robot starting 1 m inside it, move_base stood 8 s before it moved.)"""
+    ring = np.asarray(ring, float).reshape(-1, 2)
+    start = np.asarray(start, float).reshape(-1)
+    if len(start) < 3:
+        start = np.r_[start[:2], 0.0]
+    best = None
+    for way in (ring, ring[::-1]):
+        line = LineString(way)
+        for s in np.arange(0.0, line.length, step):
+            p = np.asarray(line.interpolate(s).coords[0])
+            q = np.asarray(line.interpolate(min(s + 0.05, line.length)).coords[0])
+            tangent = (q - p) / max(float(math.hypot(*(q - p))), 1e-9)
+            cost = _entry_cost(start, p, tangent)
+            if best is None or cost < best[0]:
+                best = (cost, way, s, p)
+    _, way, cut, at = best
+    arc = np.r_[0.0, np.cumsum(np.hypot(*np.diff(way, axis=0).T))]
+    after = way[(arc > cut + 1e-6) & (arc < arc[-1] - 1e-6)]
+    before = way[(arc > 1e-6) & (arc < cut - 1e-6)]
+    inner = np.vstack([after, way[:1], before])
+    inner = inner[np.hypot(*(inner - at).T) > 0.1]         # no sliver of a step beside the entry
+    return np.vstack([at, inner, at])
+
+
 def order_pieces(pieces: list, start) -> np.ndarray:
     """Poses (x, y, yaw) over all ``pieces``: from ``start``, the piece with the nearest
-    end next, driven from that end; each pose heads for the next point of its piece."""
-    left = [np.asarray(p, float) for p in pieces if len(p) >= 2]
+    end next, driven from that end (a closed ring: ``open_ring``, cut ahead of the robot);
+    each pose heads for the next point of its piece."""
     start = np.asarray(start, float).reshape(-1)
+    left = [open_ring(p, start) if _is_ring(np.asarray(p, float)) else np.asarray(p, float)
+            for p in pieces if len(p) >= 2]
     pos = start[:2]
     heading = np.array([math.cos(start[2]), math.sin(start[2])]) if len(start) > 2 else np.zeros(2)
     out = []
