@@ -75,7 +75,7 @@ give_way:                    # coverage_nav.coordinator.give_way.GiveWayConfig (
   give_way_speed: 0.9          # m/s, largest speed of the escape drive (running ahead of a 1 m/s person)
   give_way_turn_speed: 1.0     # rad/s, largest turn rate of that drive
   give_way_brake: 0.8          # m/s^2, the drive is never faster than stops it in its room at this deceleration (acc_lim_x 1.0)
-  give_way_latency: 0.3        # s, the robot goes on this long at its speed before a brake takes (late ticks at rtf 4)
+  give_way_latency: 0.3        # s, the pose a tick acts on is this old, on top of the tick interval: the brake allows for both
   give_way_edge_limit: 0.0     # m, the footprint never leaves the area by more (the mission's bound: 0.1; 0.05 ended 0.09 outside)
   give_way_edge_clearance: 0.42  # m, the robot's centre stays this far inside the area (inscribed radius)
   give_way_obstacle_clearance: 0.45  # m, ... and this far from map and costmap obstacles
@@ -103,6 +103,8 @@ moving_obstacles:            # the tracker's feed (coverage_nav.ros.moving_obsta
   accel_noise: 3.0             # m/s^2, process noise of the constant-velocity model
   meas_noise: 0.05             # m, std of a cluster centroid
   init_speed_std: 1.5          # m/s, a new track's velocity uncertainty
+  path_window: 4.0             # s, a track's direction is the axis of where it walked this long ...
+  path_min_length: 1.0         # m, ... once that spreads this far along it (holds through a person's turn)
   min_travel: 1.0              # m, a track is moving only once it got this far from where it was first (or last static) seen
   static_dwell: 2.5            # s, a cell seen occupied this long (leaky sum) is static: a box, not a walker
   static_memory: 20.0          # s, time constant of that sum's leak

@@ -111,11 +111,14 @@ def test_a_pose_pre_empted_max_preempts_times_is_skipped_once_the_track_passed()
 
 
 def test_the_drive_towards_the_edge_is_never_faster_than_stops_it_in_the_room():
-    # Facing the bottom edge: the centre may go down to y = 0.42; braking at 0.8 m/s².
+    # Facing the bottom edge: the centre may go down to y = 0.42; going on for the latency
+    # (the pose's age and a tick), then braking at 0.8 m/s², it stops in the 0.25-0.3 m left.
     gw, mission, world, clock = alone([], start=(2.0, 0.7, -math.pi / 2))
     pose = world.pose
     v = gw._braked(pose, 0.9)
-    assert v == pytest.approx(math.sqrt(2 * 0.8 * 0.25), abs=0.08)       # 0.25-0.3 m left
+    lat = gw.latency()
+    assert 0.3 <= lat <= 0.5
+    assert 0.2 <= v * lat + v * v / (2 * 0.8) <= 0.3 and 0.25 < v < 0.5
     assert gw._braked(pose, -0.9) == pytest.approx(-0.9)                  # backwards: room
     assert gw._braked((2.0, 0.43, -math.pi / 2), 0.9) == 0.0
     assert gw._braked((2.0, 2.0, -math.pi / 2), 0.9) == pytest.approx(0.9)

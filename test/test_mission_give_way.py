@@ -215,14 +215,16 @@ def test_a_person_turning_round_does_not_send_the_robot_across_its_line():
 @pytest.mark.parametrize("yaw, w", [(math.pi / 2, 0.0), (math.pi / 2 + 0.4, 1.0)])
 def test_the_escape_reverses_no_faster_than_stops_it_in_its_room_after_a_late_tick(yaw, w):
     # The robot's centre 1.2 m above the south edge, reversing towards it; the tree's ticks
-    # came 0.5 s apart: going on that long at v, then braking at give_way_brake, it must
-    # stop before its room ends (the footprint inside, the centre 0.42 m in).
+    # came 0.5 s apart, the pose 0.3 s old: going on that long at v (turning at w), then
+    # braking at give_way_brake, it must stop before its room ends (the footprint inside,
+    # the centre 0.42 m in) whichever of its headings meanwhile it goes on along.
     gw, mission, world, clock = alone([], start=(2.0, 1.2, yaw))
-    gw._gaps = [0.5]
+    gw._gaps = [0.1, 0.5, 0.2]
     a, lat = gw.p.give_way_brake, gw.latency()
+    assert math.isclose(lat, gw.p.give_way_latency + 0.5)
     pose = (2.0, 1.2, yaw)
-    back = yaw + math.pi + w * lat
-    free = gw._straight_reach(pose, (math.cos(back), math.sin(back)), 1.5)
+    free = min(gw._straight_reach(pose, (math.cos(b), math.sin(b)), 1.5)
+               for b in (yaw + math.pi, yaw + math.pi + w * lat))
     assert 0.3 < free < 1.4                          # the room behind ends within the look-ahead
     v = gw._braked(pose, -0.9, w)
     assert -0.9 < v < 0.0

@@ -187,6 +187,27 @@ def test_a_person_turning_round_stays_a_moving_track():
     assert m.direction[0] < -0.9
 
 
+@pytest.mark.parametrize("sensor", [(1.0, -2.0), (3.5, 0.8), (-2.0, 3.0)])
+def test_the_path_line_holds_within_4_degrees_through_the_turn(sensor):
+    # The axis of where the person walked, not the velocity's direction: at the end of a
+    # walk the velocity swings, and a robot picking its side of that line drove into the
+    # person (dynamic_part). The sensor near the turn sees the near half from all sides.
+    rng = np.random.default_rng(3)
+    tr = Tracker()
+
+    def at(t):                       # +x at 1 m/s from x = -2 to 3 (t = 5 s), then back
+        return np.array([min(t - 2.0, 8.0 - t), 2.0])
+    worst = 0.0
+    for k in range(100):
+        t = k * DT
+        tr.update(person_points(at(t), sensor=np.array(sensor), rng=rng, noise=0.03), t)
+        if t > 2.5 and tr.moving():
+            d = tr.moving()[0].direction
+            worst = max(worst, math.degrees(math.acos(min(1.0, abs(d[0]) / max(np.hypot(*d), 1e-9)))))
+    assert worst < 4.0, worst
+    assert tr.moving()[0].direction[0] < -0.99       # pointed the way it walks back
+
+
 def lidar(sensor, segments=(), discs=(), beams=720, max_range=15.0, rng=None, noise=0.01):
     """2-D lidar returns from ``sensor``: per beam the nearest of ``segments`` ((a, b)
     pairs) and ``discs`` ((centre, radius)); what lies behind is hidden."""

@@ -56,8 +56,8 @@ class GiveWayConfig:
     give_way_turn_speed: float = 1.0     # rad/s, largest turn rate of that drive
     give_way_brake: float = 0.8          # m/s², the drive is never faster than stops it in its room at this
     #   deceleration (acc_lim_x 1.0; at 0.9 m/s towards the edge it stopped 0.65 m outside)
-    give_way_latency: float = 0.3        # s, the robot goes on this long at its speed before a brake takes
-    #   (tree ticks are late at rtf 4: with 0.1 s it reversed 0.04-0.09 m past its room)
+    give_way_latency: float = 0.3        # s, the pose a tick acts on is this old (TF, the tick's own work), on top
+    #   of the tick interval: at rtf 4 the robot was ~0.2 m past the pose its last command was for
     give_way_edge_limit: float = 0.0     # m, the footprint never leaves the area by more (the mission's bound: 0.1;
     #   with 0.05 a reverse at 0.9 m/s ended 0.09 m outside)
     give_way_edge_clearance: float = 0.42  # m, the robot's centre stays this far inside the area (inscribed radius)
@@ -381,10 +381,11 @@ class GiveWay(MissionBehaviour):
         return math.copysign(min(abs(v), cap), v)
 
     def latency(self) -> float:
-        """s (sim) until the next command may take: give_way_latency, or the longest of the
-        last ticks' intervals (at rtf 4 a costmap re-read held the tree 0.7 s while the robot
-        reversed at 0.8 m/s: it stopped 0.13 m outside)."""
-        return max([self.p.give_way_latency] + self._gaps)
+        """s (sim) from the pose a command is computed for until the next one may take: the
+        pose's age (give_way_latency) plus the longest of the last tick intervals (at rtf 4
+        a costmap re-read held the tree 0.7 s while the robot reversed at 0.8 m/s: it
+        stopped 0.13 m outside; 0.3 s of either alone still let it end 0.12 m out)."""
+        return self.p.give_way_latency + max(self._gaps, default=0.1)
 
     def _straight_reach(self, pose, direction, need: float) -> float:
         """How far (<= need) the robot can go along ``direction`` keeping in its room."""

@@ -52,6 +52,10 @@ class TrackerConfig:
     accel_noise: float = 3.0        # m/s², process noise of the constant-velocity model
     meas_noise: float = 0.05        # m, std of a cluster centroid
     init_speed_std: float = 1.5     # m/s, a new track's velocity uncertainty
+    path_window: float = 4.0        # s, a track's direction is the axis of where it walked this long
+    path_min_length: float = 1.0    # m, ... once that spreads this far along the axis (a person
+    #   turning round at the end of a walk stays on it: the velocity's direction then swung ~30 deg
+    #   and the robot, picking its side of that line, drove into the person: dynamic_part)
     min_travel: float = 1.0         # m, a track is moving only once it got this far from where it
     #   was first seen: the centroid of a static box wanders as the robot drives round it and
     #   sees other faces (0.1-0.3 m/s, once over 1 m/s: the robot gave way to a box, into it)
@@ -80,6 +84,7 @@ class Track:
     origin: np.ndarray | None = None  # where it was first seen
     travelled: bool = False         # got min_travel away from origin once
     static: bool = False            # its last cluster lay on static cells
+    path: list = field(default_factory=list)   # [(stamp, x, y)] of the last path_window s
 
     @property
     def position(self) -> np.ndarray:
@@ -326,6 +331,29 @@ class Tracker:
             # swings through every direction at low speed (a bogus path line).
             if t.speed >= 0.6 * t.peak_speed:
                 t.direction = t.velocity / t.speed
+        self._path_direction(t, stamp)
+
+    def _path_direction(self, t: Track, stamp: float) -> None:
+        """The direction along the principal axis of the track's last positions, pointed
+        the way it walks (kept while it stands or turns round), where they spread along a
+        line: walking back and forth, the axis holds through the turn; the velocity's
+        direction does not."""
+        c = self.config
+        t.path = [p for p in t.path if stamp - p[0] <= c.path_window] + [(stamp, t.x[0], t.x[1])]
+        if len(t.path) < 5:
+            return
+        pts = np.asarray([p[1:] for p in t.path])
+        pts = pts - pts.mean(axis=0)
+        w, v = np.linalg.eigh(pts.T @ pts / len(pts))
+        axis = v[:, 1]
+        spread = float(np.ptp(pts @ axis))
+        if spread < c.path_min_length or w[0] > 0.1 * w[1]:
+            return                            # too short, or not along a line (a turn, a curve)
+        if t.speed > c.min_speed and float(axis @ t.velocity) < 0.0:
+            axis = -axis
+        elif t.speed <= c.min_speed and float(axis @ t.direction) < 0.0:
+            axis = -axis
+        t.direction = axis
 
     def _start(self, cl: Cluster, stamp: float) -> None:
         c = self.config
