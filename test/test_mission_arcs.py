@@ -102,7 +102,7 @@ def _two_lanes(target, n):
     return PlanAnswer(True, TWO_LANES.copy(), "two lanes")
 
 
-def _mission(unmapped=None, odometry_age=None):
+def _mission(unmapped=None, odometry_age=None, precovered=()):
     from py_trees.common import Status
     from test_coordinator_tree import DT, make
     root, mission, world, planner, clock = make(
@@ -110,6 +110,8 @@ def _mission(unmapped=None, odometry_age=None):
         world_kw={"drivable": True, "start": (0.3, 0.6, 0.0), "unmapped": unmapped})
     if odometry_age is not None:
         world.odometry_age = lambda: odometry_age
+    for x, y in precovered:                          # as a headland leaves the lanes' ends
+        world.coverage.add_pose(x, y, 0.0)
     xs = []
     for _ in range(600):
         root.tick_once()
@@ -130,6 +132,14 @@ def test_the_tree_drives_a_u_turn_as_an_arc_and_the_next_lane_without_stopping()
     assert mission.poses_reached >= 3 and mission.poses_skipped_failed == 0
     # No goal was sent for the arc's end (B): the lanes' start, A, then the last lane's end.
     assert not any(abs(g[0] - 2.6) < 1e-6 and abs(g[1] - 1.9) < 1e-6 for g in world.sent), world.sent
+
+
+def test_a_covered_lane_end_the_robot_drives_towards_is_kept_for_its_arc():
+    # The headland covered the first lane's end (A) and the next lane's start (B): skipped,
+    # the robot stopped where it was and turned twice to reach the next lane.
+    mission, world, xs = _mission(precovered=[(2.6, 1.0), (2.4, 1.0), (2.6, 1.9), (2.4, 1.9)])
+    assert mission.arcs_planned == 1 and mission.arcs_driven == 1, mission.events
+    assert 2.95 <= xs.max() <= 3.2, xs.max()
 
 
 def test_an_obstacle_on_the_arc_hands_the_u_turn_back_to_the_navigation():

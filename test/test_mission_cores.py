@@ -372,3 +372,24 @@ def test_turn_room_rejoins_the_line_far_enough_for_a_shallow_way_to_a_moved_corn
     old = rejoin_lanes(planned, moved, 0.8)
     k = int(np.argmin(np.hypot(old[:, 0] - 9.26, old[:, 1] - 0.74)))
     assert old[k - 1][0] == pytest.approx(9.47 - 0.8)
+
+
+def test_best_disc_gain_is_the_most_any_pose_adds():
+    from coverage_nav.coordinator.gaps import best_disc_gain, pose_new_cells
+    todo = np.zeros((80, 80), bool)
+    todo[40:43, 10:70] = True                    # a 3-cell strip
+    r = 10.0
+    gain = best_disc_gain(todo, r)
+    # Poses along the strip add 3 rows of a 21-cell-wide disc at most: ~ 3 * 21 / (pi r^2).
+    new, total = pose_new_cells(todo.shape, 1.0, (0.0, 0.0), (40.5, 41.5, 0.0), r, todo)
+    assert math.isclose(gain, new / total, rel_tol=0.05)
+    assert 0.15 < gain < 0.25
+    # Anywhere else adds less; nothing to do adds nothing.
+    for x, y in ((20.5, 30.5), (5.5, 41.5), (40.5, 60.5)):
+        n, t = pose_new_cells(todo.shape, 1.0, (0.0, 0.0), (x, y, 0.0), r, todo)
+        assert n / t <= gain + 1e-6
+    assert best_disc_gain(np.zeros((20, 20), bool), r) == 0.0
+    # Only where a pose may stand: centres 15+ cells off the strip add nothing of it.
+    far = np.zeros_like(todo)
+    far[60:, :] = True
+    assert best_disc_gain(todo, r, far) < 1e-6

@@ -17,6 +17,7 @@ and maps the answer to RUNNING/SUCCESS/FAILURE, ``terminate()`` cancels what sti
 from __future__ import annotations
 
 import math
+import time
 from dataclasses import dataclass
 
 import cv2
@@ -124,6 +125,18 @@ class ComputeTarget(MissionBehaviour):
         if int((target & todo).sum()) < c.min_gap_cells:
             m.target = None
             return Status.FAILURE
+        if m.replans_here > 0:
+            # Every pose of a plan for this would be skipped as adding too little (PoseCovered):
+            # asking the planner cost the robot ~10 s standing at the end of simple. Poses'
+            # centres keep robot_radius inside the area and off what is excluded.
+            centres = cv2.erode((m.area_mask & ~excluded).astype(np.uint8),
+                                gaps.disc(c.robot_radius / m.grid.resolution)).astype(bool)
+            gain = gaps.best_disc_gain(target & ~covered, rc_px, centres)
+            if gain < 0.9 * c.skip_new_fraction:
+                m.log(f"sub-area {m.subarea_index}: no pose would add more than {100 * gain:.1f} % of its "
+                      f"disc: no re-plan")
+                m.target = None
+                return Status.FAILURE
         m.target = target
         return Status.SUCCESS
 
@@ -168,7 +181,7 @@ class PlanCoverage(MissionBehaviour):
         pose = self.world.robot_pose() or (0.0, 0.0, 0.0)
         self.start = pose
         self.future = self.planner.request(m.target, pose, m.solid_obstacles(self.world.obstacles()))
-        self.sent_at = m.now()
+        self.sent_at, self.sent_wall = m.now(), time.monotonic()
 
     def update(self) -> Status:
         m = self.mission
@@ -181,6 +194,7 @@ class PlanCoverage(MissionBehaviour):
             answer = self.future.result()
         except Exception as exc:  # noqa: BLE001 - a failed call is a failed plan, never a crash
             answer = PlanAnswer(False, np.zeros((0, 3)), f"planner call failed: {exc}")
+        answered_wall = time.monotonic()
         poses = np.asarray(answer.poses, float).reshape(-1, 3)
         if answer.success and len(poses) > 1 and math.hypot(*(poses[0, :2] - np.asarray(self.start[:2]))) < START_ECHO:
             # The plan's first pose is the start it was given (planners begin at it, or at the
@@ -199,6 +213,9 @@ class PlanCoverage(MissionBehaviour):
         if not answer.success or len(poses) == 0:
             m.log(f"sub-area {m.subarea_index}: no plan ({answer.message})")
             return Status.FAILURE
+        # Wall time, not sim: at rtf 4 every second of it is 4 s the robot stands still.
+        m.log(f"plan {m.replans_here}: {len(poses)} poses, {len(arcs)} arcs; planner answered in "
+              f"{answered_wall - self.sent_wall:.2f} s, turn room and arcs {time.monotonic() - answered_wall:.2f} s (wall)")
         if m.replans_here > 0:
             m.replans += 1
         m.replans_here += 1
@@ -242,6 +259,8 @@ class PoseCovered(MissionBehaviour):
         covered = self.world.covered()
         if covered is None or m.target is None:
             return Status.FAILURE
+        if self._lane_end_of_an_arc(m):
+            return Status.FAILURE
         todo = m.target & ~covered
         pose = m.poses[m.pose_index]
         new, total = gaps.pose_new_cells(todo.shape, m.grid.resolution, m.grid.origin,
@@ -255,6 +274,24 @@ class PoseCovered(MissionBehaviour):
             m.poses_skipped_covered += 1
             return Status.SUCCESS
         return Status.FAILURE
+
+
+    ARC_KEEP_AHEAD = 2.0    # m, a covered lane end this near ahead is driven for its arc
+
+    def _lane_end_of_an_arc(self, m: MissionState) -> bool:
+        """The pose is a lane's end with an arc to the next lane, and the robot drives that
+        lane towards it, at most ARC_KEEP_AHEAD short of it: skipped (its cells covered by
+        the headland), the robot stopped where it was and turned twice to reach the next
+        lane (simple: 8 of 15 arcs lost so); driven, the rest of the lane costs less."""
+        turn = m.arcs.get(m.pose_index)
+        robot = self.world.robot_pose() if turn is not None else None
+        if robot is None:
+            return False
+        c, s = math.cos(turn.heading), math.sin(turn.heading)
+        dx, dy = turn.start[0] - robot[0], turn.start[1] - robot[1]
+        ahead, side = dx * c + dy * s, -dx * s + dy * c
+        return (0.0 < ahead <= self.ARC_KEEP_AHEAD and abs(side) < 0.35
+                and abs(math.remainder(robot[2] - turn.heading, 2.0 * math.pi)) < 0.5)
 
 
 def cleared_pose(m: MissionState, index: int, pose=None):

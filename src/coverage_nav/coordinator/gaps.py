@@ -78,6 +78,19 @@ def pose_new_cells(grid_shape, resolution: float, origin, pose, radius: float,
     return int((todo[y0:y1, x0:x1] & inside).sum()), int(inside.sum())
 
 
+def best_disc_gain(todo: np.ndarray, radius_px: float, centres: np.ndarray | None = None) -> float:
+    """The largest fraction of a disc of ``radius_px`` cells (centred on any cell of
+    ``centres``, default all; the part inside the grid) that ``todo`` fills: no pose there
+    adds more than this (what ``pose_new_cells`` measures for one pose, for all at once)."""
+    kernel = disc(radius_px).astype(np.float32)
+    hits = cv2.filter2D(todo.astype(np.float32), -1, kernel, borderType=cv2.BORDER_CONSTANT)
+    cells = cv2.filter2D(np.ones(todo.shape, np.float32), -1, kernel, borderType=cv2.BORDER_CONSTANT)
+    gain = hits / np.maximum(cells, 1.0)
+    if centres is not None:
+        gain = np.where(centres, gain, 0.0)
+    return float(gain.max()) if todo.any() else 0.0
+
+
 def plan_polygon(target: np.ndarray, grid, area, margin: float):
     """The polygon to hand the planner with ``target``: the convex hull of the target cells
     grown by ``margin`` (m), clipped to the mission area. Planners that sweep their whole
