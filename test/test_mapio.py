@@ -87,3 +87,21 @@ def test_missing_field_and_garbage_yaml_are_refused(tmp_path):
         load_map(str(tmp_path / "b.yaml"))
     with pytest.raises(MapFormatError, match="not found"):
         load_map(str(tmp_path / "none.yaml"))
+
+
+def test_a_cropped_grid_keeps_every_cell_where_it_was():
+    import numpy as np
+    from coverage_nav.gridmap import GridMap
+    data = np.arange(20 * 30).reshape(20, 30) % 100
+    g = GridMap(data.astype(np.int8), 0.05, (-1.0, 2.0, 0.0), "map")
+    c = g.crop(5, 4, 12, 9)
+    assert c.data.shape == (5, 7) and c.frame_id == "map"
+    x, y = c.cell_to_world(3, 2)
+    ix, iy = g.world_to_cell(x, y)
+    assert (ix, iy) == (8, 6) and c.data[2, 3] == g.data[6, 8]
+    # Clipped to the grid; an empty window is refused by name.
+    assert g.crop(-5, -5, 3, 100).data.shape == (20, 3)
+    import pytest
+    with pytest.raises(ValueError, match="crop"):
+        g.crop(10, 10, 10, 12)
+

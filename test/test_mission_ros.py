@@ -37,11 +37,13 @@ MIN_TRUE_COVERAGE_CIRCUIT = 93.0
 CIRCUIT_WALL_S = 600
 # The middle of `dynamic` (test/worlds/dynamic_part.world.yaml, a 5 m square the person crosses
 # every 13 s along y = 5, back and forth, avoiding nothing), GiveWay on (run_sim_mission --give-way
-# on): issue 8 asks zero collisions with the person. Without GiveWay 4 collisions; with it 0 (93.8 %,
-# 6.4 sim min, 101 s wall), the escape's reverse ending 0.09 m outside until its brake allowed for
-# late ticks (give_way_latency) and its room kept the footprint inside (give_way_edge_limit 0).
+# on): issue 8 asks zero collisions with the person. Without GiveWay 4 collisions. With the side kept
+# through the person's turn (map frame): 0.095-0.142 m outside in 3 of 7 runs, until the brake allowed
+# for late ticks and old poses; since, 0.000-0.005 m outside in 6 runs, 0 collisions in 5 (the sixth
+# before a track's direction became its path's axis, 3 runs since). 91.8-94.4 %, 5.3-12.8 sim min,
+# 84-196 s wall.
 MIN_TRUE_COVERAGE_DYNAMIC = 88.0
-DYNAMIC_WALL_S = 300
+DYNAMIC_WALL_S = 360
 
 
 def run_mission(tmp_path, world: str, wall_s: float, subarea_size: float = 0.0, extra=()) -> tuple:

@@ -84,6 +84,18 @@ class GridMap:
                 and abs(self.resolution - other.resolution) < 1e-9
                 and np.allclose(self.origin, other.origin, atol=1e-9))
 
+    def crop(self, ix0: int, iy0: int, ix1: int, iy1: int) -> "GridMap":
+        """The cells [iy0:iy1, ix0:ix1] (clipped to the grid) as a grid of their own, its
+        origin moved so every cell keeps its place in the map frame."""
+        ix0, iy0 = max(0, int(ix0)), max(0, int(iy0))
+        ix1, iy1 = min(self.width, int(ix1)), min(self.height, int(iy1))
+        if ix0 >= ix1 or iy0 >= iy1:
+            raise ValueError(f"GridMap.crop: empty window [{ix0}:{ix1}] x [{iy0}:{iy1}]")
+        x0, y0, yaw = self.origin
+        return GridMap(data=self.data[iy0:iy1, ix0:ix1].copy(), resolution=self.resolution,
+                       origin=(x0 + ix0 * self.resolution, y0 + iy0 * self.resolution, yaw),
+                       frame_id=self.frame_id)
+
     def like(self, data: np.ndarray) -> "GridMap":
         """A grid with this geometry and other values."""
         return GridMap(data=data, resolution=self.resolution, origin=self.origin,
