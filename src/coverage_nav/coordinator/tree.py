@@ -42,6 +42,7 @@ from py_trees.composites import Parallel, Selector, Sequence
 from py_trees.decorators import EternalGuard, FailureIsRunning, SuccessIsRunning
 
 from coverage_nav.coordinator import behaviours as b
+from coverage_nav.coordinator import planning as p
 from coverage_nav.coordinator.drive_arc import DriveArc
 from coverage_nav.coordinator.give_way import GiveWay
 from coverage_nav.coordinator.mission import MissionState
@@ -104,14 +105,14 @@ def create_root(mission: MissionState, planner, nav, world) -> py_trees.behaviou
         return cls(name, mission, planner=planner, nav=nav, world=world)
 
     plan_and_drive = Sequence("PlanAndDrive", memory=True, children=[
-        leaf(b.ReplansLeft, "ReplansLeft?"),
-        leaf(b.ComputeTarget, "ComputeTarget"),
-        _watching(leaf, "PlanWatching", leaf(b.PlanCoverage, "PlanCoverage")),
+        leaf(p.ReplansLeft, "ReplansLeft?"),
+        leaf(p.ComputeTarget, "ComputeTarget"),
+        _watching(leaf, "PlanWatching", leaf(p.PlanCoverage, "PlanCoverage")),
         _drive_plan(leaf)])
     headland_first = Sequence("HeadlandFirst", memory=True, children=[
-        leaf(b.PlanHeadland, "PlanHeadland"), _drive_plan(leaf)])
+        leaf(p.PlanHeadland, "PlanHeadland"), _drive_plan(leaf)])
     cover_subarea = Selector("CoverSubArea", memory=True, children=[
-        headland_first, plan_and_drive, leaf(b.NextSubArea, "NextSubArea")])
+        headland_first, plan_and_drive, leaf(p.NextSubArea, "NextSubArea")])
     loop = Selector("SubAreaLoop", memory=False, children=[
         leaf(b.AllSubAreasDone, "AllSubAreasDone?"),
         SuccessIsRunning("NextRound", cover_subarea)])
