@@ -40,10 +40,11 @@ CIRCUIT_WALL_S = 600
 # on): issue 8 asks zero collisions with the person. Without GiveWay 4 collisions. With the side kept
 # through the person's turn (map frame): 0.095-0.142 m outside in 3 of 7 runs, until the brake allowed
 # for late ticks and old poses; since, 0.000-0.005 m outside in 6 runs, 0 collisions in 5 (the sixth
-# before a track's direction became its path's axis, 3 runs since). 91.8-94.4 %, 5.3-12.8 sim min,
-# 84-196 s wall.
+# before a track's direction became its path's axis, 3 runs since; then the six planners, 0 and
+# 0.000 m each). 91.8-94.4 %, 5.3-12.8 sim min, 84-196 s wall; the clean-clone CI run of a33b510
+# took 17.3 sim min, 264 s (0.024 m outside): the cap leaves room for that.
 MIN_TRUE_COVERAGE_DYNAMIC = 88.0
-DYNAMIC_WALL_S = 360
+DYNAMIC_WALL_S = 450
 
 
 def run_mission(tmp_path, world: str, wall_s: float, subarea_size: float = 0.0, extra=()) -> tuple:
