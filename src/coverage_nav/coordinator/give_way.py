@@ -374,7 +374,7 @@ class GiveWay(MissionBehaviour):
             return v
         a, lat = self.p.give_way_brake, self.latency()
         free = math.inf
-        for turn in (0.0, w * lat):
+        for turn in {0.0, w * lat}:                  # one look when it does not turn
             yaw = pose[2] + turn + (0.0 if v > 0 else math.pi)
             free = min(free, self._straight_reach(pose, (math.cos(yaw), math.sin(yaw)), 1.5))
         cap = -a * lat + math.sqrt((a * lat) ** 2 + 2.0 * a * free)

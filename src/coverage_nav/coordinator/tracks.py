@@ -349,11 +349,8 @@ class Tracker:
         spread = float(np.ptp(pts @ axis))
         if spread < c.path_min_length or w[0] > 0.1 * w[1]:
             return                            # too short, or not along a line (a turn, a curve)
-        if t.speed > c.min_speed and float(axis @ t.velocity) < 0.0:
-            axis = -axis
-        elif t.speed <= c.min_speed and float(axis @ t.direction) < 0.0:
-            axis = -axis
-        t.direction = axis
+        way = t.velocity if t.speed > c.min_speed else t.direction
+        t.direction = -axis if float(axis @ way) < 0.0 else axis
 
     def _start(self, cl: Cluster, stamp: float) -> None:
         c = self.config
