@@ -35,8 +35,8 @@ odom_alpha4: 0.005            # m^2/rad^2, translation noise from rotation
 laser_max_beams: 60           # beams per update, spread evenly over the valid ones
 laser_min_range: -1.0         # m, < 0: the scan's range_min
 laser_max_range: -1.0         # m, < 0: the scan's range_max (readings at max are skipped)
-laser_z_hit: 0.95             # 1, weight of the Gaussian hit
-laser_z_rand: 0.05            # 1, weight of uniform random readings (dynamic obstacles, dust)
+laser_z_hit: 0.80             # 1, weight of the Gaussian hit
+laser_z_rand: 0.20            # 1, weight of uniform random readings: unmapped boxes, people, dust (0.05 lost the robot beside obstacle's box)
 laser_sigma_hit: 0.1          # m, stddev of a hit around the map's obstacle
 laser_likelihood_max_dist: 2.0  # m, distance map clipped here
 

@@ -12,8 +12,8 @@ namespace coverage_nav {
 namespace localizer {
 
 struct LaserModelParams {
-  double z_hit = 0.95;      ///< weight of the Gaussian hit (laser_z_hit)
-  double z_rand = 0.05;     ///< weight of uniform random readings (laser_z_rand)
+  double z_hit = 0.80;      ///< weight of the Gaussian hit (laser_z_hit)
+  double z_rand = 0.20;     ///< weight of uniform random readings (laser_z_rand)
   double sigma_hit = 0.1;   ///< m, stddev of the hit (laser_sigma_hit)
   int max_beams = 60;       ///< beams used per update (laser_max_beams)
   double range_min = -1.0;  ///< m, shorter readings are dropped; < 0: the scan's own
