@@ -82,6 +82,9 @@ void removeIsolated(const Cloud& cloud, const CloudFilterParams& p, std::vector<
 
 /// True if a target-frame point lies in the robot's body box (with footprint_padding).
 bool inBody(const CloudFilterParams& p, float x, float y, float z);
+/// True if it lies in the padding only: in the padded box, outside the bare footprint box.
+/// Such a return is an obstacle touching the robot (or a part of it that sticks out).
+bool inBodyPadding(const CloudFilterParams& p, float x, float y, float z);
 
 class CloudFilter {
  public:
@@ -104,6 +107,11 @@ class CloudFilter {
   /// bins nearer than ~3 m (1 deg < 5 cm) lost their return to a neighbour and read "free":
   /// the ray cleared the costmap through the obstacle (a box's corner vanished).
   const Cloud& band() const { return band_; }
+  /// The last call's returns in the body box's padding and in the height band (target
+  /// frame): removed as the robot's own, yet too real to clear through. Their bins read
+  /// "too close" (markTooClose): read as empty (+inf), the costmap cleared the ray
+  /// through them, and move_base drove the robot's corner into obstacle's box.
+  const Cloud& nearBand() const { return near_band_; }
 
  private:
   void transformAndCrop(const Cloud& in, const Eigen::Isometry3f& sensor_to_target, const std::vector<uint8_t>& mask,
@@ -120,6 +128,7 @@ class CloudFilter {
   std::vector<Eigen::Vector3f> base_;  // per input point: target-frame position
   std::vector<uint8_t> mask_, vertical_;  // per input point: valid, on a vertical structure
   Cloud band_;                            // in the height band, before the VoxelGrid
+  Cloud padding_, near_band_;             // in the body's padding: all, in the height band
 };
 
 }  // namespace coverage_nav

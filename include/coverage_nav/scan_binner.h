@@ -32,4 +32,9 @@ struct ScanParams {
 /// @param ranges  out: size() ranges in m
 void binScan(const pcl::PointCloud<pcl::PointXYZ>& points, const ScanParams& params, std::vector<float>& ranges);
 
+/// Sets the bins of ``points`` (returns too near the robot to be measured: in its body's
+/// padding) to -inf, REP-117's "detection too close": no range to mark, and, unlike an
+/// empty bin's +inf, no free ray to clear either (the costmap keeps what it saw there).
+void markTooClose(const pcl::PointCloud<pcl::PointXYZ>& points, const ScanParams& params, std::vector<float>& ranges);
+
 }  // namespace coverage_nav

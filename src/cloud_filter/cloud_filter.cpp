@@ -128,6 +128,11 @@ bool inBody(const CloudFilterParams& p, float x, float y, float z) {
          y <= p.body_max_y + pad && z >= p.body_min_z && z <= p.body_max_z;
 }
 
+bool inBodyPadding(const CloudFilterParams& p, float x, float y, float z) {
+  const bool bare = x >= p.body_min_x && x <= p.body_max_x && y >= p.body_min_y && y <= p.body_max_y;
+  return !bare && inBody(p, x, y, z);
+}
+
 CloudFilter::CloudFilter(const CloudFilterParams& params) : params_(params), ground_(params.ground) {}
 
 void CloudFilter::transformAndCrop(const Cloud& in, const Eigen::Isometry3f& sensor_to_target,
@@ -143,6 +148,7 @@ void CloudFilter::transformAndCrop(const Cloud& in, const Eigen::Isometry3f& sen
   const std::vector<uint8_t>& vertical = verticalMask(in, mask);
   cropped_.clear();
   candidates_.clear();
+  padding_.clear();
   cropped_.reserve(in.size());
   candidates_.reserve(in.size());
   if (stages) stages->valid.clear();
@@ -151,7 +157,10 @@ void CloudFilter::transformAndCrop(const Cloud& in, const Eigen::Isometry3f& sen
     ++counts_.valid;
     if (stages) stages->valid.push_back(in.points[i]);
     const Eigen::Vector3f& b = base_[i];
-    if (inBody(params_, b.x(), b.y(), b.z())) continue;
+    if (inBody(params_, b.x(), b.y(), b.z())) {
+      if (inBodyPadding(params_, b.x(), b.y(), b.z())) padding_.push_back(pcl::PointXYZ(b.x(), b.y(), b.z()));
+      continue;
+    }
     cropped_.push_back(pcl::PointXYZ(b.x(), b.y(), b.z()));
     candidates_.push_back(vertical.empty() || !vertical[i]);
   }
@@ -202,6 +211,11 @@ void CloudFilter::filter(const Cloud& sensor_cloud, const Eigen::Isometry3f& sen
     else if (stages && h < h0) stages->ground.push_back(q);
   }
   counts_.obstacles = band.size();
+  near_band_.clear();
+  for (const auto& q : padding_.points) {
+    const float h = ground_.heightAbove(q.x, q.y, q.z);
+    if (h >= h0 && h <= h1) near_band_.push_back(q);
+  }
 
   const float voxel = static_cast<float>(params_.voxel_size);
   voxelNearest(band, voxel, false, voxels_, obstacles);

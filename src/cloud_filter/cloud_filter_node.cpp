@@ -167,12 +167,14 @@ class CloudFilterNode {
     scan.range_min = sp_.range_min;
     scan.range_max = sp_.range_max;
     binScan(filter_->band(), sp_, scan.ranges);  // not flat_: see CloudFilter::band()
+    markTooClose(filter_->nearBand(), sp_, scan.ranges);
     scan_pub_.publish(scan);
     // The localizer's scan: /points_2d binned (one return per 5 cm cell), sparser near the
     // robot. With the whole /scan the localizer lost the robot beside the unmapped box of
     // `obstacle` (spread 0.65 m, twice; the mission aborts): the box's near returns, every
     // bin of them, outvote the map. A beam-skipping model (amcl's do_beamskip) is the fix.
     binScan(flat_, sp_, scan.ranges);
+    markTooClose(filter_->nearBand(), sp_, scan.ranges);
     cells_pub_.publish(scan);
     sensor_msgs::PointCloud2 out;
     writeCloud(flat_, h, out);

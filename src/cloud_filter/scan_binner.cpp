@@ -17,6 +17,17 @@ float ScanParams::emptyRange() const {
   return use_inf ? std::numeric_limits<float>::infinity() : static_cast<float>(range_max + inf_epsilon);
 }
 
+namespace {
+
+int binOf(const ScanParams& params, int n, double x, double y) {
+  const double angle = std::atan2(y, x);
+  if (!(angle >= params.angle_min && angle <= params.angle_max)) return -1;
+  // The last bin is closed on the right: a point at exactly angle_max belongs to it.
+  return std::min(n - 1, static_cast<int>((angle - params.angle_min) / params.angle_increment));
+}
+
+}  // namespace
+
 void binScan(const pcl::PointCloud<pcl::PointXYZ>& points, const ScanParams& params, std::vector<float>& ranges) {
   const int n = params.size();
   ranges.assign(n, params.emptyRange());
@@ -25,13 +36,19 @@ void binScan(const pcl::PointCloud<pcl::PointXYZ>& points, const ScanParams& par
   for (const auto& p : points.points) {
     const double r2 = double(p.x) * p.x + double(p.y) * p.y;
     if (!(r2 >= r0 && r2 <= r1)) continue;  // also drops NaN
-    const double angle = std::atan2(double(p.y), double(p.x));
-    if (angle < params.angle_min || angle > params.angle_max) continue;
-    // The last bin is closed on the right: a point at exactly angle_max belongs to it.
-    const int bin = std::min(n - 1, static_cast<int>((angle - params.angle_min) / params.angle_increment));
+    const int bin = binOf(params, n, p.x, p.y);
     if (bin < 0) continue;
     const float r = static_cast<float>(std::sqrt(r2));
     if (r < ranges[bin]) ranges[bin] = r;
+  }
+}
+
+void markTooClose(const pcl::PointCloud<pcl::PointXYZ>& points, const ScanParams& params, std::vector<float>& ranges) {
+  const int n = std::min<int>(params.size(), static_cast<int>(ranges.size()));
+  for (const auto& p : points.points) {
+    if (!std::isfinite(p.x) || !std::isfinite(p.y)) continue;
+    const int bin = binOf(params, n, p.x, p.y);
+    if (bin >= 0) ranges[bin] = -std::numeric_limits<float>::infinity();
   }
 }
 

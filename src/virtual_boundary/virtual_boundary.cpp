@@ -102,7 +102,8 @@ void VirtualBoundary::boundScan(const ScanParams& params, const Pose2& robot, st
     const double v = rayPolygonDistance(poly_, origin, Eigen::Vector2d(std::cos(a), std::sin(a)));
     if (v > params.range_max) continue;  // out of range (or no wall): measured range stays
     const float wall = static_cast<float>(std::max(v, params.range_min));
-    // NaN or inf measured ranges compare false / greater: the wall replaces them.
+    // NaN or +inf measured ranges compare false / greater: the wall replaces them; -inf
+    // (too close: an obstacle in the body filter's padding) is nearer than any wall.
     if (!(ranges[i] <= wall)) ranges[i] = wall;
   }
 }

@@ -235,6 +235,38 @@ TEST(CloudFilter, VoxelGridKeepsTheNearestPointOfEachVoxel) {
   EXPECT_EQ(obstacles.size(), 10u);
 }
 
+TEST(CloudFilter, ReturnsInTheBodyPaddingAreKeptApartAsTooCloseNotDropped) {
+  // A low box's vertical edge (up to 0.55 m, under the body box's top) 3 cm past the
+  // footprint's front, in the 10 cm padding; a return inside the bare footprint (the
+  // robot's own) and ground in the padding: only the edge is a too-close obstacle, and
+  // /scan reads it -inf, not +inf (an empty bin: a free ray, cleared through the box).
+  CloudFilterParams p;
+  p.outlier_removal = false;
+  CloudFilter filter(p);
+  Cloud c;  // sensor frame, 0.5 m above base_link
+  for (int k = 0; k < 8; ++k) c.push_back(pcl::PointXYZ(0.43f, 0.0f, -0.3f + 0.05f * k));  // z 0.2-0.55
+  c.push_back(pcl::PointXYZ(0.2f, 0.3f, -0.2f));                                           // self, z 0.3
+  for (int k = 0; k < 8; ++k) c.push_back(pcl::PointXYZ(-0.45f, -0.3f + 0.08f * k, -0.5f));  // ground
+  for (int k = 0; k < 20; ++k) c.push_back(pcl::PointXYZ(3.f, -1.f + 0.1f * k, -0.5f));      // ground ahead
+  Cloud obstacles, flat;
+  filter.filter(c, sensorMount(), obstacles, flat);
+  EXPECT_TRUE(obstacles.empty());
+  ASSERT_EQ(filter.nearBand().size(), 8u);
+  for (const auto& q : filter.nearBand().points) EXPECT_FLOAT_EQ(q.x, 0.43f);
+  ScanParams sp;
+  std::vector<float> r;
+  binScan(filter.band(), sp, r);
+  markTooClose(filter.nearBand(), sp, r);
+  const int ahead = sp.size() / 2;  // bearing 0
+  EXPECT_TRUE(std::isinf(r[ahead]) && r[ahead] < 0.f);
+  int too_close = 0;
+  for (float v : r) too_close += std::isinf(v) && v < 0.f;
+  EXPECT_EQ(too_close, 1);
+  EXPECT_TRUE(inBodyPadding(p, 0.45f, 0.f, 0.2f));
+  EXPECT_FALSE(inBodyPadding(p, 0.35f, 0.f, 0.2f));  // the bare footprint
+  EXPECT_FALSE(inBodyPadding(p, 0.55f, 0.f, 0.2f));  // outside the padding
+}
+
 TEST(ScanBinner, MatchesABruteForceReferenceWithin1cm) {
   syn::Scan scan = syn::render(syn::defaultScene(32, 512));
   CloudFilter filter;

@@ -82,6 +82,18 @@ TEST(VirtualBoundary, KeepsTheNearerMeasuredReturnAndReplacesNan) {
   EXPECT_NEAR(ranges[90], 5.0, 0.01);  // bin 90 looks along -y
 }
 
+TEST(VirtualBoundary, KeepsATooCloseBinTooClose) {
+  // -inf (REP-117: too close, an obstacle in the body filter's padding) is nearer than any
+  // wall: the wall must not replace it, or the costmap clears the ray through the obstacle.
+  const VirtualBoundary vb = boundary(square(5.0));
+  ScanParams sp;
+  std::vector<float> ranges(sp.size(), kInfF);
+  ranges[180] = -kInfF;
+  vb.boundScan(sp, Pose2{}, ranges);
+  EXPECT_TRUE(std::isinf(ranges[180]) && ranges[180] < 0.f);
+  EXPECT_NEAR(ranges[181], 5.0, 0.01);
+}
+
 TEST(VirtualBoundary, RobotOutsideTheAreaStillSeesTheWalls) {
   const VirtualBoundary vb = boundary(square(5.0));
   ScanParams sp;

@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include "coverage_nav/navigation/footprint.hpp"
 #include "params.hpp"
@@ -200,8 +201,10 @@ bool CostmapROS::toObservation(const Source& src, const sensor_msgs::LaserScan& 
   for (size_t i = 0; i < scan.ranges.size(); ++i) {
     const double r = scan.ranges[i], a = scan.angle_min + i * scan.angle_increment;
     if (std::isfinite(r) && r >= scan.range_min && r <= scan.range_max) obs.hits.push_back(place(r, a));
-    else if (src.inf_is_valid && (std::isinf(r) || r > scan.range_max))
+    else if (src.inf_is_valid && (r == std::numeric_limits<double>::infinity() || r > scan.range_max))
       obs.free_ends.push_back(place(src.raytrace_range, a));  // nothing there: clear the ray
+    // NaN (no reading) and -inf (REP-117: too close, e.g. inside the body filter's padding)
+    // neither mark nor clear.
   }
   return true;
 }
