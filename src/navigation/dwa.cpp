@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "coverage_nav/navigation/footprint.hpp"
+#include "coverage_nav/navigation/keepout.hpp"
 
 namespace coverage_nav {
 namespace nav {
@@ -104,6 +105,26 @@ bool DwaPlanner::collides(const Costmap2D& cm, const Pose2D& pose) const {
   if (centre >= kInscribed) return true;  // an obstacle within the inscribed circle
   if (centre < check_cost_) return false;
   return cm.polygonOutlineCost(placeFootprint(footprint_, pose)) >= kLethal;
+}
+
+int DwaPlanner::lethalInside(const Costmap2D& cm, const Pose2D& pose) const {
+  const Polygon inner = placeFootprint(padFootprint(footprint_, -cm.resolution()), pose);
+  double x0 = 1e18, y0 = 1e18, x1 = -1e18, y1 = -1e18;
+  for (const auto& q : inner) x0 = std::min(x0, q.x), y0 = std::min(y0, q.y), x1 = std::max(x1, q.x), y1 = std::max(y1, q.y);
+  int mx0, my0, mx1, my1;
+  cm.worldToMap(x0, y0, mx0, my0);
+  cm.worldToMap(x1, y1, mx1, my1);
+  mx0 = std::max(0, mx0), my0 = std::max(0, my0);
+  mx1 = std::min(cm.sizeX() - 1, mx1), my1 = std::min(cm.sizeY() - 1, my1);
+  int count = 0;
+  for (int my = my0; my <= my1; ++my)
+    for (int mx = mx0; mx <= mx1; ++mx) {
+      if (cm.cost(mx, my) != kLethal) continue;
+      double wx, wy;
+      cm.mapToWorld(mx, my, wx, wy);
+      count += insidePolygon(inner, wx, wy);
+    }
+  return count;
 }
 
 void DwaPlanner::prepareGrids(const Costmap2D& cm, const Pose2D& pose) {

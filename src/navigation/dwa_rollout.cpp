@@ -105,6 +105,9 @@ bool DwaPlanner::escapeBand(const Costmap2D& cm, const Pose2D& pose, bool touchi
   if (p.min_vel_x < 0.0) vs.insert(vs.begin(), {-speed, -0.5 * speed});
   int start_hits = 0;
   const double start = footprintPenalty(cm, pose, &start_hits);
+  // No move may take an obstacle deeper inside the footprint than it is now: the outline's
+  // slack let a reverse turn sweep the robot's side over obstacle's box corner (a collision).
+  const int start_inside = lethalInside(cm, pose);
   const int steps = static_cast<int>(std::lround(kEscapeHorizon / kEscapeStep));
   const int exit_steps = static_cast<int>(std::lround(kEscapeExitHorizon / kEscapeStep));
   double best_key = 1e18, best_pen = start;
@@ -122,6 +125,11 @@ bool DwaPlanner::escapeBand(const Costmap2D& cm, const Pose2D& pose, bool touchi
         s.yaw = wrapAngle(s.yaw + w * kEscapeStep);
         int hits = 0;
         const double pen = footprintPenalty(cm, s, &hits);
+        if (cm.worldCost(s.x, s.y) >= check_cost_ && lethalInside(cm, s) > start_inside) {
+          monotone = within_slack = steady = false;
+          margin_exit = plain_exit = -1;
+          break;
+        }
         within_slack = within_slack && hits <= start_hits + kEscapeHitSlack;
         monotone = monotone && k <= steps && hits <= last_hits && pen <= last + kEscapeSlack;
         if (k <= steps) end_pen = pen;

@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <cmath>
 #include <memory>
+#include <random>
 
 #include "coverage_nav/navigation/dwa.hpp"
 #include "coverage_nav/navigation/footprint.hpp"
@@ -256,6 +257,7 @@ struct Approach {
   DwaPlanner::Status status = DwaPlanner::Status::Ok;
   double max_x = -1e9, t = 0.0;
   int collisions = 0, failures = 0;
+  int deep = 0;  // base steps with an obstacle cell deep inside the footprint (lethalInside)
 };
 
 Approach laggedLoop(DwaPlanner& dwa, const Costmap2D& cm, Pose2D pose, Twist2D vel, double t_max) {
@@ -276,6 +278,7 @@ Approach laggedLoop(DwaPlanner& dwa, const Costmap2D& cm, Pose2D pose, Twist2D v
       pose.yaw = wrapAngle(pose.yaw + vel.w * 0.01);
       a.max_x = std::max(a.max_x, pose.x);
       if (dwa.collides(cm, pose)) ++a.collisions;
+      if (dwa.lethalInside(cm, pose) > 0) ++a.deep;
     }
   }
   return a;
@@ -412,6 +415,43 @@ TEST(DwaBraking, GetsOffAWallItIsParallelTo) {
     EXPECT_LE(a.failures, 3) << "from " << off << " m off the wall";
     EXPECT_LE(a.collisions, 200) << "out within 2 s, from " << off << " m off the wall";
   }
+}
+
+TEST(DwaBraking, EscapesFromPostsAtItsSideWithoutSweepingThemInside) {
+  // obstacle's box, seen in a mission: its corner at the robot's side, the outline touching
+  // it. The escape's slack (a few more lethal outline cells on the way out) let a reverse
+  // turn sweep the side over the corner: inside the footprint, unseen by the outline check,
+  // and the robot hit the box. 0.3 m posts touching the outline at random places, goals in
+  // random directions: 39 of 191 cases took a post inside before the check (lethalInside).
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int cases = 0, deep_cases = 0, worst = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    // A 0.3 m post whose corner touches the footprint somewhere along its outline.
+    const double side = u(rng) < 0.5 ? 1.0 : -1.0;
+    const double along = -0.35 + 0.7 * u(rng);
+    const double yaw = (u(rng) - 0.5) * 1.0;
+    const Pose2D pose{5.0, 5.0, yaw};
+    // post corner in robot frame (along, side * (0.42 - 0.02 + 0.04 u))
+    const double px = along, py = side * (0.40 + 0.03 * u(rng));
+    const double wx = 5.0 + std::cos(yaw) * px - std::sin(yaw) * py, wy = 5.0 + std::sin(yaw) * px + std::cos(yaw) * py;
+    const double sz = 0.3;
+    const double x0 = wx - (u(rng) < 0.5 ? 0.0 : sz), y0 = side > 0 ? wy : wy - sz;
+    const Costmap2D cm = scene({{{x0, y0, x0 + sz, y0 + sz}}});
+    DwaPlanner dwa = makePlanner();
+    if (!dwa.collides(cm, pose) || dwa.lethalInside(cm, pose) > 0) continue;
+    const double ga = 2.0 * M_PI * u(rng);
+    dwa.setPlan(line(5.0, 5.0, 5.0 + 2.0 * std::cos(ga), 5.0 + 2.0 * std::sin(ga), ga));
+    ++cases;
+    const Approach a = laggedLoop(dwa, cm, pose, {0.0, 0.0}, 10.0);
+    deep_cases += a.deep > 0;
+    worst = std::max(worst, a.deep);
+  }
+  std::printf("posts at the side: %d cases, %d took the post inside the footprint (worst %d steps)\n", cases,
+              deep_cases, worst);
+  ASSERT_GE(cases, 150) << "the scenes must touch the outline";
+  EXPECT_LE(deep_cases, 3);
+  EXPECT_LE(worst, 3) << "base steps (10 ms) with a post inside";
 }
 
 TEST(DwaBraking, TurnsInPlaceNearTheRateLimit) {

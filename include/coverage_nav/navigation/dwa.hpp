@@ -110,6 +110,13 @@ class DwaPlanner {
   const std::string& failure() const { return failure_; }
   /** True when a footprint at `pose` hits a lethal or unknown cell. */
   bool collides(const Costmap2D& cm, const Pose2D& pose) const;
+  /**
+   * Lethal cells deep inside the footprint at `pose`: centres inside the outline moved one
+   * cell inwards. collides() reads the outline only (as costmap_2d does), which suffices
+   * while rollouts sweep it over every cell; an escape move that lets the outline cross an
+   * obstacle (a box's corner) would leave it inside, unseen.
+   */
+  int lethalInside(const Costmap2D& cm, const Pose2D& pose) const;
 
  private:
   Status rotateToGoal(const Costmap2D& cm, const Pose2D& pose, const Twist2D& vel, Twist2D& cmd);
