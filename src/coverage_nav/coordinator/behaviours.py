@@ -100,14 +100,26 @@ class PoseCovered(MissionBehaviour):
     across the area, cost long transits for slivers; a re-plan takes what is left)."""
 
     def update(self) -> Status:
-        m, c = self.mission, self.mission.config
+        m = self.mission
         covered = self.world.covered()
         if covered is None or m.target is None:
             return Status.FAILURE
-        if self._lane_end_of_an_arc(m):
-            return Status.FAILURE
         todo = m.target & ~covered
-        pose = m.poses[m.pose_index]
+        if not self._skippable(m, m.pose_index, todo):
+            return Status.FAILURE
+        m.poses_skipped_covered += 1
+        # The covered poses after it go in the same tick: one a tick, the robot stood ~0.3 s
+        # (sim, rtf 4) per pose at the end of a plan whose rest the headland had covered.
+        while m.pose_index + 1 < len(m.poses) and self._skippable(m, m.pose_index + 1, todo):
+            m.pose_index += 1
+            m.poses_skipped_covered += 1
+        return Status.SUCCESS
+
+    def _skippable(self, m: MissionState, index: int, todo) -> bool:
+        c = m.config
+        if self._lane_end_of_an_arc(m, index):
+            return False
+        pose = m.poses[index]
         new, total = gaps.pose_new_cells(todo.shape, m.grid.resolution, m.grid.origin,
                                          pose, c.coverage_radius, todo)
         fraction = c.skip_new_fraction
@@ -115,20 +127,16 @@ class PoseCovered(MissionBehaviour):
             robot = self.world.robot_pose()
             if robot is not None and math.hypot(pose[0] - robot[0], pose[1] - robot[1]) > c.transit_distance:
                 fraction = c.transit_new_fraction
-        if total and new < fraction * total:
-            m.poses_skipped_covered += 1
-            return Status.SUCCESS
-        return Status.FAILURE
-
+        return bool(total) and new < fraction * total
 
     ARC_KEEP_AHEAD = 2.0    # m, a covered lane end this near ahead is driven for its arc
 
-    def _lane_end_of_an_arc(self, m: MissionState) -> bool:
+    def _lane_end_of_an_arc(self, m: MissionState, index: int) -> bool:
         """The pose is a lane's end with an arc to the next lane, and the robot drives that
         lane towards it, at most ARC_KEEP_AHEAD short of it: skipped (its cells covered by
         the headland), the robot stopped where it was and turned twice to reach the next
         lane (simple: 8 of 15 arcs lost so); driven, the rest of the lane costs less."""
-        turn = m.arcs.get(m.pose_index)
+        turn = m.arcs.get(index)
         robot = self.world.robot_pose() if turn is not None else None
         if robot is None:
             return False

@@ -188,6 +188,7 @@ class RosWorld:
         self.grid = None               # the mission's GridMap, set by the node
         self.coverage_msg = None
         self.coverage_stamp = None
+        self._cache = {}               # decoded grids: name -> (key, message, array)
         self.obstacle_msg = None
         self.truth = []                # (t, x, y, yaw) ground truth at <= 10 Hz
         self.true_percent = None
@@ -261,17 +262,28 @@ class RosWorld:
             return None
         return g if g.same_geometry(self.grid) else None
 
-    def covered(self):
+    def _decoded(self, name: str, decode):
+        """``decode(grid)`` of the last message in attribute ``name``, once per message: a
+        600 x 600 grid took ~13 ms to turn into an array, and the leaves ask several times a
+        tick (the tick interval reached 0.4-0.7 sim s at rtf 4). The arrays are read-only."""
         with self.lock:
-            g = self._grid_of(self.coverage_msg)
-        return None if g is None else g.data == 100
+            msg = getattr(self, name)
+        key = (id(msg), id(self.grid))
+        cached = self._cache.get(name)
+        if cached is not None and cached[0] == key and cached[1] is msg:
+            return cached[2]
+        g = self._grid_of(msg)
+        value = None if g is None else decode(g)
+        if value is not None:
+            value.setflags(write=False)
+        self._cache[name] = (key, msg, value)
+        return value
+
+    def covered(self):
+        return self._decoded("coverage_msg", lambda g: g.data == 100)
 
     def obstacles(self):
-        with self.lock:
-            g = self._grid_of(self.obstacle_msg)
-        if g is None:
-            return None
-        return (g.data >= 100) & self.grid.free_mask()
+        return self._decoded("obstacle_msg", lambda g: (g.data >= 100) & self.grid.free_mask())
 
     def wait_fresh_coverage(self, since, timeout: float) -> bool:
         """A /coverage/grid received after ``since`` (the reset) within ``timeout`` s wall."""
