@@ -86,6 +86,8 @@ class MissionConfig:
     headland_offset: float = 0.53           # m, from the area edge (as robot_radius; the coverage
     #   disc, 0.58, still reaches the edge)
     headland_step: float = 1.0              # m, pose spacing along the headland
+    early_plan: bool = True                 # a sub-area's first plan is asked for when its headland
+    #   is planned, computed while the robot drives it, taken if nothing changed meanwhile
     obstacle_clearance: float = 0.46        # m, a pose the robot drives on is moved at least this
     #   far from obstacles (map and costmap: coordinator.clearance) before it is sent; a pose where
     #   it turns in place, turn_clearance; 0: off (move_base then spends a minute on each)
@@ -204,6 +206,7 @@ class MissionState:
     #   in order, each once (the physical limit counts these, not the skipped ones)
     _driven_key: tuple | None = None
     headland_done: set = field(default_factory=set)   # sub-areas whose headland was planned
+    early_request: object = None                  # planning.EarlyPlan: the first plan, asked for at the headland
     _free_distance: np.ndarray | None = None      # m, map cell -> nearest non-free cell (lazy)
     blocked: np.ndarray | None = None             # bool, cells blocked when last looked at
     #   (map and costmap obstacles, coordinator.clearance); runs end before a blocked pose

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import math
 import time
+from dataclasses import dataclass
 
 import cv2
 import numpy as np
@@ -30,28 +31,35 @@ class ReplansLeft(MissionBehaviour):
         return Status.SUCCESS if m.replans_here <= m.config.max_replans else Status.FAILURE
 
 
+def coverage_target(m, covered, solid) -> tuple:
+    """(target, todo, excluded) of the current sub-area: what is uncovered (``covered``:
+    None = nothing yet), less the cells ``excluded`` (under unmapped obstacles, ``solid``,
+    or failed too often), thin gaps grown to a plannable size."""
+    c = m.config
+    region = m.subarea_masks[m.subarea_index]
+    covered = np.zeros_like(region) if covered is None else covered
+    # Cells under obstacles the map lacks (filled: a box's inside too) leave the target;
+    # the planner gets them in its map and leaves out what it cannot reach beside them.
+    excluded = m.failures >= c.exclude_after_failures
+    if solid is not None and solid.shape == excluded.shape:
+        excluded = excluded | solid
+    todo = gaps.uncovered(region, covered, excluded)
+    if m.replans_here == 0 and todo.any():
+        # The first plan of a sub-area covers all of it: the headland's ragged inner
+        # border (its discs' scallops) as the target's edge tilted the lanes and cut
+        # rows of jogs into them. Poses the headland covered are skipped as driven.
+        todo = region & ~excluded
+    rc_px = c.coverage_radius / m.grid.resolution
+    return gaps.grow_gaps(todo, m.area_mask & ~excluded, 2.0 * rc_px, c.min_gap_cells), todo, excluded
+
+
 class ComputeTarget(MissionBehaviour):
     """What of this sub-area is still uncovered, thin gaps grown; FAILURE: nothing left."""
 
     def update(self) -> Status:
         m, c = self.mission, self.mission.config
-        region = m.subarea_masks[m.subarea_index]
         covered = self.world.covered()
-        covered = np.zeros_like(region) if covered is None else covered
-        # Cells under obstacles the map lacks (filled: a box's inside too) leave the target;
-        # the planner gets them in its map and leaves out what it cannot reach beside them.
-        excluded = m.failures >= c.exclude_after_failures
-        solid = m.solid_obstacles(self.world.obstacles())
-        if solid is not None and solid.shape == excluded.shape:
-            excluded = excluded | solid
-        todo = gaps.uncovered(region, covered, excluded)
-        if m.replans_here == 0 and todo.any():
-            # The first plan of a sub-area covers all of it: the headland's ragged inner
-            # border (its discs' scallops) as the target's edge tilted the lanes and cut
-            # rows of jogs into them. Poses the headland covered are skipped as driven.
-            todo = region & ~excluded
-        rc_px = c.coverage_radius / m.grid.resolution
-        target = gaps.grow_gaps(todo, m.area_mask & ~excluded, 2.0 * rc_px, c.min_gap_cells)
+        target, todo, excluded = coverage_target(m, covered, m.solid_obstacles(self.world.obstacles()))
         if int((target & todo).sum()) < c.min_gap_cells:
             m.target = None
             return Status.FAILURE
@@ -61,7 +69,8 @@ class ComputeTarget(MissionBehaviour):
             # centres keep robot_radius inside the area and off what is excluded.
             centres = cv2.erode((m.area_mask & ~excluded).astype(np.uint8),
                                 gaps.disc(c.robot_radius / m.grid.resolution)).astype(bool)
-            gain = gaps.best_disc_gain(target & ~covered, rc_px, centres)
+            covered = np.zeros_like(target) if covered is None else covered
+            gain = gaps.best_disc_gain(target & ~covered, c.coverage_radius / m.grid.resolution, centres)
             if gain < 0.9 * c.skip_new_fraction:
                 m.log(f"sub-area {m.subarea_index}: no pose would add more than {100 * gain:.1f} % of its "
                       f"disc: no re-plan")
@@ -89,6 +98,7 @@ class PlanHeadland(MissionBehaviour):
         if len(poses) == 0:
             return Status.FAILURE
         poses = m.turn_room(poses)
+        self._ask_early(poses[-1])
         m.plans.append({"subarea": m.subarea_index, "replan": 0, "kind": "headland", "success": True,
                         "message": f"{len(pieces)} headland piece(s)", "poses": poses.tolist(),
                         "planning_time": 0.0, "expected_coverage": 0.0})
@@ -96,6 +106,42 @@ class PlanHeadland(MissionBehaviour):
         m.set_plan(poses)
         m.state = "headland"
         return Status.SUCCESS
+
+    def _ask_early(self, end) -> None:
+        """The sub-area's first plan does not depend on what the headland covers (it sweeps
+        all of the sub-area): asked for now, from where the headland ends, it is computed
+        while the robot drives the headland (on simple the robot stood 4 s for it)."""
+        m = self.mission
+        m.early_request = None
+        if not m.config.early_plan or self.planner is None:
+            return
+        solid = m.solid_obstacles(self.world.obstacles())
+        target, todo, _ = coverage_target(m, None, solid)
+        if int((target & todo).sum()) < m.config.min_gap_cells:
+            return
+        start = tuple(float(v) for v in end)
+        m.early_request = EarlyPlan(m.subarea_index, target, solid, start,
+                                 self.planner.request(target, start, solid))
+
+
+@dataclass
+class EarlyPlan:
+    """A sub-area's first plan, asked for while its headland is driven (PlanHeadland);
+    PlanCoverage takes it when nothing it was asked for has changed since."""
+    subarea: int
+    target: np.ndarray
+    solid: np.ndarray | None
+    start: tuple
+    future: object
+
+    START_TOLERANCE = 1.0   # m, the robot this near the headland's end: the plan's start holds
+
+    def holds(self, m, target, solid, pose) -> bool:
+        same_solid = (self.solid is None and solid is None) or (
+            self.solid is not None and solid is not None and np.array_equal(self.solid, solid))
+        return (self.subarea == m.subarea_index and m.replans_here == 0 and same_solid
+                and target is not None and np.array_equal(self.target, target)
+                and math.hypot(pose[0] - self.start[0], pose[1] - self.start[1]) <= self.START_TOLERANCE)
 
 
 START_ECHO = 0.3    # m, a plan's first pose this near the robot's pose at the request is its start
@@ -109,9 +155,16 @@ class PlanCoverage(MissionBehaviour):
         m = self.mission
         m.state = "planning"
         pose = self.world.robot_pose() or (0.0, 0.0, 0.0)
-        self.start = pose
-        self.future = self.planner.request(m.target, pose, m.solid_obstacles(self.world.obstacles()))
+        solid = m.solid_obstacles(self.world.obstacles())
+        early, m.early_request = m.early_request, None
         self.sent_at, self.sent_wall = m.now(), time.monotonic()
+        if early is not None and early.holds(m, m.target, solid, pose):
+            self.start, self.future = early.start, early.future
+            return
+        if early is not None:
+            early.future.cancel()   # asked for what has changed since (an unmapped box seen)
+        self.start = pose
+        self.future = self.planner.request(m.target, pose, solid)
 
     def update(self) -> Status:
         m = self.mission
