@@ -200,3 +200,19 @@ def test_unstick_drives_a_robot_parallel_to_the_wall_off_it_past_the_virtual_wal
     leaf.tick_once()
     assert world.nudges > 0 and leaf.status == Status.RUNNING
     assert not any("an obstacle" in text for _, text in mission.events)
+
+
+def test_the_virtual_walls_cells_at_the_area_edge_are_not_obstacles_for_the_mission():
+    # The costmap marks the virtual walls' scan hits, smeared a few cm inwards while the
+    # robot turns: a corner pose 0.66 m off the edge read "blocked" (5 s standing, with amcl).
+    root, mission, world, planner, clock = make()
+    root.tick_once()                                           # goal checked, area split
+    grid = mission.grid
+    xs, ys = grid.cell_to_world(*np.meshgrid(np.arange(grid.width), np.arange(grid.height)))
+    smear = (ys > -0.3) & (ys < 0.08) & (xs > 0.0) & (xs < 4.0)   # the south wall's band, 8 cm in
+    seen = smear | BOX
+    solid = mission.solid_obstacles(seen)
+    assert not solid[smear].any()
+    assert solid[BOX].all()                                    # a box inside still is one
+    assert mission.solid_obstacles(seen) is solid              # once per grid
+    assert mission.solid_obstacles(None) is None

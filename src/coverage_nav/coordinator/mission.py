@@ -211,6 +211,7 @@ class MissionState:
     blocked: np.ndarray | None = None             # bool, cells blocked when last looked at
     #   (map and costmap obstacles, coordinator.clearance); runs end before a blocked pose
     _inner: np.ndarray | None = None              # bool, inner_area() (lazy)
+    _solid: tuple | None = None                   # (obstacles, solid_obstacles(obstacles)): the last one
     blocked_since: np.ndarray | None = None       # s, since when each blocked cell has been
     retry_now: bool = False                       # the last try stalled: retry without the wait
     static_block: bool = False                    # the current pose is blocked by cells blocked
@@ -337,9 +338,20 @@ class MissionState:
         return self._inner
 
     def solid_obstacles(self, obstacles):
-        """The costmap's unmapped obstacles with compact objects filled
-        (``clearance.solid_obstacles``): what the planner and the pose checks get."""
-        return solid_obstacles(obstacles, self.grid, self.config.solid_extent)
+        """The costmap's unmapped obstacles inside the area (``inner_area``) with compact
+        objects filled (``clearance.solid_obstacles``): what the planner and the pose checks
+        get. The cells at the area's edge and outside it are the virtual walls, whose scan
+        hits the costmap smears a few cm inwards while the robot turns (with amcl a corner
+        pose 0.74 m off both edges read "blocked": 5 s of blocked_wait at a mission's start);
+        the edges are kept by the poses' edge clearances instead. Computed once per grid."""
+        if obstacles is None:
+            return None
+        if self._solid is not None and self._solid[0] is obstacles:
+            return self._solid[1]
+        inside = obstacles & self.inner_area() if obstacles.shape == self.grid.data.shape else obstacles
+        solid = solid_obstacles(inside, self.grid, self.config.solid_extent)
+        self._solid = (obstacles, solid)
+        return solid
 
     def blocked_cells(self, obstacles) -> np.ndarray:
         """Cells the robot's body must keep off now: the map's and the costmap's unmapped
