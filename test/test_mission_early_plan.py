@@ -34,6 +34,7 @@ def test_the_first_plan_is_asked_for_with_the_headland_and_taken_without_a_secon
     # One request per coverage plan: the early one was taken, not asked for again.
     assert len(planner.requests) == len([p for p in mission.plans if p.get("kind") != "headland"])
     assert world.coverage.percent() >= 95.0
+    assert any("(asked for at the headland)" in t for _, t in mission.events), mission.events
 
 
 def test_an_unmapped_obstacle_seen_on_the_headland_sends_the_first_plan_again():
@@ -46,6 +47,7 @@ def test_an_unmapped_obstacle_seen_on_the_headland_sends_the_first_plan_again():
     coverage_plans = [p for p in mission.plans if p.get("kind") != "headland"]
     assert len(planner.requests) == len(coverage_plans) + 1      # the early one was dropped
     assert not planner.requests[1][world.unmapped].any(), "the box is out of the new target"
+    assert any("dropped: the unmapped obstacles changed" in t for _, t in mission.events), mission.events
 
 
 def test_the_early_plan_can_be_turned_off():

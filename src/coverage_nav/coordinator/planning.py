@@ -136,12 +136,19 @@ class EarlyPlan:
 
     START_TOLERANCE = 1.0   # m, the robot this near the headland's end: the plan's start holds
 
-    def holds(self, m, target, solid, pose) -> bool:
+    def changed(self, m, target, solid, pose) -> str:
+        """What changed since it was asked for ("" when nothing did: it is taken)."""
         same_solid = (self.solid is None and solid is None) or (
             self.solid is not None and solid is not None and np.array_equal(self.solid, solid))
-        return (self.subarea == m.subarea_index and m.replans_here == 0 and same_solid
-                and target is not None and np.array_equal(self.target, target)
-                and math.hypot(pose[0] - self.start[0], pose[1] - self.start[1]) <= self.START_TOLERANCE)
+        if self.subarea != m.subarea_index or m.replans_here != 0:
+            return "another plan's turn"
+        if not same_solid:
+            return "the unmapped obstacles changed"
+        if target is None or not np.array_equal(self.target, target):
+            return "the target changed"
+        if math.hypot(pose[0] - self.start[0], pose[1] - self.start[1]) > self.START_TOLERANCE:
+            return "the robot is not where the headland ends"
+        return ""
 
 
 START_ECHO = 0.3    # m, a plan's first pose this near the robot's pose at the request is its start
@@ -158,11 +165,14 @@ class PlanCoverage(MissionBehaviour):
         solid = m.solid_obstacles(self.world.obstacles())
         early, m.early_request = m.early_request, None
         self.sent_at, self.sent_wall = m.now(), time.monotonic()
-        if early is not None and early.holds(m, m.target, solid, pose):
-            self.start, self.future = early.start, early.future
-            return
+        self.early = False
         if early is not None:
-            early.future.cancel()   # asked for what has changed since (an unmapped box seen)
+            why = early.changed(m, m.target, solid, pose)
+            if not why:
+                self.start, self.future, self.early = early.start, early.future, True
+                return
+            early.future.cancel()
+            m.log(f"sub-area {m.subarea_index}: the plan asked for at the headland is dropped: {why}")
         self.start = pose
         self.future = self.planner.request(m.target, pose, solid)
 
@@ -197,8 +207,10 @@ class PlanCoverage(MissionBehaviour):
             m.log(f"sub-area {m.subarea_index}: no plan ({answer.message})")
             return Status.FAILURE
         # Wall time, not sim: at rtf 4 every second of it is 4 s the robot stands still.
+        asked = " (asked for at the headland)" if self.early else ""
         m.log(f"plan {m.replans_here}: {len(poses)} poses, {len(arcs)} arcs; planner answered in "
-              f"{answered_wall - self.sent_wall:.2f} s, turn room and arcs {time.monotonic() - answered_wall:.2f} s (wall)")
+              f"{answered_wall - self.sent_wall:.2f} s{asked}, turn room and arcs "
+              f"{time.monotonic() - answered_wall:.2f} s (wall)")
         if m.replans_here > 0:
             m.replans += 1
         m.replans_here += 1
