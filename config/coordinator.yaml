@@ -54,6 +54,8 @@ mission:
   early_plan: true             # a sub-area's first plan is asked for when its headland is planned and computed while the robot drives it (it stood ~4 s for it on simple); taken if the target, the unmapped obstacles and the start still hold
   obstacle_clearance: 0.46     # m, a pose the robot drives on is moved at least this far from obstacles (map and the costmap's unmapped ones) before it is sent; poses where it turns in place: turn_clearance; 0: off (move_base spent ~1 min of recoveries on each pose by an unmapped box)
   solid_extent: 3.0            # m, unmapped obstacles no wider than this are filled to their convex hull for the planner and the pose checks (the lidar sees a box's near faces only: its inside looked free and got poses)
+  static_obstacle_dwell: 10.0  # s (sim), an unmapped obstacle cell seen this long in a row is static (a box, a parked machine; not a person walking by) ...
+  static_obstacle_memory: 600.0  # s (sim), ... and stays in the targets' and the planner's obstacles this long after it was last seen: move_base's costmap reset forgets it, and a re-plan put 14 poses inside obstacle's box; 0: off
   clear_shift: 0.5             # m, at most this far; a pose needing more (inside an obstacle) is blocked: blocked_wait, one retry, skipped
   u_turn_arcs: true            # a lane change (U-turn) is a half circle of the lane width, driven without stopping (coordinator/arcs.py), where its footprint fits the area
   arc_min_width: 0.4           # m, lane widths driven as arcs: from this ...

@@ -216,3 +216,22 @@ def test_the_virtual_walls_cells_at_the_area_edge_are_not_obstacles_for_the_miss
     assert solid[BOX].all()                                    # a box inside still is one
     assert mission.solid_obstacles(seen) is solid              # once per grid
     assert mission.solid_obstacles(None) is None
+
+
+def test_a_box_the_costmap_forgot_stays_in_the_planners_obstacles_and_a_walker_does_not():
+    # move_base's costmap reset forgets obstacles beyond its reset distance: a re-plan put
+    # 14 poses inside obstacle's box. Static cells (seen 10 s in a row) are remembered.
+    root, mission, world, planner, clock = make(static_obstacle_dwell=10.0, static_obstacle_memory=60.0)
+    root.tick_once()
+    walker = patch(3.0, 1.0, half=0.2)
+    for t in range(0, 13):                     # the box seen 12 s, a person crossing 2 s of it
+        clock.t = float(t)
+        seen = BOX | walker if 4 <= t <= 5 else BOX.copy()
+        mission.solid_obstacles(seen)
+    clock.t = 14.0
+    forgotten = np.zeros_like(BOX)             # the costmap reset: nothing seen any more
+    kept = mission.planning_obstacles(forgotten)
+    assert kept[BOX].all() and not kept[walker].any()
+    assert not mission.solid_obstacles(forgotten).any()       # the pose checks see what is there
+    clock.t = 80.0                             # 60 s after it was last seen
+    assert not mission.planning_obstacles(np.zeros_like(BOX).copy()).any()

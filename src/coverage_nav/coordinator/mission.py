@@ -93,6 +93,9 @@ class MissionConfig:
     #   it turns in place, turn_clearance; 0: off (move_base then spends a minute on each)
     solid_extent: float = 3.0               # m, unmapped obstacles no wider than this are filled to
     #   their convex hull (the lidar sees a box's near faces only; its inside looked free)
+    static_obstacle_dwell: float = 10.0     # s (sim), an unmapped obstacle cell seen this long in a row is static ...
+    static_obstacle_memory: float = 600.0   # s (sim), ... and stays in targets' and plans' obstacles this long after
+    #   it was last seen (the costmap's reset forgets it); 0: off
     clear_shift: float = 0.5                # m, at most this far; a pose that needs more is blocked
     u_turn_arcs: bool = True                # a lane change (a U-turn) is driven as a half circle of
     #   the lane width, without stopping (coordinator.arcs), where its footprint fits the area
@@ -212,6 +215,7 @@ class MissionState:
     #   (map and costmap obstacles, coordinator.clearance); runs end before a blocked pose
     _inner: np.ndarray | None = None              # bool, inner_area() (lazy)
     _solid: tuple | None = None                   # (obstacles, solid_obstacles(obstacles)): the last one
+    _memory: object = None                        # StaticMemory of planning_obstacles() (lazy)
     blocked_since: np.ndarray | None = None       # s, since when each blocked cell has been
     retry_now: bool = False                       # the last try stalled: retry without the wait
     static_block: bool = False                    # the current pose is blocked by cells blocked
@@ -351,7 +355,21 @@ class MissionState:
         inside = obstacles & self.inner_area() if obstacles.shape == self.grid.data.shape else obstacles
         solid = solid_obstacles(inside, self.grid, self.config.solid_extent)
         self._solid = (obstacles, solid)
+        self.memory.observe(solid, self.now())   # each new grid, as the leaves ask (~1 Hz)
         return solid
+
+    def planning_obstacles(self, obstacles):
+        """``solid_obstacles`` and the static ones seen before (``StaticMemory``): what the
+        targets and the planner get. move_base's costmap reset forgets obstacles farther
+        than its reset distance, and they come back only within obstacle_range (5 m): a
+        re-plan put 14 poses inside obstacle's box, each waited for and skipped (25 s)."""
+        return self.memory.with_memory(self.solid_obstacles(obstacles), self.now())
+
+    @property
+    def memory(self) -> "StaticMemory":
+        if self._memory is None:
+            self._memory = StaticMemory(self.config.static_obstacle_dwell, self.config.static_obstacle_memory)
+        return self._memory
 
     def blocked_cells(self, obstacles) -> np.ndarray:
         """Cells the robot's body must keep off now: the map's and the costmap's unmapped
@@ -521,3 +539,32 @@ class MissionState:
 def _signed_area(ring: np.ndarray) -> float:
     x, y = ring[:, 0], ring[:, 1]
     return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
+
+
+class StaticMemory:
+    """Unmapped obstacles the mission keeps after the costmap forgot them: a cell seen solid
+    ``dwell`` s in a row (a box, a parked machine; not a person walking by) stays an
+    obstacle for ``memory`` s after it was last seen. ``observe`` each new solid grid;
+    ``with_memory`` adds the remembered cells to one."""
+
+    def __init__(self, dwell: float, memory: float):
+        self.dwell, self.memory = dwell, memory
+        self.first_seen = self.until = None
+
+    def observe(self, solid, now: float) -> None:
+        if solid is None or self.memory <= 0:
+            return
+        if self.first_seen is None or self.first_seen.shape != solid.shape:
+            self.first_seen = np.full(solid.shape, np.nan)
+            self.until = np.full(solid.shape, -np.inf)
+        self.first_seen[solid & np.isnan(self.first_seen)] = now
+        self.first_seen[~solid] = np.nan
+        with np.errstate(invalid="ignore"):
+            static = solid & (now - self.first_seen >= self.dwell)
+        self.until[static] = now + self.memory
+
+    def with_memory(self, solid, now: float):
+        if solid is None or self.until is None or self.until.shape != solid.shape:
+            return solid
+        kept = (self.until >= now) & ~solid
+        return solid | kept if kept.any() else solid

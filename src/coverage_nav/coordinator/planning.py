@@ -59,7 +59,7 @@ class ComputeTarget(MissionBehaviour):
     def update(self) -> Status:
         m, c = self.mission, self.mission.config
         covered = self.world.covered()
-        target, todo, excluded = coverage_target(m, covered, m.solid_obstacles(self.world.obstacles()))
+        target, todo, excluded = coverage_target(m, covered, m.planning_obstacles(self.world.obstacles()))
         if int((target & todo).sum()) < c.min_gap_cells:
             m.target = None
             return Status.FAILURE
@@ -115,7 +115,7 @@ class PlanHeadland(MissionBehaviour):
         m.early_request = None
         if not m.config.early_plan or self.planner is None:
             return
-        solid = m.solid_obstacles(self.world.obstacles())
+        solid = m.planning_obstacles(self.world.obstacles())
         target, todo, _ = coverage_target(m, None, solid)
         if int((target & todo).sum()) < m.config.min_gap_cells:
             return
@@ -162,7 +162,7 @@ class PlanCoverage(MissionBehaviour):
         m = self.mission
         m.state = "planning"
         pose = self.world.robot_pose() or (0.0, 0.0, 0.0)
-        solid = m.solid_obstacles(self.world.obstacles())
+        solid = m.planning_obstacles(self.world.obstacles())
         early, m.early_request = m.early_request, None
         self.sent_at, self.sent_wall = m.now(), time.monotonic()
         self.early = False
