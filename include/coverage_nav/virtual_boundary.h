@@ -39,11 +39,17 @@ class VirtualBoundary {
  public:
   /// @param poly  a polygon that passed validatePolygon
   void setPolygon(const Polygon2& poly) { poly_ = poly; }
+  /// Bounded scans put the wall this far beyond the edge (m, >= 0). Half a costmap cell:
+  /// the obstacle layer marks the cell a wall point falls in, and a point right on an
+  /// edge that runs along cell borders fell in the cell inside the area, half the time, a
+  /// cell nearer than the keep-out layer's (cells whose centre is outside): the robot's
+  /// padded side touched it beside simple's walls and it crawled at 0.1 m/s for 5-27 s.
+  void setWallOffset(double offset) { offset_ = offset > 0.0 ? offset : 0.0; }
   const Polygon2& polygon() const { return poly_; }
   bool hasPolygon() const { return poly_.size() >= 3; }
 
-  /// Bounds a scan in place: ranges[i] = min(measured, virtual) for virtual ranges within
-  /// [range_min, range_max]; a wall nearer than range_min reads range_min (still a wall).
+  /// Bounds a scan in place: ranges[i] = min(measured, virtual + wall offset) for virtual
+  /// ranges within [range_min, range_max]; a wall nearer than range_min reads range_min.
   /// @param ranges  the scan's ranges (size = params.size()), m
   void boundScan(const ScanParams& params, const Pose2& robot, std::vector<float>& ranges) const;
 
@@ -55,6 +61,7 @@ class VirtualBoundary {
 
  private:
   Polygon2 poly_;
+  double offset_ = 0.0;
 };
 
 }  // namespace coverage_nav

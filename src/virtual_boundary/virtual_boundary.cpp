@@ -101,7 +101,7 @@ void VirtualBoundary::boundScan(const ScanParams& params, const Pose2& robot, st
     const double a = robot.yaw + params.angle_min + i * params.angle_increment;
     const double v = rayPolygonDistance(poly_, origin, Eigen::Vector2d(std::cos(a), std::sin(a)));
     if (v > params.range_max) continue;  // out of range (or no wall): measured range stays
-    const float wall = static_cast<float>(std::max(v, params.range_min));
+    const float wall = static_cast<float>(std::max(v + offset_, params.range_min));
     // NaN or +inf measured ranges compare false / greater: the wall replaces them; -inf
     // (too close: an obstacle in the body filter's padding) is nearer than any wall.
     if (!(ranges[i] <= wall)) ranges[i] = wall;

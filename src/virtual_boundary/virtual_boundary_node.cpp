@@ -34,8 +34,12 @@ class VirtualBoundaryNode {
     pnh.param("global_frame", global_frame_, global_frame_);
     pnh.param("transform_tolerance", transform_tolerance_, transform_tolerance_);
     pnh.param("virtual_point_spacing", spacing_, spacing_);
-    if (!(spacing_ > 0.0) || !(transform_tolerance_ >= 0.0))
-      throw std::invalid_argument("virtual_boundary parameters: need virtual_point_spacing > 0, transform_tolerance >= 0");
+    pnh.param("wall_offset", wall_offset_, wall_offset_);
+    if (!(spacing_ > 0.0) || !(transform_tolerance_ >= 0.0) || !(wall_offset_ >= 0.0 && wall_offset_ <= 0.5))
+      throw std::invalid_argument(
+          "virtual_boundary parameters: need virtual_point_spacing > 0, transform_tolerance >= 0, "
+          "0 <= wall_offset <= 0.5");
+    boundary_.setWallOffset(wall_offset_);
     scan_pub_ = nh.advertise<sensor_msgs::LaserScan>("scan_bounded", 5);
     cloud_pub_ = nh.advertise<sensor_msgs::PointCloud2>("points_2d_bounded", 5);
     area_sub_ = nh.subscribe("coverage_area", 1, &VirtualBoundaryNode::onArea, this);
@@ -146,6 +150,7 @@ class VirtualBoundaryNode {
   std::string global_frame_ = "map";    // frame of an area that names none
   double transform_tolerance_ = 0.2;    // s
   double spacing_ = 0.05;               // m, between virtual points along an edge
+  double wall_offset_ = 0.025;          // m, bounded scans' walls this far beyond the edge
   VirtualBoundary boundary_;
   std::string area_frame_;
   ScanParams last_scan_;
@@ -164,7 +169,7 @@ class VirtualBoundaryNode {
 int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--print-defaults")) {  // compared with the YAML by a test
-      std::printf("global_frame: map\ntransform_tolerance: 0.2\nvirtual_point_spacing: 0.05\n");
+      std::printf("global_frame: map\ntransform_tolerance: 0.2\nvirtual_point_spacing: 0.05\nwall_offset: 0.025\n");
       return 0;
     }
   }

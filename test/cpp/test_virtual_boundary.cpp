@@ -94,6 +94,21 @@ TEST(VirtualBoundary, KeepsATooCloseBinTooClose) {
   EXPECT_NEAR(ranges[181], 5.0, 0.01);
 }
 
+TEST(VirtualBoundary, WallOffsetPutsTheWallBeyondTheEdge) {
+  VirtualBoundary vb = boundary(square(5.0));
+  vb.setWallOffset(0.025);
+  ScanParams sp;
+  std::vector<float> ranges(sp.size(), kInfF);
+  ranges[0] = 5.01f;  // a return between the edge and the offset wall: kept
+  vb.boundScan(sp, Pose2{}, ranges);
+  EXPECT_NEAR(ranges[180], 5.025, 0.005);
+  EXPECT_FLOAT_EQ(ranges[0], 5.01f);
+  vb.setWallOffset(-1.0);  // refused as negative: no offset
+  std::fill(ranges.begin(), ranges.end(), kInfF);
+  vb.boundScan(sp, Pose2{}, ranges);
+  EXPECT_NEAR(ranges[180], 5.0, 0.005);
+}
+
 TEST(VirtualBoundary, RobotOutsideTheAreaStillSeesTheWalls) {
   const VirtualBoundary vb = boundary(square(5.0));
   ScanParams sp;
