@@ -1,7 +1,8 @@
 """The whole coverage mission end to end: scripts/run_sim_mission on its own roscore, the
 simulator, perception, the real (C++) move_base, planner, monitor and coordinator, on the
 `simple`, `obstacle` (the unmapped box) and `circuit` (the fountain) worlds at rtf 4 with
-fake localization, judged by the simulator's ground truth.
+the localizer (amcl, as `make run`), and the middle of `dynamic` with fake localization
+(the person, not the localizer, is its point), judged by the simulator's ground truth.
 
 Bounds are a little below what was measured (README, mission table): C_R is the sim's
 true coverage, `boundary_violation_max_m` how far the true footprint went outside the
@@ -16,28 +17,23 @@ import pytest
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
-MIN_TRUE_COVERAGE = 97.0       # %, issue 8. Measured with fake localization: 98.0 and 97.8 (clean-clone CI
-                               # runs of 7f45cac and 6b4b9fc), 97.8 (e322682); with amcl 97.1-97.9. Before the
-                               # U-turn arcs and one 10 m sub-area 97.2-98.4 (a far pose along a wall gets no
-                               # stop off it: the headland runs had been driven diagonally, 96.3-97.6 % before)
-MAX_OUTSIDE = 0.10             # m, issue 8; measured 0.0 in the last 5 runs (keep-out layer, DWA braking)
-MISSION_WALL_S = 540           # s, the mission's wall-time cap (run_sim_mission --timeout): 345-412 s
-                               # measured with headlands (22-27 sim min at rtf 4)
+MIN_TRUE_COVERAGE = 97.0       # %, issue 8. With amcl (the tests' localization since the ninth session):
+                               # 97.8-98.1 in 5 runs (3.9-5.6 sim min, 62-88 s wall); with fake 97.8-98.0
+MAX_OUTSIDE = 0.10             # m, issue 8; measured 0.000-0.069 (the most: Unstick's arc off a wall)
+MISSION_WALL_S = 540           # s, the mission's wall-time cap (run_sim_mission --timeout)
 # The whole `obstacle` world (10 m square, the unmapped 1.5 m box): issue 8 asks 95 % of the
-# reachable part. With U-turn arcs and one 10 m sub-area: 97.3 % (fake, 11.7 sim min, 180 s wall),
-# 96.3 % (amcl, 188 s). Until then only its 6 m middle fitted CI (test/worlds/obstacle_part:
-# 92.2-93.5 % of its reachable part, tested at 91.5; the edge strip and corners weigh more on a
-# small square); the whole world took 5.5 min (21.4 sim min).
+# reachable part. With amcl: 97.2-97.8 % in 4 runs (6.9-10.5 sim min, 107-162 s wall); before
+# laser_z_rand 0.20 amcl lost the robot beside the box in 4 of 5 runs (the test ran fake then:
+# 97.2-97.5 %, 8.9-9.4 sim min).
 MIN_REACHABLE_OBSTACLE = 95.0
 OBSTACLE_WALL_S = 480
-# The whole `circuit` (14 m x 13 m round the mapped fountain): issue 8 asks 93 %. One sub-area with
-# arcs: 98.3 % (17.1 sim min, 260 s wall) and 97.1 % (19.9, 303 s). Its south-west part
-# (test/worlds/circuit_part, 6.5 m, tested at 91.5 until now) covers 94.0-94.6 %.
+# The whole `circuit` (14 m x 13 m round the mapped fountain): issue 8 asks 93 %. With amcl 97.9 %
+# (15.0 sim min, 229 s wall) and 98.1 % (23.4, 357 s, with builds beside it); fake 97.1-98.3 %.
 MIN_TRUE_COVERAGE_CIRCUIT = 93.0
 CIRCUIT_WALL_S = 600
 # The middle of `dynamic` (test/worlds/dynamic_part.world.yaml, a 5 m square the person crosses
 # every 13 s along y = 5, back and forth, avoiding nothing), GiveWay on (run_sim_mission --give-way
-# on): issue 8 asks zero collisions with the person. Without GiveWay 4 collisions. With the side kept
+# on), fake localization: issue 8 asks zero collisions with the person. Without GiveWay 4 collisions. With the side kept
 # through the person's turn (map frame): 0.095-0.142 m outside in 3 of 7 runs, until the brake allowed
 # for late ticks and old poses; since, 0.000-0.005 m outside in 6 runs, 0 collisions in 5 (the sixth
 # before a track's direction became its path's axis, 3 runs since; then the six planners, 0 and
@@ -47,11 +43,12 @@ MIN_TRUE_COVERAGE_DYNAMIC = 88.0
 DYNAMIC_WALL_S = 450
 
 
-def run_mission(tmp_path, world: str, wall_s: float, subarea_size: float = 0.0, extra=()) -> tuple:
-    """run_sim_mission in a subprocess (fake localization, rtf 4); (report, summary)."""
+def run_mission(tmp_path, world: str, wall_s: float, subarea_size: float = 0.0, extra=(),
+                localization: str = "amcl") -> tuple:
+    """run_sim_mission in a subprocess (rtf 4); (report, summary)."""
     out = str(tmp_path / "mission")
     cmd = [sys.executable, os.path.join(ROOT, "scripts", "run_sim_mission"), "--world", world,
-           "--algorithm", "boustrophedon", "--navigation", "move_base", "--localization", "fake",
+           "--algorithm", "boustrophedon", "--navigation", "move_base", "--localization", localization,
            "--rtf", "4", "--timeout", str(wall_s), "--out", out, "--no-record",
            "--subarea-size", str(subarea_size), *extra]
     proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=wall_s + 120)
@@ -64,8 +61,9 @@ def run_mission(tmp_path, world: str, wall_s: float, subarea_size: float = 0.0, 
                                           "true_coverage_reachable_percent", "coverage_percent",
                                           "execution_time_min", "ratio_to_physical_limit", "collisions",
                                           "boundary_violation_max_m", "poses_reached", "poses_skipped",
-                                          "replans", "wall_time_total_s")}
+                                          "replans", "wall_time_total_s", "localization")}
     assert report.get("true_coverage_percent") is not None, summary
+    assert report.get("localization") == localization, summary
     assert report["collisions"] == 0, summary
     assert report["boundary_violation_max_m"] is not None, summary
     assert report["boundary_violation_max_m"] <= MAX_OUTSIDE, summary
@@ -97,7 +95,8 @@ def test_circuit_covers_round_the_fountain(tmp_path):
 @pytest.mark.timeout(DYNAMIC_WALL_S + 150)
 def test_dynamic_gives_way_to_the_walking_person_without_a_collision(tmp_path):
     world = os.path.join(ROOT, "test", "worlds", "dynamic_part.world.yaml")
-    report, summary = run_mission(tmp_path, world, DYNAMIC_WALL_S, extra=("--give-way", "on"))
+    report, summary = run_mission(tmp_path, world, DYNAMIC_WALL_S, extra=("--give-way", "on"),
+                                  localization="fake")
     # run_mission asserted 0 collisions (the person included) and <= 0.1 m outside.
     assert report["parameters"]["give_way"] is True, summary
     gave_way = [e for e in report["events"] if "give way: track" in e[1]]
