@@ -62,12 +62,16 @@ class VirtualBoundaryNode {
     ROS_INFO("virtual_boundary: coverage area of %zu vertices in %s", poly.size(), area_frame_.c_str());
   }
 
-  // Robot pose in the area's frame at `stamp`: exact when TF has it, else the latest one if
-  // it is no older than transform_tolerance.
+  // Robot pose in the area's frame at `stamp`: exact when TF has it within
+  // transform_tolerance of waiting, else the latest one if it is no older than that. Taken
+  // at once, the latest pose could be 0.2 s older than the scan, which the costmap places
+  // at its stamp: in a 1 rad/s turn that turns a wall 1 m away by 0.2 rad, its hits land
+  // inside the area, and the mission reads them as obstacles (the likely source of the
+  // phantom obstacles amcl missions on simple met: a pose and an arc "blocked" 1 m in).
   bool robotPose(const std_msgs::Header& h, Pose2& pose) {
     geometry_msgs::TransformStamped t;
     try {
-      if (tf_.canTransform(area_frame_, h.frame_id, h.stamp)) {
+      if (tf_.canTransform(area_frame_, h.frame_id, h.stamp, ros::Duration(transform_tolerance_))) {
         t = tf_.lookupTransform(area_frame_, h.frame_id, h.stamp);
       } else {
         t = tf_.lookupTransform(area_frame_, h.frame_id, ros::Time(0));
