@@ -125,3 +125,32 @@ def square_blocked(x: float, y: float, yaw: float, half: float, blocked: np.ndar
     if not inside.all():
         return True
     return bool(blocked[iy, ix].any())
+
+
+class StaticMemory:
+    """Unmapped obstacles the mission keeps after the costmap forgot them: a cell seen solid
+    ``dwell`` s in a row (a box, a parked machine; not a person walking by) stays an
+    obstacle for ``memory`` s after it was last seen. ``observe`` each new solid grid;
+    ``with_memory`` adds the remembered cells to one."""
+
+    def __init__(self, dwell: float, memory: float):
+        self.dwell, self.memory = dwell, memory
+        self.first_seen = self.until = None
+
+    def observe(self, solid, now: float) -> None:
+        if solid is None or self.memory <= 0:
+            return
+        if self.first_seen is None or self.first_seen.shape != solid.shape:
+            self.first_seen = np.full(solid.shape, np.nan)
+            self.until = np.full(solid.shape, -np.inf)
+        self.first_seen[solid & np.isnan(self.first_seen)] = now
+        self.first_seen[~solid] = np.nan
+        with np.errstate(invalid="ignore"):
+            static = solid & (now - self.first_seen >= self.dwell)
+        self.until[static] = now + self.memory
+
+    def with_memory(self, solid, now: float):
+        if solid is None or self.until is None or self.until.shape != solid.shape:
+            return solid
+        kept = (self.until >= now) & ~solid
+        return solid | kept if kept.any() else solid

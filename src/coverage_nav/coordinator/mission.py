@@ -12,7 +12,8 @@ import yaml
 
 from coverage_nav.config_fields import dataclass_from_dict
 from coverage_nav.coordinator.arcs import plan_u_turns
-from coverage_nav.coordinator.clearance import blocked_cells, is_clear, nearest_blocked, solid_obstacles
+from coverage_nav.coordinator.clearance import (StaticMemory, blocked_cells, is_clear, nearest_blocked,
+                                                 solid_obstacles)
 from coverage_nav.coordinator.subareas import split_area
 from coverage_nav.coordinator.turn_room import corner_flags, heading_to_next, keep_turn_room, rejoin_lanes, simplify
 from coverage_nav.geometry import PolygonError, rasterize_polygon, validate_polygon
@@ -540,31 +541,3 @@ def _signed_area(ring: np.ndarray) -> float:
     x, y = ring[:, 0], ring[:, 1]
     return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
 
-
-class StaticMemory:
-    """Unmapped obstacles the mission keeps after the costmap forgot them: a cell seen solid
-    ``dwell`` s in a row (a box, a parked machine; not a person walking by) stays an
-    obstacle for ``memory`` s after it was last seen. ``observe`` each new solid grid;
-    ``with_memory`` adds the remembered cells to one."""
-
-    def __init__(self, dwell: float, memory: float):
-        self.dwell, self.memory = dwell, memory
-        self.first_seen = self.until = None
-
-    def observe(self, solid, now: float) -> None:
-        if solid is None or self.memory <= 0:
-            return
-        if self.first_seen is None or self.first_seen.shape != solid.shape:
-            self.first_seen = np.full(solid.shape, np.nan)
-            self.until = np.full(solid.shape, -np.inf)
-        self.first_seen[solid & np.isnan(self.first_seen)] = now
-        self.first_seen[~solid] = np.nan
-        with np.errstate(invalid="ignore"):
-            static = solid & (now - self.first_seen >= self.dwell)
-        self.until[static] = now + self.memory
-
-    def with_memory(self, solid, now: float):
-        if solid is None or self.until is None or self.until.shape != solid.shape:
-            return solid
-        kept = (self.until >= now) & ~solid
-        return solid | kept if kept.any() else solid
