@@ -71,7 +71,7 @@ mission:
   planner_timeout: 120.0       # s (wall), a /plan_coverage call taking longer fails
   server_timeout: 10.0         # s (wall), wait this long for the navigation action server
 give_way:                    # coverage_nav.coordinator.give_way.GiveWayConfig (test_mission_cores checks the two agree)
-  give_way_horizon: 5.0        # s, tracks and the robot predicted this far ahead (4.0: a robot standing on the person's line saw it 3.7 s ahead, could not get off the line in time and was hit, dynamic_part in a CI run)
+  give_way_horizon: 4.0        # s, tracks and the robot predicted this far ahead
   give_way_margin: 0.25        # m, added to circumradius + track radius: nearer is a threat
   give_way_clearance: 0.25     # m, the robot drives this far past the threat distance off the track's path line
   give_way_turn_time: 3.0      # s, with the robot on a track's path line, the track is a threat whichever way it walks while, turned round, it would reach the robot within this long

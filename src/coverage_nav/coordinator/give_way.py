@@ -46,8 +46,7 @@ from coverage_nav.coordinator.escape import ESCAPE_ANGLES, Limits, ObstacleField
 class GiveWayConfig:
     """GiveWay's parameters (units in the comments); config/coordinator.yaml's give_way."""
 
-    give_way_horizon: float = 5.0        # s, tracks and robot predicted this far ahead (4: a robot standing on the
-    #   person's line saw the threat 3.7 s ahead and could not get off it in time, dynamic_part in CI)
+    give_way_horizon: float = 4.0        # s, tracks and robot predicted this far ahead
     give_way_margin: float = 0.25        # m, added to circumradius + track radius for a threat
     give_way_clearance: float = 0.25     # m, the robot drives this far past the threat distance off the path line
     give_way_turn_time: float = 3.0      # s, with the robot on a track's path line, the track is a threat
