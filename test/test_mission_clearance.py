@@ -209,7 +209,7 @@ def test_the_virtual_walls_cells_at_the_area_edge_are_not_obstacles_for_the_miss
     root.tick_once()                                           # goal checked, area split
     grid = mission.grid
     xs, ys = grid.cell_to_world(*np.meshgrid(np.arange(grid.width), np.arange(grid.height)))
-    smear = (ys > -0.3) & (ys < 0.08) & (xs > 0.0) & (xs < 4.0)   # the south wall's band, 8 cm in
+    smear = (ys > -0.3) & (ys < 0.17) & (xs > 0.0) & (xs < 4.0)   # the south wall's band, 17 cm in
     seen = smear | BOX
     solid = mission.solid_obstacles(seen)
     assert not solid[smear].any()

@@ -94,6 +94,9 @@ class MissionConfig:
     #   it turns in place, turn_clearance; 0: off (move_base then spends a minute on each)
     solid_extent: float = 3.0               # m, unmapped obstacles no wider than this are filled to
     #   their convex hull (the lidar sees a box's near faces only; its inside looked free)
+    edge_obstacle_band: float = 0.2         # m, unmapped cells this near the area's edge (or outside) are the
+    #   virtual walls' scan hits for the planner and the pose checks (at 0.1 m a corner pose 0.74 m off
+    #   both edges still read blocked: hits 0.1-0.15 m in)
     static_obstacle_dwell: float = 10.0     # s (sim), an unmapped obstacle cell seen this long in a row is static ...
     static_obstacle_memory: float = 600.0   # s (sim), ... and stays in targets' and plans' obstacles this long after
     #   it was last seen (the costmap's reset forgets it); 0: off
@@ -215,6 +218,7 @@ class MissionState:
     blocked: np.ndarray | None = None             # bool, cells blocked when last looked at
     #   (map and costmap obstacles, coordinator.clearance); runs end before a blocked pose
     _inner: np.ndarray | None = None              # bool, inner_area() (lazy)
+    _obstacle_area: np.ndarray | None = None      # bool, obstacle_area() (lazy)
     _solid: tuple | None = None                   # (obstacles, solid_obstacles(obstacles)): the last one
     _memory: object = None                        # StaticMemory of planning_obstacles() (lazy)
     blocked_since: np.ndarray | None = None       # s, since when each blocked cell has been
@@ -342,8 +346,18 @@ class MissionState:
             self._inner = cv2.erode(inside, np.ones((5, 5), np.uint8)).astype(bool)
         return self._inner
 
+    def obstacle_area(self) -> np.ndarray:
+        """bool grid: cells inside the area polygon ``edge_obstacle_band`` or more from its edge
+        (lazy): where an unmapped obstacle is one for the planner and the pose checks."""
+        if self._obstacle_area is None:
+            inside = rasterize_polygon(self.grid, self.goal.area).astype(np.uint8)
+            k = 2 * int(math.ceil(self.config.edge_obstacle_band / self.grid.resolution)) + 1
+            self._obstacle_area = cv2.erode(inside, np.ones((k, k), np.uint8)).astype(bool) if k > 1 \
+                else inside.astype(bool)
+        return self._obstacle_area
+
     def solid_obstacles(self, obstacles):
-        """The costmap's unmapped obstacles inside the area (``inner_area``) with compact
+        """The costmap's unmapped obstacles inside the area (``obstacle_area``) with compact
         objects filled (``clearance.solid_obstacles``): what the planner and the pose checks
         get. The cells at the area's edge and outside it are the virtual walls, whose scan
         hits the costmap smears a few cm inwards while the robot turns (with amcl a corner
@@ -353,7 +367,7 @@ class MissionState:
             return None
         if self._solid is not None and self._solid[0] is obstacles:
             return self._solid[1]
-        inside = obstacles & self.inner_area() if obstacles.shape == self.grid.data.shape else obstacles
+        inside = obstacles & self.obstacle_area() if obstacles.shape == self.grid.data.shape else obstacles
         solid = solid_obstacles(inside, self.grid, self.config.solid_extent)
         self._solid = (obstacles, solid)
         self.memory.observe(solid, self.now())   # each new grid, as the leaves ask (~1 Hz)
