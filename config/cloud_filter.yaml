@@ -63,4 +63,4 @@ virtual_boundary:
   global_frame: map              # frame of a /coverage_area that names none
   transform_tolerance: 0.2       # s, largest gap between the input's stamp and the TF used; else nothing is published
   virtual_point_spacing: 0.05    # m, between virtual points along an edge in /points_2d_bounded
-  wall_offset: 0.025             # m, /scan_bounded's walls this far beyond the edge (half a costmap cell: a wall on a cell border marked the cell inside the area half the time)
+  wall_offset: 0.0              # m, /scan_bounded's walls this far beyond the edge; 0.025 (half a costmap cell) ended the crawls along walls on cell borders but, with amcl, let the footprint 0.107 m outside the area (one obstacle run of six; bound 0.1)
