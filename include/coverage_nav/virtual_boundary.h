@@ -39,11 +39,11 @@ class VirtualBoundary {
  public:
   /// @param poly  a polygon that passed validatePolygon
   void setPolygon(const Polygon2& poly) { poly_ = poly; }
-  /// Bounded scans put the wall this far beyond the edge (m, >= 0). Half a costmap cell:
-  /// the obstacle layer marks the cell a wall point falls in, and a point right on an
-  /// edge that runs along cell borders fell in the cell inside the area, half the time, a
-  /// cell nearer than the keep-out layer's (cells whose centre is outside): the robot's
-  /// padded side touched it beside simple's walls and it crawled at 0.1 m/s for 5-27 s.
+  /// Bounded scans put the wall this far beyond the edge (m, >= 0; the node's default 0).
+  /// The obstacle layer marks the cell a wall point falls in, and a point right on an edge
+  /// that runs along cell borders falls in the cell inside the area half the time, a cell
+  /// nearer than the keep-out layer's: at 0.025 (half a cell) the robot's crawls along
+  /// simple's walls ended, but with amcl its footprint went 0.107 m outside once.
   void setWallOffset(double offset) { offset_ = offset > 0.0 ? offset : 0.0; }
   const Polygon2& polygon() const { return poly_; }
   bool hasPolygon() const { return poly_.size() >= 3; }

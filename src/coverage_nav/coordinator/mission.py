@@ -342,19 +342,23 @@ class MissionState:
         """bool grid: cells inside the area polygon two cells or more from its edge (lazy;
         nearer, the costmap marks the virtual walls' scan hits)."""
         if self._inner is None:
-            inside = rasterize_polygon(self.grid, self.goal.area).astype(np.uint8)
-            self._inner = cv2.erode(inside, np.ones((5, 5), np.uint8)).astype(bool)
+            self._inner = self._area_eroded(2)
         return self._inner
 
     def obstacle_area(self) -> np.ndarray:
         """bool grid: cells inside the area polygon ``edge_obstacle_band`` or more from its edge
         (lazy): where an unmapped obstacle is one for the planner and the pose checks."""
         if self._obstacle_area is None:
-            inside = rasterize_polygon(self.grid, self.goal.area).astype(np.uint8)
-            k = 2 * int(math.ceil(self.config.edge_obstacle_band / self.grid.resolution)) + 1
-            self._obstacle_area = cv2.erode(inside, np.ones((k, k), np.uint8)).astype(bool) if k > 1 \
-                else inside.astype(bool)
+            self._obstacle_area = self._area_eroded(int(math.ceil(self.config.edge_obstacle_band / self.grid.resolution)))
         return self._obstacle_area
+
+    def _area_eroded(self, cells: int) -> np.ndarray:
+        """bool grid: cells inside the area polygon at least ``cells`` cells (square
+        neighbourhood) from its edge."""
+        inside = rasterize_polygon(self.grid, self.goal.area).astype(np.uint8)
+        if cells <= 0:
+            return inside.astype(bool)
+        return cv2.erode(inside, np.ones((2 * cells + 1, 2 * cells + 1), np.uint8)).astype(bool)
 
     def solid_obstacles(self, obstacles):
         """The costmap's unmapped obstacles inside the area (``obstacle_area``) with compact
