@@ -51,6 +51,8 @@ mission:
   headland: true               # each sub-area first drives its piece of the area's outline, headland_offset inside it; the planner gets the rest
   headland_offset: 0.53        # m, from the area edge (as robot_radius; the 0.58 coverage disc still reaches the edge)
   headland_step: 1.0           # m, pose spacing along the headland
+  headland_map_obstacles: true # the headland also runs round the map's obstacles in the area (a fountain; walls the polygon runs over); false: the area's outline only
+  headland_obstacle_min_area: 0.25  # m^2, smaller map obstacles (speckles, chair legs) get no ring of their own
   early_plan: true             # a sub-area's first plan is asked for when its headland is planned and computed while the robot drives it (it stood ~4 s for it on simple); taken if the target, the unmapped obstacles and the start still hold
   obstacle_clearance: 0.46     # m, a pose the robot drives on is moved at least this far from obstacles (map and the costmap's unmapped ones) before it is sent; poses where it turns in place: turn_clearance; 0: off (move_base spent ~1 min of recoveries on each pose by an unmapped box)
   solid_extent: 3.0            # m, unmapped obstacles no wider than this are filled to their convex hull for the planner and the pose checks (the lidar sees a box's near faces only: its inside looked free and got poses)

@@ -81,3 +81,58 @@ def test_a_closed_ring_is_entered_ahead_of_the_robot_and_driven_round_back_to_th
     assert math.isclose(steps.sum(), 4 * 9.0, abs_tol=1e-6) and steps.min() > 0.1 - 1e-9
     poses = order_pieces([ring], start)
     assert np.allclose(poses[:, :2], path)
+
+
+# --- the map's obstacles: the rings follow the area's free part -----------------------
+def _grid_with(blocks, size=12.0, res=0.05):
+    """A free size x size m map (origin -1, -1: the square and 1 m round it) with the given
+    (x0, y0, x1, y1) blocks occupied."""
+    from coverage_nav.gridmap import GridMap
+    n = int(round(size / res))
+    data = np.zeros((n, n), np.int8)
+    xs = (np.arange(n) + 0.5) * res - 1.0
+    for x0, y0, x1, y1 in blocks:
+        data[np.ix_((xs > y0) & (xs < y1), (xs > x0) & (xs < x1))] = 100
+    return GridMap(data, res, (-1.0, -1.0, 0.0))
+
+
+def test_a_map_obstacle_inside_the_area_gets_a_clockwise_ring_at_the_offset_round_it():
+    from shapely.geometry import Point, box
+    from coverage_nav.coordinator.edges import map_free_space
+    grid = _grid_with([(4.0, 4.0, 6.0, 6.0)])             # a 2 m block in the middle
+    free = map_free_space(grid, SQUARE, 0.25)
+    assert math.isclose(free.area, 144.0 - 4.0, abs_tol=0.05)
+    outer, hole = headland_rings(SQUARE, 0.5, free)
+    assert math.isclose(_length(outer), 4 * 9.0, abs_tol=0.1)
+    block = box(4.0, 4.0, 6.0, 6.0)
+    d = np.array([block.distance(Point(*p)) for p in resample(hole, 0.1)])
+    # At the offset all round (round its corners too: arcs, no mitre's spike), a few cm of
+    # slack for the map's cells (edges.MAP_TOLERANCE).
+    assert d.min() >= 0.5 - 0.02 and d.max() <= 0.5 + 0.06, (d.min(), d.max())
+    x, y = hole[:, 0], hole[:, 1]
+    assert 0.5 * float(np.dot(x[:-1], y[1:]) - np.dot(y[:-1], x[1:])) < 0       # cw: the block on the right
+    # The old rings, from the polygon alone, knew nothing of it.
+    assert len(headland_rings(SQUARE, 0.5)) == 1
+
+
+def test_speckles_get_no_ring_and_walls_the_area_runs_over_are_followed():
+    from coverage_nav.coordinator.edges import map_free_space
+    grid = _grid_with([(3.0, 3.0, 3.1, 3.1), (7.0, 7.0, 7.3, 7.3), (8.0, -1.0, 11.0, 11.0)])
+    free = map_free_space(grid, SQUARE, 0.25)
+    rings = headland_rings(SQUARE, 0.5, free)
+    assert len(rings) == 1                                 # 0.01 and 0.09 m² specks: no ring each
+    ring = rings[0]
+    # The map's wall from x = 8 on is the edge there: the ring runs 0.5 m inside it, not in it.
+    assert 7.44 <= ring[:, 0].max() <= 7.5 and math.isclose(ring[:, 0].min(), 0.5, abs_tol=1e-6)
+    pieces = headland_pieces(SQUARE, SQUARE, 0.5, 1.0, free=free)
+    assert len(pieces) == 1 and np.hypot(*np.diff(pieces[0], axis=0).T).max() <= 1.0 + 1e-9
+
+
+def test_an_area_off_the_map_has_no_free_space():
+    from coverage_nav.coordinator.edges import map_free_space
+    grid = _grid_with([])
+    assert map_free_space(grid, [[20, 20], [25, 20], [25, 25], [20, 25]], 0.25).is_empty
+
+
+def _length(ring) -> float:
+    return float(np.hypot(*np.diff(np.asarray(ring), axis=0).T).sum())

@@ -8,8 +8,15 @@ outline that runs through it, ``offset`` inside the polygon and parallel to it (
 fits there, heading along the wall; it only needs turn room at the corners, which the
 coordinator's ``turn_room`` gives them), so the planner is left only the inside.
 
-    headland_rings(area, offset)              -> [(N, 2) closed rings], ccw
-    headland_pieces(area, tile, offset, step) -> [(N, 2) polylines], the rings within a tile
+    map_free_space(grid, area, min_area)      -> the map's free space over the area (shapely)
+    headland_rings(area, offset, free)        -> [(N, 2) closed rings], ccw (round obstacles: cw)
+    headland_pieces(area, tile, offset, step, free=free) -> [(N, 2) polylines], the rings within a tile
+
+The map's obstacles in the area (a fountain, a pillar, a building's walls where the polygon
+runs over them) get a headland too: the rings are those of the area's free part, so the
+robot drives round them at ``offset`` as along the virtual walls, and the planner's lanes,
+which end a turn's room short of them, leave no ring of gaps for the re-plans (circuit:
+the re-plans of the ring round its fountain took 6 of 15 sim min for 2 % of the area).
     order_pieces(pieces, start)               -> (N, 3) poses, nearest piece first
     open_ring(ring, start)                    -> (N, 2) the closed ring entered ahead of the robot
 """
@@ -38,15 +45,73 @@ def _lines(geom) -> list:
     return [g for g in getattr(geom, "geoms", []) if g.geom_type == "LineString" and g.length > 0]
 
 
-def headland_rings(area, offset: float) -> list:
+def map_free_space(grid, area, min_obstacle_area: float, margin: float = 1.0):
+    """The map's free cells over the ``area`` and ``margin`` m round it, as shapely
+    geometry: occupied, unknown and off-map cells are out, but obstacles smaller than
+    ``min_obstacle_area`` m² are left in (a SLAM map's speckles and chair legs: a ring
+    round each would cost more than it covers)."""
+    import cv2
+    from shapely.ops import unary_union
+    shape = _valid(area)
+    res, (x0, y0) = grid.resolution, grid.origin[:2]
+    lo = np.floor((np.array(shape.bounds[:2]) - margin - (x0, y0)) / res).astype(int)
+    hi = np.ceil((np.array(shape.bounds[2:]) + margin - (x0, y0)) / res).astype(int)
+    lo, hi = np.maximum(lo, 0), np.minimum(hi, (grid.width, grid.height))
+    if np.any(hi <= lo):
+        return Polygon()
+    free = grid.free_mask()[lo[1]:hi[1], lo[0]:hi[0]].astype(np.uint8)
+    # Two levels: free components' outlines, and the outlines of the obstacles in them.
+    contours, hierarchy = cv2.findContours(free, cv2.RETR_CCOMP, cv2.CHAIN_APPROX_SIMPLE)
+
+    def cells(c) -> Polygon:
+        # A contour runs through its cells' centres; half a cell out is their edges.
+        ij = c.reshape(-1, 2) + lo
+        return _valid(np.c_[x0 + (ij[:, 0] + 0.5) * res, y0 + (ij[:, 1] + 0.5) * res]) if len(ij) >= 3 else Polygon()
+
+    parts = []
+    for k, c in enumerate(contours):
+        if hierarchy[0][k][3] >= 0:
+            continue                                     # an obstacle's outline: below
+        part = cells(c).buffer(res / 2.0, join_style=2)
+        child = hierarchy[0][k][2]
+        while child >= 0:
+            hole = cells(contours[child]).buffer(-res / 2.0, join_style=2)
+            if hole.area >= min_obstacle_area:
+                part = part.difference(hole)
+            child = hierarchy[0][child][0]
+        parts.append(part)
+    return unary_union(parts) if parts else Polygon()
+
+
+def _valid(points) -> Polygon:
+    shape = Polygon(np.asarray(points, float).reshape(-1, 2))
+    return shape if shape.is_valid else shape.buffer(0)
+
+
+MIN_RING_AREA = 0.05    # m², eroded pieces smaller than this (a pocket the robot's centre barely reaches) get no ring
+MAP_TOLERANCE = 0.05    # m, the map's outlines are simplified this much (a circle's cell staircase:
+#   rings of +-20 degree zigzags) and the ring kept this much farther off them, less a few cm
+
+
+def headland_rings(area, offset: float, free=None) -> list:
     """The area's outline moved ``offset`` inward (mitred corners, so a square stays a
-    square), ccw, each as a closed (N, 2) ring; [] where the area is narrower than
-    2 x offset. A narrow waist may split the result into several rings."""
-    shape = Polygon(np.asarray(area, float).reshape(-1, 2))
-    if not shape.is_valid:
-        shape = shape.buffer(0)
-    inner = shape.buffer(-offset, join_style=2, mitre_limit=3.0)
-    return [np.asarray(orient(p).exterior.coords) for p in _polygons(inner) if p.area > 0]
+    square), and where the map's ``free`` space (``map_free_space``) is narrower, its
+    outline moved as far from the map's obstacles (round joins: round an obstacle's corner
+    the ring is an arc at ``offset``, not a mitre's spike): the outline ccw, a ring round an
+    obstacle inside the area cw (the obstacle on the right, as the wall is), each a closed
+    (N, 2) ring; [] where the area is narrower than 2 x offset. A narrow waist may split the
+    result into several rings."""
+    inner = _valid(area).buffer(-offset, join_style=2, mitre_limit=3.0)
+    if free is not None:
+        clear = free.simplify(MAP_TOLERANCE).buffer(-(offset + 0.6 * MAP_TOLERANCE), 4, join_style=1)
+        inner = inner.intersection(clear).simplify(0.01)
+    rings = []
+    for p in _polygons(inner):
+        if p.area <= (0.0 if free is None else MIN_RING_AREA):
+            continue
+        p = orient(p)
+        rings += [np.asarray(r.coords) for r in (p.exterior, *p.interiors)]
+    return rings
 
 
 def resample(line: np.ndarray, step: float) -> np.ndarray:
@@ -60,12 +125,13 @@ def resample(line: np.ndarray, step: float) -> np.ndarray:
     return np.vstack(out)
 
 
-def headland_pieces(area, tile, offset: float, step: float, min_length: float = 0.3) -> list:
-    """The headland rings cut to the ``tile`` polygon: polylines in the ring's (ccw)
+def headland_pieces(area, tile, offset: float, step: float, min_length: float = 0.3,
+                    free=None) -> list:
+    """The headland rings cut to the ``tile`` polygon: polylines in the ring's
     direction, resampled every ``step`` m; pieces shorter than ``min_length`` dropped."""
     tile_shape = Polygon(np.asarray(tile, float).reshape(-1, 2))
     pieces = []
-    for ring in headland_rings(area, offset):
+    for ring in headland_rings(area, offset, free):
         clipped = LineString(ring).intersection(tile_shape)
         for piece in _lines(_merge(clipped)):
             if piece.length >= min_length:

@@ -87,6 +87,10 @@ class MissionConfig:
     headland_offset: float = 0.53           # m, from the area edge (as robot_radius; the coverage
     #   disc, 0.58, still reaches the edge)
     headland_step: float = 1.0              # m, pose spacing along the headland
+    headland_map_obstacles: bool = True     # the headland runs round the map's obstacles in the area
+    #   too (a fountain, walls the polygon runs over: coordinator.edges.map_free_space); false: the
+    #   area's outline only (circuit: the re-plans of the ring round its fountain took 6 of 15 min)
+    headland_obstacle_min_area: float = 0.25  # m², smaller map obstacles get no ring of their own
     early_plan: bool = True                 # a sub-area's first plan is asked for when its headland
     #   is planned, computed while the robot drives it, taken if nothing changed meanwhile
     obstacle_clearance: float = 0.46        # m, a pose the robot drives on is moved at least this
@@ -215,6 +219,7 @@ class MissionState:
     headland_done: set = field(default_factory=set)   # sub-areas whose headland was planned
     early_request: object = None                  # planning.EarlyPlan: the first plan, asked for at the headland
     _free_distance: np.ndarray | None = None      # m, map cell -> nearest non-free cell (lazy)
+    _headland_free: object = None                 # shapely geometry: the area's free part (lazy)
     blocked: np.ndarray | None = None             # bool, cells blocked when last looked at
     #   (map and costmap obstacles, coordinator.clearance); runs end before a blocked pose
     _inner: np.ndarray | None = None              # bool, inner_area() (lazy)
@@ -535,6 +540,17 @@ class MissionState:
         moved = keep_turn_room(poses, corner_flags(poses, self.config.corner_angle),
                                self.goal.area, self.config.turn_clearance, self.config.corner_turn_clearance)
         return rejoin_lanes(poses, moved, self.config.rejoin_distance, self.config.rejoin_angle)
+
+    def headland_free(self):
+        """The map's free space over the area, whose outline the headland rings follow too
+        (``edges.map_free_space``); None: the area's outline (headland_map_obstacles off)."""
+        c = self.config
+        if not c.headland_map_obstacles:
+            return None
+        if self._headland_free is None:
+            from coverage_nav.coordinator.edges import map_free_space
+            self._headland_free = map_free_space(self.grid, self.goal.area, c.headland_obstacle_min_area)
+        return self._headland_free
 
     def clear_of_map_obstacles(self, xy, distance: float) -> np.ndarray:
         """Bool per point: at least ``distance`` m from every occupied or unknown map cell

@@ -92,7 +92,7 @@ class PlanHeadland(MissionBehaviour):
         m.headland_done.add(m.subarea_index)
         pose = self.world.robot_pose() or (0.0, 0.0, 0.0)
         pieces = edges.headland_pieces(m.goal.area, m.subareas[m.subarea_index].polygon,
-                                       c.headland_offset, c.headland_step)
+                                       c.headland_offset, c.headland_step, free=m.headland_free())
         poses = edges.order_pieces(pieces, pose)
         poses = poses[m.clear_of_map_obstacles(poses[:, :2], c.headland_offset - 0.05)] if len(poses) else poses
         if len(poses) == 0:
