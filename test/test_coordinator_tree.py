@@ -319,3 +319,27 @@ def test_a_plan_starting_where_the_robot_stands_is_not_driven_to_that_start():
     assert run(root, world, clock) == Status.SUCCESS
     assert len(mission.plans[0]["poses"]) == 2
     assert world.sent and all(math.hypot(g[0] - 0.5, g[1] - 0.5) > 0.3 for g in world.sent), world.sent
+
+
+def test_a_lane_whose_two_ends_are_covered_is_still_driven():
+    # A headland (or a ring round an obstacle) covered both ends of every lane: each end
+    # pose adds nothing, but the lane between them does. Skipped, the ends had left the
+    # middles to the re-plans (circuit: 85 % after the first plan, 95 % before).
+    ys = [0.6, 1.5, 2.4, 3.3]
+    ends = np.array([p for k, y in enumerate(ys)
+                     for p in ([(0.6, y, 0.0), (3.4, y, 0.0)] if k % 2 == 0 else [(3.4, y, math.pi), (0.6, y, math.pi)])])
+    root, mission, world, planner, clock = make(subarea_size=10.0, max_replans=0,
+                                                planner_answer=lambda target, n: PlanAnswer(True, ends, "lanes"))
+    for x in (0.6, 3.4):                                  # both ends' strips covered beforehand
+        world.coverage.break_trajectory()
+        for y in np.arange(-0.5, 4.5, 0.1):
+            world.coverage.add_pose(x, y, 0.0)
+    world.coverage.break_trajectory()
+    world.pose = [0.6, 0.6, 0.0]
+    assert run(root, world, clock) == Status.SUCCESS
+    assert mission.replans == 0
+    grid = world.grid
+    xs, ys_ = grid.cell_to_world(*np.meshgrid(np.arange(grid.width), np.arange(grid.height)))
+    middle = (xs > 1.5) & (xs < 2.5) & (ys_ > 0.2) & (ys_ < 3.8)
+    assert world.coverage.covered[middle].mean() > 0.97
+    assert mission.poses_reached >= 6

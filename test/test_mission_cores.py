@@ -121,6 +121,22 @@ def test_pose_new_cells_counts_what_a_disc_adds():
     assert gaps.pose_new_cells(todo.shape, 0.05, (0, 0), (50.0, 50.0), 0.5, todo) == (0, 0)
 
 
+def test_sweep_new_cells_counts_the_band_along_a_segment():
+    todo = _blank(100)
+    todo[:, 50:] = True               # right half still to cover
+    # A 3 m segment along y = 2.5 from x = 1 to 4, radius 0.5: a 3 x 1 m band and two half discs.
+    new, total = gaps.sweep_new_cells(todo.shape, 0.05, (0.0, 0.0), (1.0, 2.5), (4.0, 2.5), 0.5, todo)
+    band = (3.0 * 1.0 + math.pi * 0.25) / 0.0025
+    assert abs(total - band) < 30
+    assert abs(new - (1.5 * 1.0 + math.pi * 0.25 / 2) / 0.0025) < 30     # x from 2.5 on
+    # Between its end discs: the 3 x 1 m band less a half disc at each end; to cover, x from 2.5 on.
+    new, total = gaps.sweep_new_cells(todo.shape, 0.05, (0.0, 0.0), (1.0, 2.5), (4.0, 2.5), 0.5, todo, end_radius=0.5)
+    assert abs(total - (3.0 - math.pi / 4) / 0.0025) < 30 and abs(new - (1.5 - math.pi / 8) / 0.0025) < 30
+    # A segment of no length is the disc.
+    assert gaps.sweep_new_cells(todo.shape, 0.05, (0, 0), (2.5, 2.5), (2.5, 2.5), 0.5, todo) == \
+        gaps.pose_new_cells(todo.shape, 0.05, (0, 0), (2.5, 2.5), 0.5, todo)
+
+
 def test_corner_flags_mark_turns_and_ends_only():
     lane = [(x, 0.0, 0.0) for x in np.arange(0, 3.01, 0.5)] + [(3.0, 1.0, math.pi / 2),
                                                               (2.5, 1.0, math.pi), (2.0, 1.0, math.pi)]

@@ -58,7 +58,7 @@ def test_the_early_plan_can_be_turned_off():
 
 def test_covered_poses_in_a_row_are_skipped_in_one_tick():
     root, mission, world, planner, clock = make(subarea_size=0.0)
-    poses = np.array([[0.5 + 0.4 * k, 1.0, 0.0] for k in range(6)] + [[3.0, 3.0, 0.0]])
+    poses = np.array([[0.5 + 0.4 * k, 1.0, 0.0] for k in range(6)] + [[3.3, 1.0, 0.0]])
     for x, y, _ in poses[:6]:
         world.coverage.add_pose(x, y, 0.0)
     _ticks_until(root, world, clock, lambda: bool(mission.plans))   # goal checked, area split

@@ -94,10 +94,13 @@ class AllPosesDone(MissionBehaviour):
 
 class PoseCovered(MissionBehaviour):
     """SUCCESS (the pose is skipped) when it would add less than ``skip_new_fraction`` of
-    its coverage disc to what is still to cover; ``transit_new_fraction`` when it is
-    farther than ``transit_distance`` from the robot (the drive there covers nothing: a
-    planner's gap poses along an edge the headland nearly covered, joined by diagonals
-    across the area, cost long transits for slivers; a re-plan takes what is left)."""
+    its coverage disc to what is still to cover, and so would the plan's way to it and on
+    from it (a lane whose two ends a headland covered is still driven: circuit's lanes
+    that end at the ring round its fountain were skipped, their middles left for the
+    re-plans); ``transit_new_fraction`` when it is farther than ``transit_distance`` from
+    the robot (the drive there covers nothing: a planner's gap poses along an edge the
+    headland nearly covered, joined by diagonals across the area, cost long transits for
+    slivers; a re-plan takes what is left)."""
 
     def update(self) -> Status:
         m = self.mission
@@ -127,7 +130,22 @@ class PoseCovered(MissionBehaviour):
             robot = self.world.robot_pose()
             if robot is not None and math.hypot(pose[0] - robot[0], pose[1] - robot[1]) > c.transit_distance:
                 fraction = c.transit_new_fraction
-        return bool(total) and new < fraction * total
+        if not total or new >= fraction * total:
+            return False
+        # The plan's segments to and from the pose (to the first: from the robot), between
+        # their ends' discs, as many cells as the disc's share; their band two cells narrower
+        # than the sweep (its edge cells, rasterised otherwise, stay uncovered where a lane
+        # was driven). A pose before an uncovered one is skipped; one before a lane is not.
+        before = m.poses[index - 1] if index > 0 else self.world.robot_pose()
+        after = m.poses[index + 1] if index + 1 < len(m.poses) else None
+        band = c.coverage_radius - 2.0 * m.grid.resolution
+        for a, b in ((before, pose), (pose, after)):
+            if a is not None and b is not None:
+                seg, _ = gaps.sweep_new_cells(todo.shape, m.grid.resolution, m.grid.origin, a, b, band, todo,
+                                              end_radius=c.coverage_radius)
+                if seg >= fraction * total:
+                    return False
+        return True
 
     ARC_KEEP_AHEAD = 2.0    # m, a covered lane end this near ahead is driven for its arc
 

@@ -72,14 +72,14 @@ def map_free_space(grid, area, min_obstacle_area: float, margin: float = 1.0):
     for k, c in enumerate(contours):
         if hierarchy[0][k][3] >= 0:
             continue                                     # an obstacle's outline: below
-        part = cells(c).buffer(res / 2.0, join_style=2)
-        child = hierarchy[0][k][2]
+        holes, child = [], hierarchy[0][k][2]
         while child >= 0:
             hole = cells(contours[child]).buffer(-res / 2.0, join_style=2)
             if hole.area >= min_obstacle_area:
-                part = part.difference(hole)
+                holes.append(hole)
             child = hierarchy[0][child][0]
-        parts.append(part)
+        part = cells(c).buffer(res / 2.0, join_style=2)
+        parts.append(part.difference(unary_union(holes)) if holes else part)
     return unary_union(parts) if parts else Polygon()
 
 

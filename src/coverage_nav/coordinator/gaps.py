@@ -65,16 +65,31 @@ def pose_new_cells(grid_shape, resolution: float, origin, pose, radius: float,
                    todo: np.ndarray) -> tuple:
     """(cells of ``todo`` under the disc of ``radius`` at ``pose``, cells of the disc
     inside the grid): how much a pose would still add."""
+    return sweep_new_cells(grid_shape, resolution, origin, pose, pose, radius, todo)
+
+
+def sweep_new_cells(grid_shape, resolution: float, origin, a, b, radius: float,
+                    todo: np.ndarray, end_radius: float = 0.0) -> tuple:
+    """(cells of ``todo`` within ``radius`` of the segment from ``a`` to ``b``, cells of that
+    band inside the grid): how much the drive from a to b would still add; less the discs
+    of ``end_radius`` round its ends: what the way between two poses adds."""
     h, w = grid_shape
-    cx = (pose[0] - origin[0]) / resolution - 0.5
-    cy = (pose[1] - origin[1]) / resolution - 0.5
     r = radius / resolution
-    x0, x1 = max(0, int(np.floor(cx - r))), min(w, int(np.ceil(cx + r)) + 1)
-    y0, y1 = max(0, int(np.floor(cy - r))), min(h, int(np.ceil(cy + r)) + 1)
+    pa = np.array([(a[0] - origin[0]) / resolution - 0.5, (a[1] - origin[1]) / resolution - 0.5])
+    pb = np.array([(b[0] - origin[0]) / resolution - 0.5, (b[1] - origin[1]) / resolution - 0.5])
+    lo, hi = np.minimum(pa, pb) - r, np.maximum(pa, pb) + r
+    x0, x1 = max(0, int(np.floor(lo[0]))), min(w, int(np.ceil(hi[0])) + 1)
+    y0, y1 = max(0, int(np.floor(lo[1]))), min(h, int(np.ceil(hi[1])) + 1)
     if x0 >= x1 or y0 >= y1:
         return 0, 0
     yy, xx = np.mgrid[y0:y1, x0:x1]
-    inside = (xx - cx) ** 2 + (yy - cy) ** 2 <= r * r
+    d = pb - pa
+    t = np.clip(((xx - pa[0]) * d[0] + (yy - pa[1]) * d[1]) / max(float(d @ d), 1e-12), 0.0, 1.0)
+    inside = (xx - pa[0] - t * d[0]) ** 2 + (yy - pa[1] - t * d[1]) ** 2 <= r * r
+    re = end_radius / resolution
+    if re > 0:
+        for p in (pa, pb):
+            inside &= (xx - p[0]) ** 2 + (yy - p[1]) ** 2 > re * re
     return int((todo[y0:y1, x0:x1] & inside).sum()), int(inside.sum())
 
 
