@@ -235,3 +235,23 @@ def test_a_box_the_costmap_forgot_stays_in_the_planners_obstacles_and_a_walker_d
     assert not mission.solid_obstacles(forgotten).any()       # the pose checks see what is there
     clock.t = 80.0                             # 60 s after it was last seen
     assert not mission.planning_obstacles(np.zeros_like(BOX).copy()).any()
+
+
+def test_a_corner_pose_by_a_map_block_at_the_wall_is_moved_along_the_wall_not_refused():
+    # circuit's block in the area's corner: the corner pose 0.66 m off the wall and 0.62 m
+    # off the block's side; the block's nearest cell centre 1.5 cm higher, the move off it
+    # went 1 mm nearer the wall and cleared_pose refused it (stood 10 s, three times).
+    from coverage_nav.coordinator import behaviours as b
+    from coverage_nav.coordinator.mission import check_goal
+    _, mission, *_ = make(subarea_size=0.0, turn_clearance=0.66)
+    grid = mission.grid
+    xs, ys = grid.cell_to_world(*np.meshgrid(np.arange(grid.width), np.arange(grid.height)))
+    grid.data[(xs > 3.5) & (ys < 0.675 + 0.03)] = 100        # the block, 0.5 m into the area's corner
+    mission.area_mask = check_goal(mission.goal, grid, mission.config)
+    mission.split()
+    mission.set_plan(np.array([[2.0, 0.66, 0.0], [2.88, 0.66, 0.0], [2.88, 2.0, math.pi / 2]]))
+    mission.note_blocked(mission.blocked_cells(None))
+    assert mission.corners[1] and mission.clearance_needed(1) == 0.66
+    moved = b.cleared_pose(mission, 1)
+    assert moved is not None
+    assert moved[0] <= 3.5 - 0.66 and abs(moved[1] - 0.66) < 0.03

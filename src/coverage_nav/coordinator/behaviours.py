@@ -173,8 +173,10 @@ def cleared_pose(m: MissionState, index: int, pose=None):
     need = m.clearance_needed(index)
     moved = clearance.clear_pose(pose, m.blocked, m.grid, need, c.clear_shift)
     if moved is not None and not np.allclose(moved[:2], pose[:2]):
+        # Half a cell of slack: a move straight off an obstacle's cell a few mm towards the
+        # wall is no move into it (circuit: a corner by a block, 1 mm nearer, stood 10 s x 3).
         edge_now, _ = m.edge_distance(moved[:2])
-        if edge_now < min(need, m.edge_distance(pose[:2])[0]) - 1e-6:
+        if edge_now < min(need, m.edge_distance(pose[:2])[0]) - 0.5 * m.grid.resolution:
             return None
     return moved
 
