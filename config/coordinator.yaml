@@ -54,6 +54,7 @@ mission:
   headland_map_obstacles: true # the headland also runs round the map's obstacles in the area (a fountain; walls the polygon runs over); false: the area's outline only
   headland_obstacle_min_area: 0.25  # m^2, smaller map obstacles (speckles, chair legs) get no ring of their own
   early_plan: true             # a sub-area's first plan is asked for when its headland is planned and computed while the robot drives it (it stood ~4 s for it on simple); taken if the target, the unmapped obstacles and the start still hold
+  early_plan_tolerance_cells: 50  # cells, the target and the unmapped obstacles may differ by this many (a speck of a wall the localizer's error made) and the early plan is still taken
   obstacle_clearance: 0.46     # m, a pose the robot drives on is moved at least this far from obstacles (map and the costmap's unmapped ones) before it is sent; poses where it turns in place: turn_clearance; 0: off (move_base spent ~1 min of recoveries on each pose by an unmapped box)
   solid_extent: 3.0            # m, unmapped obstacles no wider than this are filled to their convex hull for the planner and the pose checks (the lidar sees a box's near faces only: its inside looked free and got poses)
   edge_obstacle_band: 0.2      # m, unmapped cells this near the area's edge (or outside) are the virtual walls' scan hits, not obstacles, for the planner and the pose checks (at 0.1 m a corner pose 0.74 m off both edges still read blocked in a CI run: hits 0.1-0.15 m in); arcs and Unstick keep 2 cells

@@ -72,3 +72,15 @@ def test_covered_poses_in_a_row_are_skipped_in_one_tick():
     mission.pose_index = 6
     leaf.tick_once()
     assert leaf.status == Status.FAILURE and mission.pose_index == 6        # uncovered: driven
+
+
+def test_a_speck_seen_on_the_headland_keeps_the_first_plan():
+    # A few cells (a wall's speck the localizer's error made) differ: no second request.
+    root, mission, world, planner, clock = _headland_mission()
+    _ticks_until(root, world, clock, lambda: bool(mission.plans))
+    grid = free_grid()
+    xs, ys = grid.cell_to_world(*np.meshgrid(np.arange(grid.width), np.arange(grid.height)))
+    world.unmapped = (np.abs(xs - 2.0) < 0.1) & (np.abs(ys - 2.0) < 0.1)   # 4 x 4 cells
+    assert 0 < world.unmapped.sum() <= mission.config.early_plan_tolerance_cells
+    assert run(root, world, clock) == Status.SUCCESS, mission.events
+    assert any("(asked for at the headland)" in t for _, t in mission.events), mission.events

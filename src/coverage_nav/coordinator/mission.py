@@ -93,6 +93,8 @@ class MissionConfig:
     headland_obstacle_min_area: float = 0.25  # m², smaller map obstacles get no ring of their own
     early_plan: bool = True                 # a sub-area's first plan is asked for when its headland
     #   is planned, computed while the robot drives it, taken if nothing changed meanwhile
+    early_plan_tolerance_cells: int = 50    # cells, target and unmapped obstacles may differ by this
+    #   many and the early plan is still taken (circuit with amcl: dropped in every run, 6 s stood)
     obstacle_clearance: float = 0.46        # m, a pose the robot drives on is moved at least this
     #   far from obstacles (map and costmap: coordinator.clearance) before it is sent; a pose where
     #   it turns in place, turn_clearance; 0: off (move_base then spends a minute on each)

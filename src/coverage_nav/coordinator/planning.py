@@ -138,17 +138,29 @@ class EarlyPlan:
 
     def changed(self, m, target, solid, pose) -> str:
         """What changed since it was asked for ("" when nothing did: it is taken)."""
-        same_solid = (self.solid is None and solid is None) or (
-            self.solid is not None and solid is not None and np.array_equal(self.solid, solid))
         if self.subarea != m.subarea_index or m.replans_here != 0:
             return "another plan's turn"
-        if not same_solid:
-            return "the unmapped obstacles changed"
-        if target is None or not np.array_equal(self.target, target):
-            return "the target changed"
+        # A few cells either way (a speck the localizer's error made of a wall) do not make
+        # another plan: the poses are checked against the obstacles as they are driven.
+        tolerance = m.config.early_plan_tolerance_cells
+        moved = _cells_differing(self.solid, solid)
+        if moved > tolerance:
+            return f"the unmapped obstacles changed ({moved} cells)"
+        moved = -1 if target is None else _cells_differing(self.target, target)
+        if moved < 0 or moved > tolerance:
+            return f"the target changed ({moved} cells)"
         if math.hypot(pose[0] - self.start[0], pose[1] - self.start[1]) > self.START_TOLERANCE:
             return "the robot is not where the headland ends"
         return ""
+
+
+def _cells_differing(a, b) -> int:
+    """Cells set in one of two masks (None: none set) and not in the other."""
+    if a is None and b is None:
+        return 0
+    if a is None or b is None:
+        return int((a if b is None else b).sum())
+    return int(np.count_nonzero(a != b)) if a.shape == b.shape else int(max(a.size, b.size))
 
 
 START_ECHO = 0.3    # m, a plan's first pose this near the robot's pose at the request is its start
