@@ -255,3 +255,21 @@ def test_a_corner_pose_by_a_map_block_at_the_wall_is_moved_along_the_wall_not_re
     moved = b.cleared_pose(mission, 1)
     assert moved is not None
     assert moved[0] <= 3.5 - 0.66 and abs(moved[1] - 0.66) < 0.03
+
+
+def test_turn_room_moves_a_corner_by_a_map_block_off_it_and_adds_the_approach():
+    # The headland round a block in the area's corner turns 0.5 m from the block's side:
+    # the corner pose goes corner_turn_clearance off it (it stood 30 s there in circuit).
+    from coverage_nav.coordinator.mission import check_goal
+    _, mission, *_ = make(subarea_size=0.0, turn_clearance=0.66, corner_turn_clearance=0.74)
+    grid = mission.grid
+    xs, ys = grid.cell_to_world(*np.meshgrid(np.arange(grid.width), np.arange(grid.height)))
+    grid.data[(xs > 3.5) & (ys < 1.0)] = 100
+    mission.area_mask = check_goal(mission.goal, grid, mission.config)
+    poses = np.array([[0.66, 0.53, 0.0], [2.97, 0.53, 0.0], [2.97, 1.53, math.pi / 2], [3.47, 1.53, 0.0]])
+    out = mission.turn_room(poses)
+    corner = out[np.argmin(np.hypot(out[:, 0] - 2.97, out[:, 1] - 0.66))]
+    assert corner[0] <= 3.5 - 0.74 + 0.03, out                 # off the block's side
+    assert corner[1] >= 0.66 - 0.03, out                       # still off the area's edge
+    # The lane before it rejoined where it was planned: a pose back on y = 0.53.
+    assert any(abs(p[1] - 0.53) < 1e-6 and 1.0 < p[0] < 2.5 for p in out), out

@@ -12,8 +12,8 @@ import yaml
 
 from coverage_nav.config_fields import dataclass_from_dict
 from coverage_nav.coordinator.arcs import plan_u_turns
-from coverage_nav.coordinator.clearance import (StaticMemory, blocked_cells, is_clear, nearest_blocked,
-                                                 solid_obstacles)
+from coverage_nav.coordinator.clearance import (StaticMemory, blocked_cells, clear_pose, is_clear,
+                                                 nearest_blocked, solid_obstacles)
 from coverage_nav.coordinator.subareas import split_area
 from coverage_nav.coordinator.turn_room import corner_flags, heading_to_next, keep_turn_room, rejoin_lanes, simplify
 from coverage_nav.geometry import PolygonError, rasterize_polygon, validate_polygon
@@ -539,9 +539,33 @@ class MissionState:
         if self.config.turn_clearance <= 0 or len(poses) == 0:
             return poses
         poses = heading_to_next(simplify(poses, self.config.jog_tolerance))
-        moved = keep_turn_room(poses, corner_flags(poses, self.config.corner_angle),
-                               self.goal.area, self.config.turn_clearance, self.config.corner_turn_clearance)
+        corners = corner_flags(poses, self.config.corner_angle)
+        moved = keep_turn_room(poses, corners, self.goal.area, self.config.turn_clearance,
+                               self.config.corner_turn_clearance)
+        moved = self._map_turn_room(moved, corners)
         return rejoin_lanes(poses, moved, self.config.rejoin_distance, self.config.rejoin_angle)
+
+    def _map_turn_room(self, poses, corners) -> np.ndarray:
+        """Corner poses moved ``corner_turn_clearance`` off the map's obstacles too (a wall
+        the area runs over, a block in its corner: the headland round them turns there),
+        where that takes at most ``clear_shift`` and keeps them as far inside the area
+        (``keep_turn_room`` moved them off the area's edges). At 0.56 m from circuit's block
+        and 0.53 m from the edge the robot stood 30 s at such a corner."""
+        c = self.config
+        need = max(c.corner_turn_clearance, c.turn_clearance)
+        out = np.asarray(poses, float).copy()
+        if self.grid is None or len(out) == 0:
+            return out
+        tight = np.nonzero(np.asarray(corners, bool) & ~self.clear_of_map_obstacles(out[:, :2], need))[0]
+        walls = ~self.grid.free_mask() if len(tight) else None
+        for i in tight:
+            moved = clear_pose(out[i], walls, self.grid, need, c.clear_shift)
+            if moved is None:
+                continue
+            before, after = self.edge_distance(out[i, :2])[0], self.edge_distance(moved[:2])[0]
+            if after >= min(before, c.turn_clearance) - 0.5 * self.grid.resolution:
+                out[i] = moved
+        return out
 
     def headland_free(self):
         """The map's free space over the area, whose outline the headland rings follow too
