@@ -218,6 +218,21 @@ def test_the_virtual_walls_cells_at_the_area_edge_are_not_obstacles_for_the_miss
     assert mission.solid_obstacles(None) is None
 
 
+def test_cells_beside_a_map_obstacle_are_that_obstacle_seen_off_not_a_new_one():
+    # With amcl the costmap marks a mapped fountain's outline a few cm off the map's: 680
+    # such cells dropped every early plan on circuit. An unmapped box beside it still counts.
+    root, mission, world, planner, clock = make()
+    grid = mission.grid
+    xs, ys = grid.cell_to_world(*np.meshgrid(np.arange(grid.width), np.arange(grid.height)))
+    grid.data[np.hypot(xs - 2.0, ys - 3.0) < 0.4] = 100        # a mapped pillar
+    root.tick_once()
+    ring = (np.hypot(xs - 2.0, ys - 3.0) >= 0.4) & (np.hypot(xs - 2.0, ys - 3.0) < 0.5)
+    box = patch(2.0, 1.5, half=0.3)
+    solid = mission.solid_obstacles(ring | box)
+    assert not solid[ring].any()
+    assert solid[box].all()
+
+
 def test_a_box_the_costmap_forgot_stays_in_the_planners_obstacles_and_a_walker_does_not():
     # move_base's costmap reset forgets obstacles beyond its reset distance: a re-plan put
     # 14 poses inside obstacle's box. Static cells (seen 10 s in a row) are remembered.

@@ -84,3 +84,16 @@ def test_a_speck_seen_on_the_headland_keeps_the_first_plan():
     assert 0 < world.unmapped.sum() <= mission.config.early_plan_tolerance_cells
     assert run(root, world, clock) == Status.SUCCESS, mission.events
     assert any("(asked for at the headland)" in t for _, t in mission.events), mission.events
+
+
+def test_a_speck_gone_since_the_request_sends_the_first_plan_again():
+    # Seen when the plan was asked for, gone when it is taken: the plan went round nothing.
+    root, mission, world, planner, clock = _headland_mission()
+    grid = free_grid()
+    xs, ys = grid.cell_to_world(*np.meshgrid(np.arange(grid.width), np.arange(grid.height)))
+    world.unmapped = (np.abs(xs - 2.0) < 0.1) & (np.abs(ys - 2.0) < 0.1)
+    _ticks_until(root, world, clock, lambda: bool(mission.plans))
+    world.unmapped = None
+    assert run(root, world, clock) == Status.SUCCESS, mission.events
+    assert any("dropped: the unmapped obstacles changed (0 cells new, 16 gone)" in t for _, t in mission.events), \
+        mission.events

@@ -93,8 +93,8 @@ class MissionConfig:
     headland_obstacle_min_area: float = 0.25  # m², smaller map obstacles get no ring of their own
     early_plan: bool = True                 # a sub-area's first plan is asked for when its headland
     #   is planned, computed while the robot drives it, taken if nothing changed meanwhile
-    early_plan_tolerance_cells: int = 50    # cells, target and unmapped obstacles may differ by this
-    #   many and the early plan is still taken (circuit with amcl: dropped in every run, 6 s stood)
+    early_plan_tolerance_cells: int = 50    # cells, this many new unmapped obstacle cells (none gone)
+    #   and the early plan is still taken (circuit with amcl: dropped in every run, 6 s stood)
     obstacle_clearance: float = 0.46        # m, a pose the robot drives on is moved at least this
     #   far from obstacles (map and costmap: coordinator.clearance) before it is sent; a pose where
     #   it turns in place, turn_clearance; 0: off (move_base then spends a minute on each)
@@ -102,7 +102,8 @@ class MissionConfig:
     #   their convex hull (the lidar sees a box's near faces only; its inside looked free)
     edge_obstacle_band: float = 0.2         # m, unmapped cells this near the area's edge (or outside) are the
     #   virtual walls' scan hits for the planner and the pose checks (at 0.1 m a corner pose 0.74 m off
-    #   both edges still read blocked: hits 0.1-0.15 m in)
+    #   both edges still read blocked: hits 0.1-0.15 m in); this near a map obstacle, that obstacle
+    #   seen a few cm off (the localizer's error)
     static_obstacle_dwell: float = 10.0     # s (sim), an unmapped obstacle cell seen this long in a row is static ...
     static_obstacle_memory: float = 600.0   # s (sim), ... and stays in targets' and plans' obstacles this long after
     #   it was last seen (the costmap's reset forgets it); 0: off
@@ -354,9 +355,14 @@ class MissionState:
 
     def obstacle_area(self) -> np.ndarray:
         """bool grid: cells inside the area polygon ``edge_obstacle_band`` or more from its edge
-        (lazy): where an unmapped obstacle is one for the planner and the pose checks."""
+        and from the map's obstacles (lazy): where an unmapped obstacle is one for the planner
+        and the pose checks. Nearer a map obstacle it is that obstacle seen a few cm off (the
+        localizer's error: 680 cells round circuit's fountain dropped every early plan)."""
         if self._obstacle_area is None:
-            self._obstacle_area = self._area_eroded(int(math.ceil(self.config.edge_obstacle_band / self.grid.resolution)))
+            band = self.config.edge_obstacle_band
+            self._obstacle_area = self._area_eroded(int(math.ceil(band / self.grid.resolution)))
+            if band > 0:
+                self._obstacle_area &= self._map_distance() >= band
         return self._obstacle_area
 
     def _area_eroded(self, cells: int) -> np.ndarray:
@@ -581,17 +587,20 @@ class MissionState:
     def clear_of_map_obstacles(self, xy, distance: float) -> np.ndarray:
         """Bool per point: at least ``distance`` m from every occupied or unknown map cell
         (and on the map)."""
-        from scipy import ndimage
-        if self._free_distance is None:
-            free = self.grid.free_mask()
-            self._free_distance = ndimage.distance_transform_edt(free) * self.grid.resolution
         xy = np.asarray(xy, float).reshape(-1, 2)
         ix, iy = self.grid.world_to_cell(xy[:, 0], xy[:, 1])
-        h, w = self._free_distance.shape
+        h, w = self._map_distance().shape
         inside = (ix >= 0) & (iy >= 0) & (ix < w) & (iy < h)
         ok = np.zeros(len(xy), bool)
-        ok[inside] = self._free_distance[iy[inside], ix[inside]] >= distance
+        ok[inside] = self._map_distance()[iy[inside], ix[inside]] >= distance
         return ok
+
+    def _map_distance(self) -> np.ndarray:
+        """m, map cell -> its centre's distance to the nearest occupied or unknown cell's (lazy)."""
+        from scipy import ndimage
+        if self._free_distance is None:
+            self._free_distance = ndimage.distance_transform_edt(self.grid.free_mask()) * self.grid.resolution
+        return self._free_distance
 
     def execution_time(self) -> float:
         return 0.0 if self.started_at is None else self.now() - self.started_at

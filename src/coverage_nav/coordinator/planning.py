@@ -140,27 +140,30 @@ class EarlyPlan:
         """What changed since it was asked for ("" when nothing did: it is taken)."""
         if self.subarea != m.subarea_index or m.replans_here != 0:
             return "another plan's turn"
-        # A few cells either way (a speck the localizer's error made of a wall) do not make
-        # another plan: the poses are checked against the obstacles as they are driven.
+        # A few new obstacle cells (a speck the localizer's error made of a wall) do not make
+        # another plan: the poses are checked against the obstacles as they are driven. Any
+        # gone do (the plan went round a speck seen at the start: simple, two detours).
         tolerance = m.config.early_plan_tolerance_cells
-        moved = _cells_differing(self.solid, solid)
-        if moved > tolerance:
-            return f"the unmapped obstacles changed ({moved} cells)"
-        moved = -1 if target is None else _cells_differing(self.target, target)
-        if moved < 0 or moved > tolerance:
-            return f"the target changed ({moved} cells)"
+        new, gone = _cells_only_in(solid, self.solid), _cells_only_in(self.solid, solid)
+        if gone or new > tolerance:
+            return f"the unmapped obstacles changed ({new} cells new, {gone} gone)"
+        if target is None:
+            return "no target"
+        new, gone = _cells_only_in(target, self.target), _cells_only_in(self.target, target)
+        if new or gone > tolerance:
+            return f"the target changed ({new} cells new, {gone} gone)"
         if math.hypot(pose[0] - self.start[0], pose[1] - self.start[1]) > self.START_TOLERANCE:
             return "the robot is not where the headland ends"
         return ""
 
 
-def _cells_differing(a, b) -> int:
-    """Cells set in one of two masks (None: none set) and not in the other."""
-    if a is None and b is None:
+def _cells_only_in(a, b) -> int:
+    """Cells set in mask ``a`` and not in ``b`` (None: none set)."""
+    if a is None:
         return 0
-    if a is None or b is None:
-        return int((a if b is None else b).sum())
-    return int(np.count_nonzero(a != b)) if a.shape == b.shape else int(max(a.size, b.size))
+    if b is None:
+        return int(np.count_nonzero(a))
+    return int(np.count_nonzero(a & ~b)) if a.shape == b.shape else int(a.size)
 
 
 START_ECHO = 0.3    # m, a plan's first pose this near the robot's pose at the request is its start
