@@ -24,8 +24,8 @@ from std_srvs.srv import Trigger
 
 from coverage_nav.coordinator.give_way import GiveWayConfig
 from coverage_nav.coordinator.localization import LocalizationWatch, LocalizationWatchConfig
-from coverage_nav.coordinator.mission import (MissionConfig, MissionError, MissionGoal,
-                                               MissionState, check_goal)
+from coverage_nav.coordinator.config import MissionConfig
+from coverage_nav.coordinator.mission import MissionError, MissionGoal, MissionState, check_goal
 from coverage_nav.coordinator.report import (boundary_violation, physical_limit_min,
                                              swept_coverage, write_report)
 from coverage_nav.coordinator.tree import create_root
