@@ -63,4 +63,4 @@ virtual_boundary:
   global_frame: map              # frame of a /coverage_area that names none
   transform_tolerance: 0.2       # s, largest gap between the input's stamp and the TF used; else nothing is published
   virtual_point_spacing: 0.05    # m, between virtual points along an edge in /points_2d_bounded
-  wall_offset: 0.0              # m, /scan_bounded's walls this far beyond the edge; 0.025 (half a costmap cell) ended the crawls along walls on cell borders but, with amcl, let the footprint 0.107 m outside the area (one obstacle run of six; bound 0.1)
+  wall_offset: 0.025            # m, /scan_bounded's walls this far beyond the edge (half a costmap cell: the local costmap is in odom, where the area's edge falls anywhere in a cell, and the cell holding it is marked, up to 5 cm inside the area). At 0.0 the robot stalled beside the walls 12 times in 10 simple runs (8 s + Unstick each); at 0.025, 0 in 3 (0.000 m outside; last session one obstacle run of six, contour_lines, went 0.107 m out)
