@@ -332,8 +332,10 @@ def test_virtual_boundary_walls_of_a_square_area(ros):
         got = publish_until(scan_pub, scan, bounded)
         assert got is not None
         phis = pose[2] + scan.angle_min + np.arange(len(scan.ranges)) * scan.angle_increment
-        # The walls lie wall_offset (0 by default) beyond the edge along each beam.
-        expect = np.array([inside_distance(5.0, pose[0], pose[1], p) for p in phis])
+        # The walls lie wall_offset (the node's default, as config/cloud_filter.yaml) beyond
+        # the edge along each beam.
+        offset = CONFIG["virtual_boundary"]["wall_offset"]
+        expect = np.array([inside_distance(5.0, pose[0], pose[1], p) for p in phis]) + offset
         assert np.abs(np.asarray(got.ranges) - expect).max() <= 0.01
         flat = array_to_pointcloud2(np.zeros(1, dtype=[("x", "<f4"), ("y", "<f4"), ("z", "<f4")]),
                                     rospy.Time.now(), "base_link")
