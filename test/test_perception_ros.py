@@ -332,7 +332,7 @@ def test_virtual_boundary_walls_of_a_square_area(ros):
         got = publish_until(scan_pub, scan, bounded)
         assert got is not None
         phis = pose[2] + scan.angle_min + np.arange(len(scan.ranges)) * scan.angle_increment
-        # The walls lie wall_offset (the node's default, as config/cloud_filter.yaml) beyond
+        # The walls lie wall_offset (the node's default, as config/cloud_filter.yaml; 0) beyond
         # the edge along each beam.
         offset = CONFIG["virtual_boundary"]["wall_offset"]
         expect = np.array([inside_distance(5.0, pose[0], pose[1], p) for p in phis]) + offset

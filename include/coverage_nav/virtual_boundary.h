@@ -39,12 +39,12 @@ class VirtualBoundary {
  public:
   /// @param poly  a polygon that passed validatePolygon
   void setPolygon(const Polygon2& poly) { poly_ = poly; }
-  /// Bounded scans put the wall this far beyond the edge (m, >= 0; 0 here, the node's
-  /// default 0.025). The obstacle layer marks the cell a wall point falls in; in the local
-  /// costmap (odom) the edge falls anywhere in a cell, and the cell holding it reaches up to
-  /// a cell inside the area: at 0 the robot's padded side crawled along it (12 stalls in 10
-  /// simple runs), at 0.025 (half a cell) none in 3; with amcl its footprint once went
-  /// 0.107 m outside at 0.025 (one obstacle run of six).
+  /// Bounded scans put the wall this far beyond the edge (m, >= 0; the node's default 0).
+  /// The obstacle layer marks the cell a wall point falls in; in the local costmap (odom)
+  /// the edge falls anywhere in a cell, and the cell holding it reaches up to a cell inside
+  /// the area: at 0 the robot's padded side crawled along it (12 stalls in 10 simple runs),
+  /// at 0.025 (half a cell) none in 3, but the footprint went 0.119 m (circuit, CI) and
+  /// 0.107 m (obstacle) outside, over the missions' 0.1 m bound.
   void setWallOffset(double offset) { offset_ = offset > 0.0 ? offset : 0.0; }
   const Polygon2& polygon() const { return poly_; }
   bool hasPolygon() const { return poly_.size() >= 3; }

@@ -154,7 +154,7 @@ class VirtualBoundaryNode {
   std::string global_frame_ = "map";    // frame of an area that names none
   double transform_tolerance_ = 0.2;    // s
   double spacing_ = 0.05;               // m, between virtual points along an edge
-  double wall_offset_ = 0.025;          // m, bounded scans' walls this far beyond the edge (half a cell)
+  double wall_offset_ = 0.0;            // m, bounded scans' walls this far beyond the edge
   VirtualBoundary boundary_;
   std::string area_frame_;
   ScanParams last_scan_;
@@ -173,7 +173,7 @@ class VirtualBoundaryNode {
 int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--print-defaults")) {  // compared with the YAML by a test
-      std::printf("global_frame: map\ntransform_tolerance: 0.2\nvirtual_point_spacing: 0.05\nwall_offset: 0.025\n");
+      std::printf("global_frame: map\ntransform_tolerance: 0.2\nvirtual_point_spacing: 0.05\nwall_offset: 0.0\n");
       return 0;
     }
   }
