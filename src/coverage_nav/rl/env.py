@@ -96,12 +96,20 @@ class VecNavEnv(VectorEnv):
         else:
             rng = self.rng
         self.episodes += 1
-        w = random_world(rng, self.width, self.footprint_radius, people_max=self.cfg.people_max)
-        segs = w.segments[:MAX_SEGMENTS]
+        self.load_world(i, random_world(rng, self.width, self.footprint_radius, people_max=self.cfg.people_max))
+
+    def load_world(self, i: int, w) -> None:
+        """Start env i's episode in world ``w`` (a worlds.World2D with start, goal and field)."""
+        if len(w.segments) > MAX_SEGMENTS or len(w.discs) > MAX_DISCS:
+            raise ValueError(f"world has {len(w.segments)} segments / {len(w.discs)} discs: "
+                             f"at most {MAX_SEGMENTS} / {MAX_DISCS}")
+        if not np.isfinite(w.field.value([w.start[:2]])[0]):
+            raise ValueError(f"world: the goal {w.goal} cannot be reached from the start {w.start[:2]}")
+        segs = w.segments
         self.segs[i] = np.nan
         self.segs[i, :len(segs)] = segs
         self.n_segs[i] = len(segs)
-        d = w.discs[:MAX_DISCS]
+        d = w.discs
         self.discs[i] = np.nan
         self.discs[i, :len(d)] = d
         self.worlds[i] = w

@@ -177,3 +177,22 @@ def _place_start_goal(rng, world: World2D, footprint_radius, goal_range) -> bool
         world.field = field
         return True
     return False
+
+
+def world_from_shapes(segments, discs=(), start=(0.0, 0.0, 0.0), goal=(1.0, 0.0), people=(),
+                      margin: float = 1.0) -> World2D:
+    """A hand-made world (tests, scenarios): segments (S, 4), discs (C, 3), walkers as
+    (ax, ay, bx, by, speed, radius) rows; the grid spans the shapes and poses + margin."""
+    segs = np.asarray(segments, dtype=float).reshape(-1, 4)
+    discs = np.asarray(discs, dtype=float).reshape(-1, 3)
+    people = np.asarray(people, dtype=float).reshape(-1, 6)
+    pts = np.concatenate([segs[:, :2], segs[:, 2:], discs[:, :2], [start[:2], goal[:2]]])
+    lo, hi = pts.min(0) - margin, pts.max(0) + margin
+    origin = (float(lo[0]), float(lo[1]))
+    outline = np.array([[lo[0], lo[1]], [hi[0], lo[1]], [hi[0], hi[1]], [lo[0], hi[1]]]) + \
+        np.array([[0.1, 0.1], [-0.1, 0.1], [-0.1, -0.1], [0.1, -0.1]])
+    occ = _rasterise(segs, discs, [], outline, origin, *(hi - lo))
+    w = World2D(segs, discs, people[:, 0:2], people[:, 2:4], people[:, 4], np.zeros(len(people)),
+                people[:, 5], occ, origin, tuple(float(v) for v in start), (float(goal[0]), float(goal[1])))
+    w.field = GeodesicField(occ, RESOLUTION, origin, w.goal)
+    return w

@@ -1,0 +1,29 @@
+# rl_controller node (/rl_controller, move_base_msgs/MoveBaseAction): the RL local planner.
+# Loaded by launch/rl_controller.launch with subst_value (so $(find ...) works here). The
+# node's own parameters first; the rest are coverage_nav.rl.controller.RLControllerConfig,
+# which declares each once with its unit (test_rl_controller checks that the two agree).
+model_path: $(find coverage_nav)/models/rl_controller/policy.pt  # trained actor (coverage_nav.rl.policy); missing or invalid: the node exits non-zero
+controller_frequency: 10.0   # Hz (sim time), control cycle (the lidar's rate, the policy's training step); cancels act within one
+cmd_vel_topic: /cmd_vel      # geometry_msgs/Twist out
+cloud_topic: /points_2d_bounded  # flat cloud in base_link with the virtual walls (virtual_boundary)
+odom_topic: /odom            # nav_msgs/Odometry, the base's velocity
+map_topic: /map              # latched OccupancyGrid; the geodesic field of each goal is grown on it
+global_frame: map            # goals are transformed into this frame; the pose is TF global_frame -> robot_base_frame
+robot_base_frame: base_link  # the cloud's frame too
+robot_config: ""             # "" = config/robot.yaml (footprint and limits)
+
+xy_goal_tolerance: 0.15      # m, the drive ends this near the goal (the policy was trained to 0.15)
+yaw_goal_tolerance: 0.1      # rad, the turn in place ends this near the goal's yaw (dwa.yaml's)
+rotate_gain: 1.5             # rad/s per rad of yaw error while turning in place
+min_rotate_vel: 0.3          # rad/s, the turn is never slower (min_in_place_vel_theta) ...
+max_rotate_vel: 1.0          # rad/s, ... nor faster (max_vel_theta)
+rotate_margin: 0.05          # m, a return within the footprint's circumradius (0.58) + this refuses the turn: the goal aborts ("cannot turn in place")
+rotate_timeout: 15.0         # s, a turn in place taking longer aborts
+sensor_timeout: 0.5          # s, an older cloud, pose or odometry (or a blind cloud): command zero, keep the goal
+stale_abort_time: 5.0        # s, stale this long in a row: abort the goal with the reason
+progress_distance: 0.3       # m, the geodesic cost-to-go must drop this much ...
+progress_timeout: 15.0       # s, ... within this long, else abort ("no progress")
+clamp_distance: 0.10         # m, safety clamp: a command whose arc would bring the footprint nearer a return than this (and nearer than now) loses its linear part (then its turn); 0: off
+clamp_horizon: 0.3           # s, ... looking this far along the arc
+occupied_threshold: 65       # map cells >= this are occupied; -1 unknown (passable at a higher cost)
+field_resolution: 0.1        # m, finer maps are pooled to this for the geodesic field (the training grid; 9 ms for circuit)

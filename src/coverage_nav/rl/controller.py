@@ -1,0 +1,385 @@
+"""The RL local planner's control loop, ROS-free: one MoveBase-like goal at a time.
+
+Per control cycle (``RLController.step``), from the latest flat cloud (base_link), the
+pose estimate (map), the base's velocity (odom) and the goal's geodesic field:
+
+  stale   no cloud, pose or odometry newer than ``sensor_timeout``, or a blind cloud (no
+          return outside the body: "no return" would read "free" to the policy): command
+          (0, 0), keep the goal; stale for ``stale_abort_time`` in a row: abort.
+  DRIVE   the policy: observation.sector_ranges + goal + carrot (path.PathFollower on the
+          field) + velocity -> Policy.act -> (v, w), through the safety clamp; until the
+          robot is within ``xy_goal_tolerance`` of the goal. The geodesic cost-to-go must
+          drop by ``progress_distance`` within every ``progress_timeout``, else abort.
+  ROTATE  latched (as base_local_planner's latch_xy_goal_tolerance: no return to DRIVE):
+          turn in place, w proportional to the yaw error with a floor, until the error is
+          below ``yaw_goal_tolerance`` -> SUCCEEDED. A cloud point inside the circle the
+          footprint sweeps (circumradius + ``rotate_margin``) aborts the goal with the
+          reason: a turn there would hit it, and declaring the pose reached with the wrong
+          heading would mislead the caller (the coordinator retries such poses farther
+          off the edges, retry_room).
+
+There is no fallback to another planner. ``field_grid`` turns an occupancy grid into the
+field's inputs (downsampled to ``field_resolution``, occupied max-pooled); the field is
+built once per goal (``make_field``).
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+from enum import Enum
+
+import numpy as np
+
+from coverage_nav.config_fields import dataclass_from_dict
+from coverage_nav.rl import observation as O
+from coverage_nav.rl.path import GeodesicField, PathFollower
+from coverage_nav.sim.kinematics import Limits
+
+
+@dataclass
+class RLControllerConfig:
+    """Parameters of the control loop (config/rl_controller.yaml; units in the comments)."""
+
+    xy_goal_tolerance: float = 0.15     # m, DRIVE ends this near the goal (the policy was trained to 0.15)
+    yaw_goal_tolerance: float = 0.1     # rad, ROTATE ends this near the goal's yaw (dwa.yaml's)
+    rotate_gain: float = 1.5            # rad/s per rad of yaw error while turning in place
+    min_rotate_vel: float = 0.3         # rad/s, the turn is never slower (min_in_place_vel_theta) ...
+    max_rotate_vel: float = 1.0         # rad/s, ... nor faster (max_vel_theta)
+    rotate_margin: float = 0.05         # m, a return within circumradius + this refuses the turn (abort)
+    rotate_timeout: float = 15.0        # s, a turn in place taking longer aborts
+    sensor_timeout: float = 0.5         # s, older cloud, pose or odometry: stale, command zero
+    stale_abort_time: float = 5.0       # s, stale this long in a row: abort the goal
+    progress_distance: float = 0.3      # m, the cost-to-go must drop this much ...
+    progress_timeout: float = 15.0      # s, ... within this long, else abort ("no progress")
+    clamp_distance: float = 0.10        # m, the clamp keeps the footprint this far from returns; 0: off
+    clamp_horizon: float = 0.3          # s, ... over the command's arc this far ahead
+    occupied_threshold: int = 65        # map cells >= this are occupied (map_server's occupied_thresh 0.65)
+    field_resolution: float = 0.1       # m, finer maps are downsampled to this for the field (the training grid)
+
+    @classmethod
+    def from_dict(cls, doc: dict | None) -> "RLControllerConfig":
+        """Unknown keys are refused by name (a typo must not fall back to a default)."""
+        return dataclass_from_dict(cls, doc, "rl_controller")
+
+
+class Phase(str, Enum):
+    IDLE = "idle"
+    DRIVE = "drive"
+    ROTATE = "rotate"
+    SUCCEEDED = "succeeded"
+    ABORTED = "aborted"
+
+
+STALE = "stale"   # Command.status of a cycle without fresh data (the phase goes on)
+
+
+class GoalError(ValueError):
+    """A goal that cannot run; the message is the reason for the action result."""
+
+
+@dataclass
+class Sensors:
+    """The latest inputs and their stamps (s, the controller's clock); None: none yet."""
+
+    points: np.ndarray | None = None    # (N, 2) flat cloud in base_link
+    cloud_stamp: float | None = None
+    pose: tuple | None = None           # (x, y, yaw) in map
+    pose_stamp: float | None = None
+    vel: tuple | None = None            # (v, w) of the base (odom)
+    odom_stamp: float | None = None
+
+
+@dataclass
+class Command:
+    v: float
+    w: float
+    status: str                          # a Phase value, or STALE
+    reason: str = ""                     # why (stale, aborted) or how (succeeded)
+
+
+class RunningStats:
+    """Mean and max of a stream of numbers (inference ms)."""
+
+    def __init__(self):
+        self.count, self.total, self.max = 0, 0.0, 0.0
+
+    def add(self, x: float) -> None:
+        self.count += 1
+        self.total += x
+        self.max = max(self.max, x)
+
+    @property
+    def mean(self) -> float:
+        return self.total / self.count if self.count else 0.0
+
+
+# --- goals and the field ------------------------------------------------------------------
+def goal_from_pose(position, orientation) -> tuple:
+    """(x, y, yaw) of a goal pose: position (x, y, z), quaternion (x, y, z, w). Raises
+    GoalError on a non-finite value or a quaternion that is not of unit length (NaN too)."""
+    p, q = np.asarray(position, float), np.asarray(orientation, float)
+    if not np.isfinite(p).all():
+        raise GoalError(f"goal position is not finite ({', '.join(f'{v:g}' for v in p)})")
+    norm2 = float(np.dot(q, q))
+    if not math.isfinite(norm2) or abs(norm2 - 1.0) > 0.01:   # move_base's bound
+        raise GoalError(f"goal orientation is not a unit quaternion (|q|^2 = {norm2:g})")
+    x, y, z, w = q
+    return float(p[0]), float(p[1]), math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+
+
+def field_grid(data, resolution: float, origin, occupied_threshold: int = 65,
+               target_resolution: float = 0.1) -> tuple:
+    """(occupied, unknown, resolution, origin) for GeodesicField from ROS occupancy values
+    (H, W) (row 0 at the lowest y). Finer grids are pooled k x k to about
+    ``target_resolution``: a block is occupied when any cell is, unknown when any cell is
+    unknown (-1) and none occupied. The grid is padded (unknown) to whole blocks."""
+    data = np.asarray(data)
+    k = int(round(target_resolution / resolution)) if resolution < 0.99 * target_resolution else 1
+    if k > 1:
+        h, w = -(-data.shape[0] // k) * k, -(-data.shape[1] // k) * k
+        padded = np.full((h, w), -1, dtype=data.dtype)
+        padded[:data.shape[0], :data.shape[1]] = data
+        blocks = padded.reshape(h // k, k, w // k, k)
+        occupied = (blocks >= occupied_threshold).any(axis=(1, 3))
+        unknown = (blocks < 0).any(axis=(1, 3)) & ~occupied
+    else:
+        occupied, unknown = data >= occupied_threshold, data < 0
+    return occupied, unknown, resolution * k, (float(origin[0]), float(origin[1]))
+
+
+def make_field(grid: tuple, goal_xy) -> GeodesicField:
+    """The goal's geodesic field over ``field_grid``'s output, or GoalError with the reason
+    (goal off the map, or in an obstacle)."""
+    occupied, unknown, res, origin = grid
+    field = GeodesicField(occupied, res, origin, goal_xy, unknown=unknown)
+    if not field.ok:
+        ix, iy = field.cell(goal_xy)
+        where = f"goal ({goal_xy[0]:.2f}, {goal_xy[1]:.2f})"
+        if not (0 <= ix < occupied.shape[1] and 0 <= iy < occupied.shape[0]):
+            raise GoalError(f"{where} is outside the map")
+        raise GoalError(f"{where} is in an obstacle on the map "
+                        f"(clearance {float(field.clearance[iy, ix]):.2f} m)")
+    return field
+
+
+def check_policy(policy, expected: O.ObservationConfig | None = None) -> None:
+    """ValueError unless the policy was trained on this code's observation definition."""
+    expected = expected or O.ObservationConfig()
+    if policy.obs_cfg != expected:
+        raise ValueError(f"the policy's observation config {policy.obs_cfg.to_dict()} is not "
+                         f"this code's {expected.to_dict()}")
+
+
+# --- geometry -------------------------------------------------------------------------------
+def outside_body(points, hx: float, hy: float, margin: float) -> np.ndarray:
+    """Finite points (N, 2) outside the footprint rectangle grown by ``margin`` (the rest
+    are the body or dust on it, as observation.sector_ranges drops them)."""
+    pts = np.asarray(points, dtype=float).reshape(-1, 2)
+    pts = pts[np.isfinite(pts).all(axis=1)]
+    return pts[(np.abs(pts[:, 0]) > hx + margin) | (np.abs(pts[:, 1]) > hy + margin)]
+
+
+def _arc_poses(v: float, w: float, times: np.ndarray) -> np.ndarray:
+    """(T, 3) poses of the unicycle arc from the origin at the times given."""
+    th = w * times
+    if abs(w) < 1e-9:
+        return np.c_[v * times, np.zeros_like(times), th]
+    return np.c_[v / w * np.sin(th), v / w * (1.0 - np.cos(th)), th]
+
+
+def footprint_clearance(points, poses, hx: float, hy: float) -> np.ndarray:
+    """(T,) distance from the footprint rectangle at each pose (T, 3) to the nearest point
+    (N, 2) (0 inside it; inf without points)."""
+    if not len(points):
+        return np.full(len(poses), np.inf)
+    dx = points[None, :, 0] - poses[:, None, 0]
+    dy = points[None, :, 1] - poses[:, None, 1]
+    c, s = np.cos(poses[:, 2])[:, None], np.sin(poses[:, 2])[:, None]
+    lx, ly = np.abs(c * dx + s * dy) - hx, np.abs(-s * dx + c * dy) - hy
+    return np.hypot(np.maximum(lx, 0.0), np.maximum(ly, 0.0)).min(axis=1)
+
+
+def clamp_command(points, v: float, w: float, hx: float, hy: float, distance: float,
+                  horizon: float, samples: int = 6) -> tuple:
+    """(v, w, intervened): a command whose arc over ``horizon`` s would bring the
+    footprint nearer than ``distance`` to a return, and nearer than it is now, loses its
+    linear part (moving away, or along a wall at the same distance, stays allowed); if the
+    turn alone still does so, the turn too. The arc is the command's, not the base's
+    deceleration towards it: the clamp is the last check, the policy does the braking."""
+    if distance <= 0 or (v == 0.0 and w == 0.0) or not len(points):
+        return v, w, False
+    reach = math.hypot(hx, hy) + abs(v) * horizon + distance
+    near = points[np.hypot(points[:, 0], points[:, 1]) < reach]
+    if not len(near):
+        return v, w, False
+    now = footprint_clearance(near, np.zeros((1, 3)), hx, hy)[0]
+    times = np.linspace(horizon / samples, horizon, samples)
+
+    def closes_in(v_, w_) -> bool:
+        ahead = footprint_clearance(near, _arc_poses(v_, w_, times), hx, hy).min()
+        return ahead < distance and ahead < now - 0.01
+
+    if not closes_in(v, w):
+        return v, w, False
+    if w != 0.0 and not closes_in(0.0, w):
+        return 0.0, w, True
+    return 0.0, 0.0, True
+
+
+def _wrap(a: float) -> float:
+    return math.remainder(a, 2.0 * math.pi)
+
+
+# --- the controller -----------------------------------------------------------------------------
+class RLController:
+    """One goal at a time: ``start(goal, field, now)``, then ``step(sensors, now)`` every
+    cycle until the returned status is succeeded or aborted; ``cancel()`` at any time."""
+
+    def __init__(self, policy, robot, config: RLControllerConfig | None = None):
+        self.policy, self.config = policy, config or RLControllerConfig()
+        self.obs_cfg = policy.obs_cfg
+        self.limits = Limits.from_robot(robot)
+        fp = np.asarray(robot.footprint, dtype=float)
+        self.hx, self.hy = float(np.abs(fp[:, 0]).max()), float(np.abs(fp[:, 1]).max())
+        self.circumradius = float(np.hypot(fp[:, 0], fp[:, 1]).max())
+        self.phase, self.reason = Phase.IDLE, ""
+        self.inference = RunningStats()       # all goals of this controller
+        self._reset_goal_stats()
+
+    def _reset_goal_stats(self) -> None:
+        self.goal_inference = RunningStats()  # this goal's
+        self.clamp_interventions = 0
+        self.rotate_time = 0.0
+
+    # --- goal lifecycle ---------------------------------------------------------------
+    def start(self, goal, field: GeodesicField, now: float) -> None:
+        """A new goal (x, y, yaw) in map with its field (make_field); replaces any other."""
+        if not np.isfinite(np.asarray(goal, float)).all():
+            raise GoalError("goal is not finite")
+        self.goal = tuple(float(v) for v in goal)
+        self.field, self.follower = field, None
+        self.phase, self.reason = Phase.DRIVE, ""
+        self.stale_since = self.rotate_started = None
+        self.progress_ref = None              # (cost-to-go, time) of the last progress
+        self._reset_goal_stats()
+
+    def cancel(self) -> None:
+        self.phase, self.reason = Phase.IDLE, "canceled"
+
+    @property
+    def active(self) -> bool:
+        return self.phase in (Phase.DRIVE, Phase.ROTATE)
+
+    def summary(self) -> str:
+        """The goal's counts, for the action result's text."""
+        g = self.goal_inference
+        return (f"clamp_interventions {self.clamp_interventions}; inference_ms mean {g.mean:.3f} "
+                f"max {g.max:.3f} ({g.count} steps); rotate_s {self.rotate_time:.1f}")
+
+    # --- one cycle ----------------------------------------------------------------------
+    def step(self, s: Sensors, now: float) -> Command:
+        if not self.active:
+            return Command(0.0, 0.0, self.phase.value, self.reason)
+        points, stale = self._fresh_points(s, now)
+        if stale:
+            return self._stale(stale, now)
+        if self.stale_since is not None:      # data back: the stop was not a lack of progress
+            self.stale_since = None
+            if self.progress_ref is not None:
+                self.progress_ref = (self.progress_ref[0], now)
+        if self.phase is Phase.DRIVE:
+            return self._drive(s, points, now)
+        return self._rotate(s.pose, points, now)
+
+    def _fresh_points(self, s: Sensors, now: float) -> tuple:
+        """(points outside the body, None) or (None, why the data are stale)."""
+        limit = self.config.sensor_timeout
+        for what, value, stamp in (("cloud", s.points, s.cloud_stamp), ("pose (map -> base_link)", s.pose, s.pose_stamp),
+                                   ("odometry", s.vel, s.odom_stamp)):
+            if value is None or stamp is None:
+                return None, f"no {what} yet"
+            if now - stamp > limit:
+                return None, f"no {what} for {now - stamp:.2f} s (sensor_timeout {limit:g} s)"
+        points = outside_body(s.points, self.hx, self.hy, self.obs_cfg.footprint_margin)
+        if not len(points):
+            return None, "blind cloud (no return outside the body)"
+        return points, None
+
+    def _stale(self, why: str, now: float) -> Command:
+        if self.stale_since is None:
+            self.stale_since = now
+        if now - self.stale_since >= self.config.stale_abort_time:
+            return self._abort(f"stale data for {now - self.stale_since:.1f} s: {why}")
+        return Command(0.0, 0.0, STALE, why)
+
+    def _abort(self, why: str) -> Command:
+        self.phase, self.reason = Phase.ABORTED, why
+        return Command(0.0, 0.0, Phase.ABORTED.value, why)
+
+    # --- DRIVE ------------------------------------------------------------------------------
+    def _drive(self, s: Sensors, points, now: float) -> Command:
+        pose, c = s.pose, self.config
+        if self.follower is None:             # the goal's first fresh pose
+            g = float(self.field.value([pose[:2]])[0])
+            if not math.isfinite(g):
+                return self._abort(f"the goal cannot be reached from the robot at ({pose[0]:.2f}, "
+                                   f"{pose[1]:.2f}) on the map")
+            self.follower = PathFollower(self.field, pose[:2], self.obs_cfg.lookahead)
+            self.progress_ref = (g, now)
+        if math.hypot(self.goal[0] - pose[0], self.goal[1] - pose[1]) <= c.xy_goal_tolerance:
+            self.phase, self.rotate_started = Phase.ROTATE, now
+            return self._rotate(pose, points, now)
+        stuck = self._no_progress(pose, now)
+        if stuck:
+            return self._abort(stuck)
+        v, w = self._policy_command(s, points)
+        v, w, clamped = clamp_command(points, v, w, self.hx, self.hy, c.clamp_distance, c.clamp_horizon)
+        self.clamp_interventions += clamped
+        return Command(v, w, Phase.DRIVE.value, "clamped" if clamped else "")
+
+    def _no_progress(self, pose, now: float) -> str:
+        """Why the goal is given up for lack of progress, or ''."""
+        g = float(self.field.value([pose[:2]])[0])
+        ref, since = self.progress_ref
+        if math.isfinite(g) and g <= ref - self.config.progress_distance:
+            self.progress_ref = (g, now)
+            return ""
+        if now - since > self.config.progress_timeout:
+            return (f"no progress: the cost-to-go ({g:.2f} m) did not drop by "
+                    f"{self.config.progress_distance:g} m in {self.config.progress_timeout:g} s")
+        return ""
+
+    def _policy_command(self, s: Sensors, points) -> tuple:
+        cfg, pose = self.obs_cfg, np.asarray(s.pose, float)
+        ranges = O.sector_ranges(points, cfg, (self.hx, self.hy))
+        carrot = self.follower.carrot(pose[:2])
+        obs = O.encode(ranges[None], O.relative(self.goal[:2], pose), O.relative(carrot, pose),
+                       np.asarray([s.vel], float), cfg, self.limits)
+        t0 = time.perf_counter()
+        action = self.policy.act(obs[0])
+        ms = (time.perf_counter() - t0) * 1e3
+        self.inference.add(ms)
+        self.goal_inference.add(ms)
+        v, w = O.decode_action(action, self.limits)
+        return float(v), float(w)
+
+    # --- ROTATE -----------------------------------------------------------------------------
+    def _rotate(self, pose, points, now: float) -> Command:
+        c = self.config
+        self.rotate_time = now - self.rotate_started
+        err = _wrap(self.goal[2] - pose[2])
+        if abs(err) < c.yaw_goal_tolerance:
+            d = math.hypot(self.goal[0] - pose[0], self.goal[1] - pose[1])
+            self.phase, self.reason = Phase.SUCCEEDED, f"goal reached ({d:.3f} m, {abs(err):.3f} rad off)"
+            return Command(0.0, 0.0, Phase.SUCCEEDED.value, self.reason)
+        if self.rotate_time > c.rotate_timeout:
+            return self._abort(f"no progress: the turn in place took over {c.rotate_timeout:g} s "
+                               f"({abs(err):.2f} rad to go)")
+        nearest = float(np.hypot(points[:, 0], points[:, 1]).min())
+        circle = self.circumradius + c.rotate_margin
+        if nearest < circle:
+            return self._abort(f"cannot turn in place: obstacle within the swept circle "
+                               f"({nearest:.2f} m from the centre, circle {circle:.2f} m)")
+        w = math.copysign(min(max(c.rotate_gain * abs(err), c.min_rotate_vel), c.max_rotate_vel), err)
+        return Command(0.0, w, Phase.ROTATE.value)
