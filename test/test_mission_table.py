@@ -55,3 +55,18 @@ def test_a_mission_past_its_timeout_is_stopped_with_sigint_too(tmp_path):
     with open(tmp_path / "runs.log", "w") as log:
         mt.run_child([sys.executable, "-c", CHILD, str(report)], log, timeout=1.0)
     assert report.read_text() == "report"
+
+
+def test_navigation_list_and_run_folders(monkeypatch, tmp_path):
+    mt = load_mission_table()
+    monkeypatch.setattr(sys, "argv", ["mission_table", "--worlds", "simple", "--navigation", "move_base,rl",
+                                      "--out", str(tmp_path)])
+    args = mt.parse_args()
+    assert args.navigations == ["move_base", "rl"]
+    (tmp_path / "simple-boustrophedon-rl").mkdir()
+    (tmp_path / "simple-boustrophedon-rl" / "report.json").write_text('{"mission_state": "succeeded"}')
+    row = mt.run_one(args, "simple", "boustrophedon", "rl")    # found, not run again
+    assert row["navigation"] == "rl" and row["mission_state"] == "succeeded"
+    monkeypatch.setattr(sys, "argv", ["mission_table", "--navigation", "dwa"])
+    with pytest.raises(SystemExit):
+        mt.parse_args()
