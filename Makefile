@@ -53,9 +53,11 @@ test-cpp:
 	  echo "[gtest] $$t"; $$t --gtest_brief=1; done
 
 # The default mission: simple world, boustrophedon, move_base, amcl, rtf 4 (~5 min wall).
+# `make run NAV=rl`: the same mission driven by the RL local planner (models/rl_controller/policy.pt).
+NAV ?= move_base
 run: setup
 	source env.sh && python scripts/run_sim_mission --world simple --algorithm boustrophedon \
-	    --navigation move_base --localization amcl --rtf 4 --timeout 540 \
+	    --navigation $(NAV) --localization amcl --rtf 4 --timeout 540 \
 	    --out results/run_sim_mission-$$(date +%Y%m%d-%H%M%S)
 
 # Plans with all six planners, then drives one plan with a pure-pursuit follower (no navigation).

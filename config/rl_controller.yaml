@@ -1,5 +1,5 @@
 # rl_controller node (/rl_controller, move_base_msgs/MoveBaseAction): the RL local planner.
-# Loaded by launch/rl_controller.launch with subst_value (so $(find ...) works here). The
+# Loaded by launch/rl_controller.launch with subst_value (so model_path may use find). The
 # node's own parameters first; the rest are coverage_nav.rl.controller.RLControllerConfig,
 # which declares each once with its unit (test_rl_controller checks that the two agree).
 model_path: $(find coverage_nav)/models/rl_controller/policy.pt  # trained actor (coverage_nav.rl.policy); missing or invalid: the node exits non-zero
@@ -17,13 +17,15 @@ yaw_goal_tolerance: 0.1      # rad, the turn in place ends this near the goal's 
 rotate_gain: 1.5             # rad/s per rad of yaw error while turning in place
 min_rotate_vel: 0.3          # rad/s, the turn is never slower (min_in_place_vel_theta) ...
 max_rotate_vel: 1.0          # rad/s, ... nor faster (max_vel_theta)
-rotate_margin: 0.05          # m, a return within the footprint's circumradius (0.58) + this refuses the turn: the goal aborts ("cannot turn in place")
+rotate_margin: 0.05          # m, the footprint swept by the turn (short way, else long way) keeps this off every return; both blocked: abort ("cannot turn in place")
 rotate_timeout: 15.0         # s, a turn in place taking longer aborts
+trans_stopped_vel: 0.1       # m/s, success waits until the base is this slow ...
+rot_stopped_vel: 0.1         # rad/s, ... and this (it brakes first; a stop past the yaw tolerance turns on)
 sensor_timeout: 0.5          # s, an older cloud, pose or odometry (or a blind cloud): command zero, keep the goal
 stale_abort_time: 5.0        # s, stale this long in a row: abort the goal with the reason
 progress_distance: 0.3       # m, the geodesic cost-to-go must drop this much ...
 progress_timeout: 15.0       # s, ... within this long, else abort ("no progress")
-clamp_distance: 0.10         # m, safety clamp: a command whose arc would bring the footprint nearer a return than this (and nearer than now) loses its linear part (then its turn); 0: off
+clamp_distance: 0.10         # m, safety clamp: a command whose arc would bring the footprint nearer a return than this (and nearer than now) loses its linear part (else its turn, else both); 0: off
 clamp_horizon: 0.3           # s, ... looking this far along the arc
 occupied_threshold: 65       # map cells >= this are occupied; -1 unknown (passable at a higher cost)
 field_resolution: 0.1        # m, finer maps are pooled to this for the geodesic field (the training grid; 9 ms for circuit)

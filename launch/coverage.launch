@@ -1,12 +1,15 @@
 <!-- The coverage stack without the simulator (a real robot with its own drivers publishing
      /ouster/points, /odom and TF odom->base_link->os_sensor): map_server, perception,
-     localizer, navigation, coverage planner, coverage monitor, coordinator (/coverage_mission).
+     localizer, navigation (move_base, or rl_controller with navigation:=rl), coverage planner,
+     coverage monitor, coordinator (/coverage_mission).
      roslaunch coverage_nav coverage.launch map:=/path/site.yaml initial_pose_x:=1 initial_pose_y:=1
      Then start a mission with scripts/run_mission (an area polygon or a world file). -->
 <launch>
   <arg name="map" default="$(find coverage_nav)/maps/simple.yaml"/>  <!-- map_server YAML; "" = /map served elsewhere -->
   <arg name="algorithm" default="boustrophedon"/>   <!-- default planner of missions that leave it empty -->
-  <arg name="navigation" default="move_base"/>      <!-- move_base | rl: default MoveBase server of missions -->
+  <arg name="navigation" default="move_base"/>      <!-- move_base | rl: default MoveBase server of missions, and the one started -->
+  <arg name="start_navigation" default="true"/>     <!-- false: start no MoveBase server (one runs elsewhere; tests of a missing server) -->
+  <arg name="rl_model" default=""/>                 <!-- rl only: policy file; "" = config/rl_controller.yaml's model_path -->
   <arg name="localization" default="amcl"/>         <!-- amcl: our localizer; none: TF map->odom comes from elsewhere -->
   <arg name="initial_pose_x" default="0.0"/>        <!-- m, localizer's initial pose in map -->
   <arg name="initial_pose_y" default="0.0"/>
@@ -26,11 +29,16 @@
     <arg name="initial_pose_a" value="$(arg initial_pose_a)"/>
   </include>
 
-  <include if="$(eval navigation == 'move_base')" file="$(find coverage_nav)/launch/navigation.launch"/>
+  <include if="$(eval start_navigation and navigation == 'move_base')" file="$(find coverage_nav)/launch/navigation.launch"/>
   <!-- Mission overrides of the navigation parameters (recovery order, goal tolerance);
        later settings of a parameter win in roslaunch. -->
-  <rosparam if="$(eval navigation == 'move_base')" ns="move_base" command="load"
+  <rosparam if="$(eval start_navigation and navigation == 'move_base')" ns="move_base" command="load"
             file="$(find coverage_nav)/config/navigation_mission.yaml"/>
+  <!-- The RL local planner: /rl_controller (no costmap, so the coordinator gets no unmapped
+       obstacles from /move_base/global_costmap/costmap and plans on the map alone). -->
+  <include if="$(eval start_navigation and navigation == 'rl')" file="$(find coverage_nav)/launch/rl_controller.launch">
+    <arg name="model" value="$(arg rl_model)"/>
+  </include>
 
   <node pkg="coverage_nav" type="coverage_planner" name="coverage_planner" output="screen">
     <rosparam file="$(find coverage_nav)/config/coverage_planner.yaml" command="load"/>

@@ -6,6 +6,8 @@
   <arg name="world" default="simple"/>              <!-- maps/<world>.world.yaml, or a path -->
   <arg name="algorithm" default="boustrophedon"/>
   <arg name="navigation" default="move_base"/>      <!-- move_base | rl -->
+  <arg name="start_navigation" default="true"/>     <!-- false: no MoveBase server is started -->
+  <arg name="rl_model" default=""/>                 <!-- rl only: policy file; "" = config/rl_controller.yaml's -->
   <arg name="rtf" default="4"/>                     <!-- x real time; Python loops starve far above 5 -->
   <arg name="localization" default="fake"/>         <!-- amcl: the localizer; fake: the sim's ground truth -->
   <arg name="initial_pose_x" default="0.0"/>        <!-- amcl only: the world's robot start -->
@@ -28,6 +30,8 @@
     <arg name="map" value=""/>                      <!-- sim.launch serves the world's map -->
     <arg name="algorithm" value="$(arg algorithm)"/>
     <arg name="navigation" value="$(arg navigation)"/>
+    <arg name="start_navigation" value="$(arg start_navigation)"/>
+    <arg name="rl_model" value="$(arg rl_model)"/>
     <arg name="localization" value="$(eval 'amcl' if localization == 'amcl' else 'none')"/>
     <arg name="initial_pose_x" value="$(arg initial_pose_x)"/>
     <arg name="initial_pose_y" value="$(arg initial_pose_y)"/>

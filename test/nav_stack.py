@@ -1,5 +1,6 @@
-"""Helpers for the navigation integration tests: the sim + perception + move_base stack
-on the test session's roscore, goals through the MoveBase action, figures from topics."""
+"""Helpers for the navigation integration tests: the sim + perception + move_base (or
+rl_controller) stack on the test session's roscore, goals through the MoveBase action,
+figures from topics."""
 from __future__ import annotations
 
 import math
@@ -12,12 +13,19 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 RTF = 4.0  # the sim runs this much faster than real time (keeps the file within minutes)
 
 
-def start_stack(ros, world, name, rtf=RTF, map_yaml=None):
-    """Sim (fake_localization) + map_server, perception, move_base; returns the processes.
+CONTROLLERS = {"move_base": ("navigation.launch", "move_base"),      # launch file, action
+               "rl": ("rl_controller.launch", "rl_controller")}
+
+
+def start_stack(ros, world, name, rtf=RTF, map_yaml=None, controller="move_base", model=None):
+    """Sim (fake_localization) + map_server, perception and the controller: move_base
+    (navigation.launch) or rl (rl_controller.launch; ``model``: its policy file, None: the
+    config's); returns the processes and the controller's MoveBase client.
     `map_yaml`: serve this map (worlds written by tests name their map freely)."""
     import rospy
     from move_base_msgs.msg import MoveBaseAction
     import actionlib
+    launch, action = CONTROLLERS[controller]
     # Every node of the stack must run on sim time. sim.launch sets /use_sim_time, but the
     # three launches start at once: a node that reads the parameter before sim.launch has
     # set it runs on wall time for good (move_base then finds every transform "too old").
@@ -26,10 +34,11 @@ def start_stack(ros, world, name, rtf=RTF, map_yaml=None):
                         "fake_localization:=true", f"map_server:={'false' if map_yaml else 'true'}"],
                        f"{name}_sim"),
              ros.spawn(["roslaunch", "coverage_nav", "perception.launch"], f"{name}_perception"),
-             ros.spawn(["roslaunch", "coverage_nav", "navigation.launch"], f"{name}_nav")]
+             ros.spawn(["roslaunch", "coverage_nav", launch] + ([f"model:={model}"] if model else []),
+                       f"{name}_nav")]
     if map_yaml:
         procs.append(ros.spawn(["rosrun", "coverage_nav", "map_server", map_yaml], f"{name}_map"))
-    client = actionlib.SimpleActionClient("move_base", MoveBaseAction)
+    client = actionlib.SimpleActionClient(action, MoveBaseAction)
     assert client.wait_for_server(rospy.Duration(60)), ros.log(f"{name}_nav")
     # Wait until scans flow (the costmaps are current) before the first goal.
     from sensor_msgs.msg import LaserScan

@@ -1,6 +1,7 @@
-"""coordinator + coverage_monitor + planner + sim on the test roscore (no navigation
-server: navigation:=rl has none yet). Bad goals abort with a reason, the report is
-still written, the robot is not driven, and the nodes survive to take the next goal."""
+"""coordinator + coverage_monitor + planner + sim on the test roscore, with no navigation
+server (navigation:=rl with start_navigation:=false: the rl_controller node is not
+started). Bad goals abort with a reason, the report is still written, the robot is not
+driven, and the nodes survive to take the next goal."""
 import json
 import os
 import time
@@ -15,7 +16,7 @@ SQUARE = [[0, 0], [10, 0], [10, 10], [0, 10]]
 def stack(ros_master, rospy_node, tmp_path_factory):
     out = str(tmp_path_factory.mktemp("mission"))
     proc = ros_master.spawn(["roslaunch", "coverage_nav", "coverage_sim.launch", "world:=simple",
-                             "rtf:=3", "navigation:=rl", "localization:=fake",
+                             "rtf:=3", "navigation:=rl", "start_navigation:=false", "localization:=fake",
                              f"report_dir:={out}"], "mission_stack")
     import actionlib
     from coverage_nav.msg import CoverageMissionAction

@@ -181,18 +181,36 @@ def test_drive_builds_the_observation_and_decodes_the_action():
 
 def test_the_turn_in_place_ends_within_the_yaw_tolerance_without_driving():
     ctl = make_controller(goal=(10.0, 10.0, 2.5))
-    pose, t, dt = np.array([10.05, 10.0, -0.5]), 0.0, 0.1
+    pose, w, t, dt = np.array([10.05, 10.0, -0.5]), 0.0, 0.0, 0.1
+    braking = 0
     for _ in range(200):
-        cmd = ctl.step(sensors(pose, t), t)
+        cmd = ctl.step(sensors(pose, t, vel=(0.0, w)), t)    # a base that follows at once
         if cmd.status != "rotate":
             break
-        assert cmd.v == 0.0 and 0.3 - 1e-9 <= abs(cmd.w) <= 1.0
-        pose[2] += cmd.w * dt
+        braking += cmd.reason == "braking"
+        assert cmd.v == 0.0 and (0.3 - 1e-9 <= abs(cmd.w) <= 1.0 or cmd.reason == "braking")
+        w = cmd.w
+        pose[2] += w * dt
         t += dt
     assert cmd.status == "succeeded" and "goal reached" in cmd.reason
+    assert braking == 1, "one cycle to stop the turn before the success"
     assert abs(math.remainder(pose[2] - 2.5, 2 * math.pi)) < 0.1
     assert 2.0 < ctl.rotate_time < 6.0, "3 rad at 0.3-1.0 rad/s"
     assert "rotate_s" in ctl.summary()
+
+
+def test_success_waits_for_the_base_to_stop():
+    ctl = make_controller(goal=(10.0, 10.0, 0.0))
+    cmd = ctl.step(sensors((9.9, 10.0, 0.0), 0.0, vel=(0.4, 0.0)), 0.0)
+    assert (cmd.v, cmd.w, cmd.status, cmd.reason) == (0.0, 0.0, "rotate", "braking")
+    assert ctl.step(sensors((9.95, 10.0, 0.0), 0.1, vel=(0.05, 0.0)), 0.1).status == "succeeded"
+
+
+def test_a_quarter_turn_beside_a_wall_goes_when_its_sweep_is_clear():
+    ctl = make_controller(goal=(10.0, 10.0, 0.2))
+    wall = np.c_[np.full(40, 0.55), np.linspace(-2.0, 2.0, 40)]     # 0.15 m off the front face
+    cmd = ctl.step(sensors((10.0, 10.0, 0.0), 0.0, points=wall), 0.0)
+    assert cmd.status == "rotate" and cmd.w > 0       # 0.2 rad sweeps 0.475 m ahead: 0.075 m clear
 
 
 def test_the_turn_is_refused_with_an_obstacle_in_the_swept_circle():
@@ -239,9 +257,11 @@ def test_the_clamp_lets_the_robot_back_off_and_drive_along_a_wall():
     assert C.clamp_command(wall_ahead, -0.5, 0.0, HX, HY, 0.1, 0.3) == (-0.5, 0.0, False)
     wall_beside = np.c_[np.linspace(-3.0, 3.0, 120), np.full(120, 0.47)]
     assert C.clamp_command(wall_beside, 1.0, 0.0, HX, HY, 0.1, 0.3) == (1.0, 0.0, False)
-    # Turning away from that wall keeps the turn, the forward part goes only if it closes in.
-    v, w, hit = C.clamp_command(wall_beside, 1.0, 1.0, HX, HY, 0.1, 0.3)
-    assert hit and v == 0.0 and w == 0.0, "turning in place swings a corner into the wall"
+    # Turning away from that wall swings the rear corner into it, in place too: straight on.
+    assert C.clamp_command(wall_beside, 1.0, 1.0, HX, HY, 0.1, 0.3) == (1.0, 0.0, True)
+    # Boxed in ahead and beside: stop.
+    corner = np.vstack([wall_beside, np.c_[np.full(40, 0.52), np.linspace(-2.0, 2.0, 40)]])
+    assert C.clamp_command(corner, 1.0, 1.0, HX, HY, 0.1, 0.3) == (0.0, 0.0, True)
 
 
 def test_the_clamp_can_be_switched_off():
@@ -316,3 +336,17 @@ def test_a_policy_of_another_observation_is_refused(tmp_path):
     with pytest.raises(ValueError, match="observation config"):
         C.check_policy(Policy.load(path))
     C.check_policy(FixedPolicy())
+
+
+@pytest.mark.parametrize("args, started, absent", [
+    (["navigation:=rl"], {"/rl_controller"}, {"/move_base"}),
+    ([], {"/move_base"}, {"/rl_controller"}),
+    (["navigation:=rl", "start_navigation:=false"], set(), {"/move_base", "/rl_controller"}),
+])
+def test_coverage_sim_launch_starts_the_chosen_controller(args, started, absent):
+    import subprocess
+    out = subprocess.run(["roslaunch", "--nodes", "coverage_nav", "coverage_sim.launch"] + args,
+                         capture_output=True, text=True, timeout=60)
+    nodes = set(out.stdout.split())
+    assert out.returncode == 0 and "/coordinator" in nodes, out.stdout + out.stderr
+    assert started <= nodes and not (absent & nodes)

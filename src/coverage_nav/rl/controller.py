@@ -12,11 +12,12 @@ pose estimate (map), the base's velocity (odom) and the goal's geodesic field:
           drop by ``progress_distance`` within every ``progress_timeout``, else abort.
   ROTATE  latched (as base_local_planner's latch_xy_goal_tolerance: no return to DRIVE):
           turn in place, w proportional to the yaw error with a floor, until the error is
-          below ``yaw_goal_tolerance`` -> SUCCEEDED. A cloud point inside the circle the
-          footprint sweeps (circumradius + ``rotate_margin``) aborts the goal with the
-          reason: a turn there would hit it, and declaring the pose reached with the wrong
-          heading would mislead the caller (the coordinator retries such poses farther
-          off the edges, retry_room).
+          below ``yaw_goal_tolerance``; brake to a stop (``trans_stopped_vel``,
+          ``rot_stopped_vel``) -> SUCCEEDED (turn on if the stop overshot). The turn goes
+          the short way round unless the footprint swept over it would come within
+          ``rotate_margin`` of a return, then the long way; both blocked aborts the goal
+          with the reason: declaring it reached with the wrong heading would
+          mislead the caller (the coordinator retries such poses farther off the edges).
 
 There is no fallback to another planner. ``field_grid`` turns an occupancy grid into the
 field's inputs (downsampled to ``field_resolution``, occupied max-pooled); the field is
@@ -46,8 +47,10 @@ class RLControllerConfig:
     rotate_gain: float = 1.5            # rad/s per rad of yaw error while turning in place
     min_rotate_vel: float = 0.3         # rad/s, the turn is never slower (min_in_place_vel_theta) ...
     max_rotate_vel: float = 1.0         # rad/s, ... nor faster (max_vel_theta)
-    rotate_margin: float = 0.05         # m, a return within circumradius + this refuses the turn (abort)
+    rotate_margin: float = 0.05         # m, the footprint swept by the turn keeps this off every return
     rotate_timeout: float = 15.0        # s, a turn in place taking longer aborts
+    trans_stopped_vel: float = 0.1      # m/s, success waits for the base to be this slow ...
+    rot_stopped_vel: float = 0.1        # rad/s, ... and this (dwa_local_planner's names)
     sensor_timeout: float = 0.5         # s, older cloud, pose or odometry: stale, command zero
     stale_abort_time: float = 5.0       # s, stale this long in a row: abort the goal
     progress_distance: float = 0.3      # m, the cost-to-go must drop this much ...
@@ -205,8 +208,10 @@ def clamp_command(points, v: float, w: float, hx: float, hy: float, distance: fl
     """(v, w, intervened): a command whose arc over ``horizon`` s would bring the
     footprint nearer than ``distance`` to a return, and nearer than it is now, loses its
     linear part (moving away, or along a wall at the same distance, stays allowed); if the
-    turn alone still does so, the turn too. The arc is the command's, not the base's
-    deceleration towards it: the clamp is the last check, the policy does the braking."""
+    turn alone still does so (a corner swinging into a wall beside the robot), it keeps
+    the linear part without the turn, if that is clear, else it stops. The arc is the
+    command's, not the base's deceleration towards it: the clamp is the last check, the
+    policy does the braking."""
     if distance <= 0 or (v == 0.0 and w == 0.0) or not len(points):
         return v, w, False
     reach = math.hypot(hx, hy) + abs(v) * horizon + distance
@@ -222,8 +227,9 @@ def clamp_command(points, v: float, w: float, hx: float, hy: float, distance: fl
 
     if not closes_in(v, w):
         return v, w, False
-    if w != 0.0 and not closes_in(0.0, w):
-        return 0.0, w, True
+    for v_, w_ in ((0.0, w), (v, 0.0)):
+        if (v_ or w_) and not closes_in(v_, w_):
+            return v_, w_, True
     return 0.0, 0.0, True
 
 
@@ -248,7 +254,8 @@ class RLController:
         self._reset_goal_stats()
 
     def _reset_goal_stats(self) -> None:
-        self.goal_inference = RunningStats()  # this goal's
+        self.goal_inference = RunningStats()  # this goal's, wall ms (preemption on a busy CPU included) ...
+        self.goal_inference_cpu = RunningStats()  # ... and this thread's CPU ms
         self.clamp_interventions = 0
         self.rotate_time = 0.0
 
@@ -275,7 +282,8 @@ class RLController:
         """The goal's counts, for the action result's text."""
         g = self.goal_inference
         return (f"clamp_interventions {self.clamp_interventions}; inference_ms mean {g.mean:.3f} "
-                f"max {g.max:.3f} ({g.count} steps); rotate_s {self.rotate_time:.1f}")
+                f"max {g.max:.3f} (cpu {self.goal_inference_cpu.mean:.3f}; {g.count} steps); "
+                f"rotate_s {self.rotate_time:.1f}")
 
     # --- one cycle ----------------------------------------------------------------------
     def step(self, s: Sensors, now: float) -> Command:
@@ -290,13 +298,13 @@ class RLController:
                 self.progress_ref = (self.progress_ref[0], now)
         if self.phase is Phase.DRIVE:
             return self._drive(s, points, now)
-        return self._rotate(s.pose, points, now)
+        return self._rotate(s.pose, s.vel, points, now)
 
     def _fresh_points(self, s: Sensors, now: float) -> tuple:
         """(points outside the body, None) or (None, why the data are stale)."""
         limit = self.config.sensor_timeout
-        for what, value, stamp in (("cloud", s.points, s.cloud_stamp), ("pose (map -> base_link)", s.pose, s.pose_stamp),
-                                   ("odometry", s.vel, s.odom_stamp)):
+        for what, value, stamp in (("cloud", s.points, s.cloud_stamp), ("odometry", s.vel, s.odom_stamp),
+                                   ("pose (map -> base_link)", s.pose, s.pose_stamp)):
             if value is None or stamp is None:
                 return None, f"no {what} yet"
             if now - stamp > limit:
@@ -329,7 +337,7 @@ class RLController:
             self.progress_ref = (g, now)
         if math.hypot(self.goal[0] - pose[0], self.goal[1] - pose[1]) <= c.xy_goal_tolerance:
             self.phase, self.rotate_started = Phase.ROTATE, now
-            return self._rotate(pose, points, now)
+            return self._rotate(pose, s.vel, points, now)
         stuck = self._no_progress(pose, now)
         if stuck:
             return self._abort(stuck)
@@ -356,30 +364,45 @@ class RLController:
         carrot = self.follower.carrot(pose[:2])
         obs = O.encode(ranges[None], O.relative(self.goal[:2], pose), O.relative(carrot, pose),
                        np.asarray([s.vel], float), cfg, self.limits)
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.thread_time()
         action = self.policy.act(obs[0])
         ms = (time.perf_counter() - t0) * 1e3
         self.inference.add(ms)
         self.goal_inference.add(ms)
+        self.goal_inference_cpu.add((time.thread_time() - c0) * 1e3)
         v, w = O.decode_action(action, self.limits)
         return float(v), float(w)
 
     # --- ROTATE -----------------------------------------------------------------------------
-    def _rotate(self, pose, points, now: float) -> Command:
+    def _turn_direction(self, points, err: float):
+        """The signed turn to make: the short way if the footprint swept over it (sampled
+        every 5 deg) keeps ``rotate_margin`` off every return, else the long way, else None.
+        A rectangle turning a quarter sweeps far less than its circumscribed circle, so a
+        lane-end pose 0.11 m off a wall can still turn where a circle test would refuse."""
+        margin = self.config.rotate_margin
+        for turn in (err, err - math.copysign(2 * math.pi, err)):
+            yaws = np.linspace(0.0, turn, max(2, int(abs(turn) / math.radians(5)) + 2))
+            poses = np.c_[np.zeros_like(yaws), np.zeros_like(yaws), yaws]
+            if footprint_clearance(points, poses, self.hx, self.hy).min() > margin:
+                return turn
+        return None
+
+    def _rotate(self, pose, vel, points, now: float) -> Command:
         c = self.config
         self.rotate_time = now - self.rotate_started
         err = _wrap(self.goal[2] - pose[2])
         if abs(err) < c.yaw_goal_tolerance:
+            if abs(vel[0]) > c.trans_stopped_vel or abs(vel[1]) > c.rot_stopped_vel:
+                return Command(0.0, 0.0, Phase.ROTATE.value, "braking")
             d = math.hypot(self.goal[0] - pose[0], self.goal[1] - pose[1])
             self.phase, self.reason = Phase.SUCCEEDED, f"goal reached ({d:.3f} m, {abs(err):.3f} rad off)"
             return Command(0.0, 0.0, Phase.SUCCEEDED.value, self.reason)
         if self.rotate_time > c.rotate_timeout:
             return self._abort(f"no progress: the turn in place took over {c.rotate_timeout:g} s "
                                f"({abs(err):.2f} rad to go)")
-        nearest = float(np.hypot(points[:, 0], points[:, 1]).min())
-        circle = self.circumradius + c.rotate_margin
-        if nearest < circle:
-            return self._abort(f"cannot turn in place: obstacle within the swept circle "
-                               f"({nearest:.2f} m from the centre, circle {circle:.2f} m)")
+        err = self._turn_direction(points, err)
+        if err is None:
+            return self._abort("cannot turn in place: the footprint would sweep within "
+                               f"{c.rotate_margin:g} m of a return either way round")
         w = math.copysign(min(max(c.rotate_gain * abs(err), c.min_rotate_vel), c.max_rotate_vel), err)
         return Command(0.0, w, Phase.ROTATE.value)

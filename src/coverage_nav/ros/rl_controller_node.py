@@ -57,8 +57,8 @@ class ModelError(RuntimeError):
 
 
 def load_policy(path: str):
-    """The policy at ``path`` (one torch thread: inference costs ~0.05 ms, and a second
-    thread beside a busy core made it 15 ms), or ModelError naming the path."""
+    """The policy at ``path``, or ModelError naming the path. One torch thread: beside a
+    busy core, two made one inference 15 ms instead of 0.05-0.5."""
     if not os.path.isfile(path):
         raise ModelError(f"model file {path} not found (model_path)")
     import torch
@@ -67,6 +67,7 @@ def load_policy(path: str):
     try:
         policy = Policy.load(path)
         check_policy(policy)
+        policy.act(np.zeros(policy.obs_cfg.size, np.float32))   # warm-up: the first call costs ~10 ms
     except Exception as exc:  # noqa: BLE001 - any unreadable file is the same error to the user
         raise ModelError(f"model file {path} is not a usable policy: {exc}") from None
     return policy
@@ -200,8 +201,10 @@ class RLControllerNode:
                 with self.cmd_lock:
                     self._cancel_locked()
                 break
+        text = "canceled; " + self.core.summary()
+        rospy.loginfo("rl_controller: %s", text)
         self.ms_pub.publish(Float32(self.core.inference.mean))
-        self.server.set_preempted(MoveBaseResult(), "canceled; " + self.core.summary())
+        self.server.set_preempted(MoveBaseResult(), text)
 
     def _cancel_locked(self) -> None:
         """Ends the goal (cmd_lock held): zero, unless a new goal takes over at once."""
