@@ -8,6 +8,7 @@ cmd_vel_topic: /cmd_vel      # geometry_msgs/Twist out
 cloud_topic: /points_2d_bounded  # flat cloud in base_link with the virtual walls (virtual_boundary)
 odom_topic: /odom            # nav_msgs/Odometry, the base's velocity
 map_topic: /map              # latched OccupancyGrid; the geodesic field of each goal is grown on it
+area_topic: /coverage_area   # latched PolygonStamped (coordinator); its edges are walls to the policy; none: the cloud's virtual walls only
 global_frame: map            # goals are transformed into this frame; the pose is TF global_frame -> robot_base_frame
 robot_base_frame: base_link  # the cloud's frame too
 robot_config: ""             # "" = config/robot.yaml (footprint and limits)
@@ -25,7 +26,8 @@ sensor_timeout: 0.5          # s, an older cloud, pose or odometry (or a blind c
 stale_abort_time: 5.0        # s, stale this long in a row: abort the goal with the reason
 progress_distance: 0.3       # m, the geodesic cost-to-go must drop this much ...
 progress_timeout: 15.0       # s, ... within this long, else abort ("no progress")
-clamp_distance: 0.10         # m, safety clamp: a command whose arc would bring the footprint nearer a return than this (and nearer than now) loses its linear part (else its turn, else both); 0: off
-clamp_horizon: 0.3           # s, ... looking this far along the arc
+clamp_distance: 0.03         # m, safety clamp: a command whose arc would bring the footprint nearer a return than this (and nearer than now) loses its linear part (else its turn, else both); 0: off
+clamp_horizon: 0.2           # s, ... looking this far along the arc (lane ends leave the body 0.11-0.13 m off the virtual wall)
+area_wall_step: 0.05         # m, the /coverage_area polygon's edges become wall points this far apart (always seen, even within the cloud filter's 0.1 m self-filter)
 occupied_threshold: 65       # map cells >= this are occupied; -1 unknown (passable at a higher cost)
 field_resolution: 0.1        # m, finer maps are pooled to this for the geodesic field (the training grid; 9 ms for circuit)

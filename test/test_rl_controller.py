@@ -320,7 +320,7 @@ def test_config_yaml_sets_the_declared_defaults_and_unknown_keys_are_refused():
     with open(os.path.join(ROOT, "config", "rl_controller.yaml")) as f:
         doc = yaml.safe_load(f)
     own = {"model_path", "controller_frequency", "cmd_vel_topic", "cloud_topic", "odom_topic",
-           "map_topic", "global_frame", "robot_base_frame", "robot_config"}
+           "map_topic", "area_topic", "global_frame", "robot_base_frame", "robot_config"}
     core = {k: v for k, v in doc.items() if k not in own}
     assert C.RLControllerConfig.from_dict(core) == C.RLControllerConfig()
     assert set(core) == set(vars(C.RLControllerConfig()))
@@ -350,3 +350,21 @@ def test_coverage_sim_launch_starts_the_chosen_controller(args, started, absent)
     nodes = set(out.stdout.split())
     assert out.returncode == 0 and "/coordinator" in nodes, out.stdout + out.stderr
     assert started <= nodes and not (absent & nodes)
+
+
+def test_area_edges_become_wall_points_in_base_link():
+    from coverage_nav.rl.controller import area_wall_points
+    square = [(0.0, 0.0), (10.0, 0.0), (10.0, 10.0), (0.0, 10.0)]
+    pts = area_wall_points(square, (9.0, 5.0, math.pi / 2), 0.05, 3.0)
+    assert len(pts) > 100 and np.hypot(*pts.T).max() < 3.0
+    # The east edge (x = 10 in map) lies 1 m to the robot's right (it faces north).
+    right = pts[np.abs(pts[:, 0]) < 0.5]
+    assert np.allclose(right[:, 1], -1.0, atol=1e-9)
+
+
+def test_a_goal_nearer_than_progress_distance_only_needs_reaching():
+    ctl = make_controller(goal=(10.2, 10.0, 0.0))
+    ctl.step(sensors((10.0, 10.0, 0.0), 0.0), 0.0)
+    for k in range(1, 150):                         # creeping 1 mm per cycle, 0.1 m in 10 s
+        cmd = ctl.step(sensors((10.0 + 0.001 * k, 10.0, 0.0), 0.1 * k), 0.1 * k)
+    assert cmd.status != "aborted", cmd.reason

@@ -55,8 +55,9 @@ class RLControllerConfig:
     stale_abort_time: float = 5.0       # s, stale this long in a row: abort the goal
     progress_distance: float = 0.3      # m, the cost-to-go must drop this much ...
     progress_timeout: float = 15.0      # s, ... within this long, else abort ("no progress")
-    clamp_distance: float = 0.10        # m, the clamp keeps the footprint this far from returns; 0: off
-    clamp_horizon: float = 0.3          # s, ... over the command's arc this far ahead
+    clamp_distance: float = 0.03        # m, the clamp keeps the footprint this far from returns; 0: off
+    clamp_horizon: float = 0.2          # s, ... over the command's arc this far ahead
+    area_wall_step: float = 0.05        # m, the area polygon's edges become points this far apart
     occupied_threshold: int = 65        # map cells >= this are occupied (map_server's occupied_thresh 0.65)
     field_resolution: float = 0.1       # m, finer maps are downsampled to this for the field (the training grid)
 
@@ -91,6 +92,7 @@ class Sensors:
     pose_stamp: float | None = None
     vel: tuple | None = None            # (v, w) of the base (odom)
     odom_stamp: float | None = None
+    area: np.ndarray | None = None      # (K, 2) the coverage area polygon in map (its edges are walls)
 
 
 @dataclass
@@ -181,6 +183,22 @@ def outside_body(points, hx: float, hy: float, margin: float) -> np.ndarray:
     pts = np.asarray(points, dtype=float).reshape(-1, 2)
     pts = pts[np.isfinite(pts).all(axis=1)]
     return pts[(np.abs(pts[:, 0]) > hx + margin) | (np.abs(pts[:, 1]) > hy + margin)]
+
+
+def area_wall_points(polygon, pose, step: float, reach: float) -> np.ndarray:
+    """The area polygon's edges (map) as points every ``step`` m, in base_link, within
+    ``reach`` of the robot. virtual_boundary puts the same walls into the cloud, but the
+    cloud filter drops returns within 0.1 m of the body: a wall the robot drives along at
+    0.11 m would flicker out of sight there, and the policy was trained seeing it."""
+    poly = np.asarray(polygon, dtype=float).reshape(-1, 2)
+    a, b = poly, np.roll(poly, -1, axis=0)
+    n = np.maximum(1, np.ceil(np.hypot(*(b - a).T) / step).astype(int))
+    pts = np.concatenate([a[i] + np.linspace(0.0, 1.0, n[i], endpoint=False)[:, None] * (b[i] - a[i])
+                          for i in range(len(a))])
+    c, s = math.cos(pose[2]), math.sin(pose[2])
+    d = pts - np.asarray(pose[:2], dtype=float)
+    local = np.c_[c * d[:, 0] + s * d[:, 1], -s * d[:, 0] + c * d[:, 1]]
+    return local[np.hypot(local[:, 0], local[:, 1]) < reach]
 
 
 def _arc_poses(v: float, w: float, times: np.ndarray) -> np.ndarray:
@@ -312,6 +330,9 @@ class RLController:
         points = outside_body(s.points, self.hx, self.hy, self.obs_cfg.footprint_margin)
         if not len(points):
             return None, "blind cloud (no return outside the body)"
+        if s.area is not None and len(s.area) >= 3:
+            walls = area_wall_points(s.area, s.pose, self.config.area_wall_step, self.obs_cfg.max_range + 1.0)
+            points = np.concatenate([points, outside_body(walls, self.hx, self.hy, self.obs_cfg.footprint_margin)])
         return points, None
 
     def _stale(self, why: str, now: float) -> Command:
@@ -350,7 +371,9 @@ class RLController:
         """Why the goal is given up for lack of progress, or ''."""
         g = float(self.field.value([pose[:2]])[0])
         ref, since = self.progress_ref
-        if math.isfinite(g) and g <= ref - self.config.progress_distance:
+        # A goal nearer than progress_distance needs only to be reached.
+        needed = min(self.config.progress_distance, max(ref - self.config.xy_goal_tolerance, 0.05))
+        if math.isfinite(g) and g <= ref - needed:
             self.progress_ref = (g, now)
             return ""
         if now - since > self.config.progress_timeout:

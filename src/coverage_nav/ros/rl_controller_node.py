@@ -24,7 +24,7 @@ import actionlib
 import numpy as np
 import rospy
 import tf2_ros
-from geometry_msgs.msg import PoseStamped, Twist
+from geometry_msgs.msg import PolygonStamped, PoseStamped, Twist
 from move_base_msgs.msg import MoveBaseAction, MoveBaseFeedback, MoveBaseResult
 from nav_msgs.msg import OccupancyGrid, Odometry
 from sensor_msgs.msg import PointCloud2
@@ -46,6 +46,7 @@ NODE_DEFAULTS = {
     "cloud_topic": "/points_2d_bounded",
     "odom_topic": "/odom",
     "map_topic": "/map",
+    "area_topic": "/coverage_area",
     "global_frame": "map",
     "robot_base_frame": "base_link",
     "robot_config": "",
@@ -94,6 +95,7 @@ class RLControllerNode:
         rospy.Subscriber(own["cloud_topic"], PointCloud2, self._on_cloud, queue_size=1, buff_size=2 ** 22)
         rospy.Subscriber(own["odom_topic"], Odometry, self._on_odom, queue_size=1)
         rospy.Subscriber(own["map_topic"], OccupancyGrid, self._on_map, queue_size=1)
+        rospy.Subscriber(own["area_topic"], PolygonStamped, self._on_area, queue_size=1)
         self.server = actionlib.SimpleActionServer("rl_controller", MoveBaseAction,
                                                    execute_cb=self.execute, auto_start=False)
         self.server.register_preempt_callback(self._on_preempt)
@@ -115,6 +117,27 @@ class RLControllerNode:
         t = msg.twist.twist
         with self.data_lock:
             self.sensors.vel, self.sensors.odom_stamp = (t.linear.x, t.angular.z), msg.header.stamp.to_sec()
+
+    def _on_area(self, msg: PolygonStamped) -> None:
+        """The coverage area, kept in global_frame (an empty polygon clears it)."""
+        pts = np.array([(p.x, p.y) for p in msg.polygon.points], dtype=float).reshape(-1, 2)
+        frame = msg.header.frame_id.lstrip("/") or self.global_frame
+        if len(pts) and frame != self.global_frame:
+            try:
+                t = self.tf.lookup_transform(self.global_frame, frame, rospy.Time(0), rospy.Duration(1.0)).transform
+            except (tf2_ros.LookupException, tf2_ros.ConnectivityException, tf2_ros.ExtrapolationException) as exc:
+                rospy.logerr(f"rl_controller: /coverage_area in '{frame}' cannot be put in "
+                             f"'{self.global_frame}' ({exc}): ignored")
+                return
+            yaw = quaternion_to_yaw(t.rotation)
+            c, s_ = math.cos(yaw), math.sin(yaw)
+            pts = pts @ np.array([[c, s_], [-s_, c]]) + (t.translation.x, t.translation.y)
+        if len(pts) and (len(pts) < 3 or not np.isfinite(pts).all()):
+            rospy.logerr(f"rl_controller: /coverage_area has {len(pts)} points or non-finite ones: ignored")
+            return
+        with self.data_lock:
+            self.sensors.area = pts if len(pts) else None
+        rospy.loginfo(f"rl_controller: coverage area of {len(pts)} points: its edges are walls")
 
     def _on_map(self, msg: OccupancyGrid) -> None:
         with self.data_lock:
