@@ -241,7 +241,9 @@ def clamp_command(points, v: float, w: float, hx: float, hy: float, distance: fl
 
     def closes_in(v_, w_) -> bool:
         ahead = footprint_clearance(near, _arc_poses(v_, w_, times), hx, hy).min()
-        return ahead < distance and ahead < now - 0.01
+        # Within ``distance`` no motion may come nearer at all (1 mm of numerical slack):
+        # a centimetre allowed per cycle added up to a corner 0.14 m through a virtual wall.
+        return ahead < distance and ahead < now - 0.001
 
     if not closes_in(v, w):
         return v, w, False

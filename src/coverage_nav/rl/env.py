@@ -12,7 +12,8 @@ Per control step (``dt`` 0.1 s, the lidar's period), in ``substeps``:
   pose estimate that wanders a few cm off the truth (the localizer's error).
 
 Reward (per step):  (g_prev - g) progress on the geodesic cost-to-go, clipped to +-0.3
-                    - 0.01 time  - 0.1 (proximity: 0.25 m of body clearance -> 1)
+                    - 0.01 time  - 0.1 (proximity: from 0 at ``proximity_clearance`` of body
+                    clearance to 1 at contact)
                     + 10 at success (within ``goal_tolerance`` at |v| <= ``arrive_speed``)
                     - 10 at a collision. Truncated after 20 s + 3 s per m of path.
 """
@@ -48,6 +49,11 @@ class EnvConfig:
     pose_noise: float = 0.03        # m, localization error scale
     yaw_noise: float = 0.02         # rad
     people_max: int = 3
+    proximity_clearance: float = 0.25   # m of body clearance below which the proximity penalty grows
+    wall_goal_fraction: float = 0.0     # share of episodes whose goal lies 0.50-0.62 m off a wall
+                                        # (a headland or lane-end pose: the body 0.08-0.2 m off it)
+    short_goal_fraction: float = 0.0    # share of episodes whose goal lies 0.3-2 m away (the next
+                                        # pose of a headland ring or a re-plan), any bearing
 
 
 class VecNavEnv(VectorEnv):
@@ -96,7 +102,11 @@ class VecNavEnv(VectorEnv):
         else:
             rng = self.rng
         self.episodes += 1
-        self.load_world(i, random_world(rng, self.width, self.footprint_radius, people_max=self.cfg.people_max))
+        # No draw when off: the held-back worlds of a run without wall goals stay as they were.
+        wall_goal = self.cfg.wall_goal_fraction > 0 and rng.random() < self.cfg.wall_goal_fraction
+        short = self.cfg.short_goal_fraction > 0 and rng.random() < self.cfg.short_goal_fraction
+        self.load_world(i, random_world(rng, self.width, self.footprint_radius, people_max=self.cfg.people_max,
+                                        wall_goal=wall_goal, goal_range=(0.3, 2.0) if short else (2.0, 12.0)))
 
     def load_world(self, i: int, w) -> None:
         """Start env i's episode in world ``w`` (a worlds.World2D with start, goal and field)."""
@@ -165,7 +175,8 @@ class VecNavEnv(VectorEnv):
         self.g_prev = g
         n = self.obs_cfg.n_sectors
         clearance = np.min(obs[:, :n] * self.obs_cfg.max_range - self.sector_body, axis=1)
-        reward = progress - 0.01 - 0.1 * np.clip((0.25 - clearance) / 0.25, 0.0, 1.0)
+        near = cfg.proximity_clearance
+        reward = progress - 0.01 - 0.1 * np.clip((near - clearance) / near, 0.0, 1.0)
         goal = np.array([w.goal for w in self.worlds])
         dist = np.hypot(*(goal - self.pose[:, :2]).T)
         success = (dist < cfg.goal_tolerance) & (np.abs(self.vel[:, 0]) <= cfg.arrive_speed) & ~collided

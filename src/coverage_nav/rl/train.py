@@ -21,7 +21,7 @@ from dataclasses import asdict, dataclass, field
 import numpy as np
 import torch
 
-from coverage_nav.rl.env import VecNavEnv
+from coverage_nav.rl.env import EnvConfig, VecNavEnv
 from coverage_nav.rl.policy import Policy
 from coverage_nav.rl.sac_il import Replay, SacConfig, SacIL
 from coverage_nav.rl.teacher import Teacher
@@ -47,12 +47,15 @@ class TrainConfig:
     checkpoint_minutes: float = 5.0
     performance_window: int = 100   # training episodes the success rate p is measured over
     resume: bool = False
+    init_from: str = ""             # a checkpoint.pt whose networks start this run (fine-tuning)
     sac: SacConfig = field(default_factory=SacConfig)
+    env: EnvConfig = field(default_factory=EnvConfig)
 
 
-def evaluate(policy_fn, n_worlds: int = len(EVAL_WORLD_SEEDS), seed: int = 12345) -> dict:
+def evaluate(policy_fn, n_worlds: int = len(EVAL_WORLD_SEEDS), seed: int = 12345,
+             env_cfg: EnvConfig | None = None) -> dict:
     """One episode in each held-back world with ``policy_fn(obs) -> actions``."""
-    env = VecNavEnv(n_worlds, seed=seed, world_seeds=EVAL_WORLD_SEEDS[:n_worlds])
+    env = VecNavEnv(n_worlds, seed=seed, world_seeds=EVAL_WORLD_SEEDS[:n_worlds], cfg=env_cfg)
     obs, _ = env.reset()
     ideal = np.array([f.s[-1] / env.limits.max_vel_x for f in env.followers])
     outcome = np.full(n_worlds, "", dtype=object)
@@ -76,7 +79,7 @@ class Trainer:
         os.makedirs(cfg.out, exist_ok=True)
         torch.manual_seed(cfg.seed)
         self.rng = np.random.default_rng(cfg.seed)
-        self.env = VecNavEnv(cfg.num_envs, seed=cfg.seed)
+        self.env = VecNavEnv(cfg.num_envs, seed=cfg.seed, cfg=cfg.env)
         self.teacher = Teacher(self.env.obs_cfg, self.env.limits, (self.env.hx, self.env.hy))
         self.agent = SacIL(self.env.obs_cfg.size, SacConfig(**{**asdict(cfg.sac), "il": cfg.il}))
         self.replay = Replay(cfg.replay_size, self.env.obs_cfg.size)
@@ -88,6 +91,10 @@ class Trainer:
         self.last_losses = {}
         self.log_path = os.path.join(cfg.out, "train_log.csv")
         self.ckpt_path = os.path.join(cfg.out, "checkpoint.pt")
+        if cfg.init_from and not cfg.resume:
+            state = torch.load(cfg.init_from, map_location="cpu", weights_only=False)
+            self.agent.load(state["agent"])
+            print(f"[train] networks from {cfg.init_from} ({state['counters'][0]} env steps there)", flush=True)
 
     # --- state ------------------------------------------------------------------------
     def save_checkpoint(self, wall: float) -> None:
@@ -162,11 +169,12 @@ class Trainer:
 
     def log_eval(self, wall: float, rate: float) -> None:
         policy = Policy(self.agent.actor, self.env.obs_cfg)
-        res = evaluate(policy.act, self.cfg.eval_worlds)
+        res = evaluate(policy.act, self.cfg.eval_worlds, env_cfg=self.cfg.env)
         key = (res["success"], -(res["time_ratio"] or math.inf))
         if key > self.best:
             self.best = key
-            policy.meta = {"env_steps": self.env_steps, "eval": res, "il": self.cfg.il, "seed": self.cfg.seed}
+            policy.meta = {"env_steps": self.env_steps, "eval": res, "il": self.cfg.il, "seed": self.cfg.seed,
+                           "env": asdict(self.cfg.env), "init_from": self.cfg.init_from}
             policy.save(os.path.join(self.cfg.out, "policy.pt"))
         losses = self.last_losses
         row = {"env_steps": self.env_steps, "updates": self.updates, "episodes": self.episodes,
@@ -215,10 +223,3 @@ def plot_learning_curve(log_paths: dict, out_png: str) -> None:
     fig.tight_layout()
     fig.savefig(out_png, dpi=110)
     plt.close(fig)
-
-
-def write_eval_json(policy_path: str, out_json: str, n_worlds: int = len(EVAL_WORLD_SEEDS)) -> dict:
-    res = evaluate(Policy.load(policy_path).act, n_worlds)
-    with open(out_json, "w") as fh:
-        json.dump(res, fh, indent=2)
-    return res

@@ -87,11 +87,12 @@ def _outline(rng, w, h) -> np.ndarray:
 
 
 def random_world(rng: np.random.Generator, robot_width=0.84, footprint_radius=0.58,
-                 goal_range=(2.0, 12.0), people_max=3) -> World2D:
-    """A world with a start pose and a goal the geodesic field reaches (retried until so)."""
+                 goal_range=(2.0, 12.0), people_max=3, wall_goal=False) -> World2D:
+    """A world with a start pose and a goal the geodesic field reaches (retried until so).
+    ``wall_goal``: the goal lies 0.50-0.62 m off the nearest wall, as coverage poses do."""
     for _ in range(50):
         world = _draw_world(rng, robot_width, people_max)
-        if _place_start_goal(rng, world, footprint_radius, goal_range):
+        if _place_start_goal(rng, world, footprint_radius, goal_range, wall_goal):
             return world
     raise RuntimeError("random_world: no start/goal pair found in 50 worlds")
 
@@ -149,10 +150,11 @@ def _rasterise(segments, discs, boxes, outline, origin, w, h) -> np.ndarray:
     return img.astype(bool)
 
 
-def _place_start_goal(rng, world: World2D, footprint_radius, goal_range) -> bool:
+def _place_start_goal(rng, world: World2D, footprint_radius, goal_range, wall_goal=False) -> bool:
     clear = cv2.distanceTransform((~world.occupied).astype(np.uint8), cv2.DIST_L2, 5) * RESOLUTION
     start_cells = np.argwhere(clear >= footprint_radius + 0.07)
-    goal_cells = np.argwhere(clear >= footprint_radius - 0.05)
+    goal_cells = np.argwhere((clear >= 0.50) & (clear <= 0.62)) if wall_goal else \
+        np.argwhere(clear >= footprint_radius - 0.05)
     if not len(start_cells) or not len(goal_cells):
         return False
     people = world.people_at(0.0)
