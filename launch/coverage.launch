@@ -10,6 +10,7 @@
   <arg name="navigation" default="move_base"/>      <!-- move_base | rl: default MoveBase server of missions, and the one started -->
   <arg name="start_navigation" default="true"/>     <!-- false: start no MoveBase server (one runs elsewhere; tests of a missing server) -->
   <arg name="rl_model" default=""/>                 <!-- rl only: policy file; "" = config/rl_controller.yaml's model_path -->
+  <arg name="safety" default="false"/>              <!-- true: every controller feeds the safety limiter, the base's only /cmd_vel publisher -->
   <arg name="localization" default="amcl"/>         <!-- amcl: our localizer; none: TF map->odom comes from elsewhere -->
   <arg name="initial_pose_x" default="0.0"/>        <!-- m, localizer's initial pose in map -->
   <arg name="initial_pose_y" default="0.0"/>
@@ -29,7 +30,10 @@
     <arg name="initial_pose_a" value="$(arg initial_pose_a)"/>
   </include>
 
-  <include if="$(eval start_navigation and navigation == 'move_base')" file="$(find coverage_nav)/launch/navigation.launch"/>
+  <include if="$(arg safety)" file="$(find coverage_nav)/launch/safety_limiter.launch"/>
+  <include if="$(eval start_navigation and navigation == 'move_base')" file="$(find coverage_nav)/launch/navigation.launch">
+    <arg name="cmd_vel_topic" value="$(eval '/cmd_vel/navigation' if safety else '/cmd_vel')"/>
+  </include>
   <!-- Mission overrides of the navigation parameters (recovery order, goal tolerance);
        later settings of a parameter win in roslaunch. -->
   <rosparam if="$(eval start_navigation and navigation == 'move_base')" ns="move_base" command="load"
@@ -38,6 +42,7 @@
        obstacles from /move_base/global_costmap/costmap and plans on the map alone). -->
   <include if="$(eval start_navigation and navigation == 'rl')" file="$(find coverage_nav)/launch/rl_controller.launch">
     <arg name="model" value="$(arg rl_model)"/>
+    <arg name="cmd_vel_topic" value="$(eval '/cmd_vel/rl' if safety else '/cmd_vel')"/>
   </include>
 
   <node pkg="coverage_nav" type="coverage_planner" name="coverage_planner" output="screen">
@@ -52,6 +57,7 @@
   </node>
 
   <node pkg="coverage_nav" type="coordinator" name="coordinator" output="screen">
+    <remap if="$(arg safety)" from="/cmd_vel" to="/cmd_vel/mission"/>
     <rosparam file="$(find coverage_nav)/config/coordinator.yaml" command="load"/>
     <param name="mission/algorithm" value="$(arg algorithm)"/>
     <param name="mission/navigation" value="$(arg navigation)"/>

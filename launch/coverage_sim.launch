@@ -8,6 +8,7 @@
   <arg name="navigation" default="move_base"/>      <!-- move_base | rl -->
   <arg name="start_navigation" default="true"/>     <!-- false: no MoveBase server is started -->
   <arg name="rl_model" default=""/>                 <!-- rl only: policy file; "" = config/rl_controller.yaml's -->
+  <arg name="safety" default="false"/>              <!-- true: the safety limiter between the controllers and the base -->
   <arg name="rtf" default="4"/>                     <!-- x real time; Python loops starve far above 5 -->
   <arg name="localization" default="fake"/>         <!-- amcl: the localizer; fake: the sim's ground truth -->
   <arg name="initial_pose_x" default="0.0"/>        <!-- amcl only: the world's robot start -->
@@ -31,6 +32,7 @@
     <arg name="algorithm" value="$(arg algorithm)"/>
     <arg name="navigation" value="$(arg navigation)"/>
     <arg name="start_navigation" value="$(arg start_navigation)"/>
+    <arg name="safety" value="$(arg safety)"/>
     <arg name="rl_model" value="$(arg rl_model)"/>
     <arg name="localization" value="$(eval 'amcl' if localization == 'amcl' else 'none')"/>
     <arg name="initial_pose_x" value="$(arg initial_pose_x)"/>

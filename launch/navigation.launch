@@ -4,8 +4,10 @@
 <launch>
   <arg name="scan_topic" default="/scan_bounded"/>  <!-- LaserScan feeding both obstacle layers -->
   <arg name="config_dir" default="$(find coverage_nav)/config/navigation"/>
+  <arg name="cmd_vel_topic" default="/cmd_vel"/>    <!-- /cmd_vel/navigation behind the safety limiter -->
 
   <node pkg="coverage_nav" type="move_base" name="move_base" output="screen" required="true">
+    <remap from="cmd_vel" to="$(arg cmd_vel_topic)"/>
     <rosparam file="$(arg config_dir)/costmap_common.yaml" command="load" ns="global_costmap"/>
     <rosparam file="$(arg config_dir)/costmap_common.yaml" command="load" ns="local_costmap"/>
     <rosparam file="$(arg config_dir)/global_costmap.yaml" command="load"/>
