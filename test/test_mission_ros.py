@@ -40,15 +40,18 @@ CIRCUIT_WALL_S = 600
 # 0.000 m each). 91.8-94.4 %, 5.3-12.8 sim min, 84-196 s wall; the clean-clone CI run of a33b510
 # took 17.3 sim min, 264 s (0.024 m outside): the cap leaves room for that.
 MIN_TRUE_COVERAGE_DYNAMIC = 88.0
+# `simple` driven by the RL local planner (navigation:=rl, the shipped policy), amcl.
+MIN_TRUE_COVERAGE_RL = 93.0
+RL_WALL_S = 540
 DYNAMIC_WALL_S = 450
 
 
 def run_mission(tmp_path, world: str, wall_s: float, subarea_size: float = 0.0, extra=(),
-                localization: str = "amcl") -> tuple:
+                localization: str = "amcl", navigation: str = "move_base") -> tuple:
     """run_sim_mission in a subprocess (rtf 4); (report, summary)."""
     out = str(tmp_path / "mission")
     cmd = [sys.executable, os.path.join(ROOT, "scripts", "run_sim_mission"), "--world", world,
-           "--algorithm", "boustrophedon", "--navigation", "move_base", "--localization", localization,
+           "--algorithm", "boustrophedon", "--navigation", navigation, "--localization", localization,
            "--rtf", "4", "--timeout", str(wall_s), "--out", out, "--no-record",
            "--subarea-size", str(subarea_size), *extra]
     proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=wall_s + 120)
@@ -64,6 +67,7 @@ def run_mission(tmp_path, world: str, wall_s: float, subarea_size: float = 0.0, 
                                           "replans", "wall_time_total_s", "localization")}
     assert report.get("true_coverage_percent") is not None, summary
     assert report.get("localization") == localization, summary
+    assert report.get("navigation") == navigation, summary
     assert report["collisions"] == 0, summary
     assert report["boundary_violation_max_m"] is not None, summary
     assert report["boundary_violation_max_m"] <= MAX_OUTSIDE, summary
@@ -74,6 +78,12 @@ def run_mission(tmp_path, world: str, wall_s: float, subarea_size: float = 0.0, 
 def test_simple_boustrophedon_with_move_base_covers_the_square_inside_its_walls(tmp_path):
     report, summary = run_mission(tmp_path, "simple", MISSION_WALL_S)
     assert report["true_coverage_percent"] >= MIN_TRUE_COVERAGE, summary
+
+
+@pytest.mark.timeout(RL_WALL_S + 150)
+def test_simple_boustrophedon_with_the_rl_planner(tmp_path):
+    report, summary = run_mission(tmp_path, "simple", RL_WALL_S, navigation="rl")
+    assert report["true_coverage_percent"] >= MIN_TRUE_COVERAGE_RL, summary
 
 
 @pytest.mark.timeout(OBSTACLE_WALL_S + 150)

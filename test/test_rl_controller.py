@@ -368,3 +368,15 @@ def test_a_goal_nearer_than_progress_distance_only_needs_reaching():
     for k in range(1, 150):                         # creeping 1 mm per cycle, 0.1 m in 10 s
         cmd = ctl.step(sensors((10.0 + 0.001 * k, 10.0, 0.0), 0.1 * k), 0.1 * k)
     assert cmd.status != "aborted", cmd.reason
+
+
+def test_the_path_keeps_inside_the_area_polygon():
+    data = np.zeros((200, 200), dtype=np.int8)                 # 10 m open field at 0.05 m
+    grid = C.field_grid(data, 0.05, (0.0, 0.0))
+    area = [(2.0, 2.0), (8.0, 2.0), (8.0, 8.0), (2.0, 8.0)]
+    field = C.make_field(grid, (7.4, 2.6), area=area)
+    path = field.path_from((2.6, 7.4))
+    assert len(path) and path.min() > 2.0 and path.max() < 8.0
+    assert not np.isfinite(field.value([(1.0, 1.0)])[0])          # outside is wall
+    free = C.make_field(grid, (1.0, 1.0), area=area)              # a goal outside keeps the map
+    assert np.isfinite(free.value([(5.0, 5.0)])[0])

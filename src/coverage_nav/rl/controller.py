@@ -30,6 +30,7 @@ import time
 from dataclasses import dataclass
 from enum import Enum
 
+import cv2
 import numpy as np
 
 from coverage_nav.config_fields import dataclass_from_dict
@@ -58,6 +59,7 @@ class RLControllerConfig:
     clamp_distance: float = 0.03        # m, the clamp keeps the footprint this far from returns; 0: off
     clamp_horizon: float = 0.2          # s, ... over the command's arc this far ahead
     area_wall_step: float = 0.05        # m, the area polygon's edges become points this far apart
+    path_soft_clearance: float = 0.6    # m, the carrot's path keeps off the map's walls up to this (training: 1.0)
     occupied_threshold: int = 65        # map cells >= this are occupied (map_server's occupied_thresh 0.65)
     field_resolution: float = 0.1       # m, finer maps are downsampled to this for the field (the training grid)
 
@@ -153,11 +155,22 @@ def field_grid(data, resolution: float, origin, occupied_threshold: int = 65,
     return occupied, unknown, resolution * k, (float(origin[0]), float(origin[1]))
 
 
-def make_field(grid: tuple, goal_xy) -> GeodesicField:
+def make_field(grid: tuple, goal_xy, soft_clearance: float = 1.0, area=None) -> GeodesicField:
     """The goal's geodesic field over ``field_grid``'s output, or GoalError with the reason
-    (goal off the map, or in an obstacle)."""
+    (goal off the map, or in an obstacle). ``soft_clearance``: the path's cost grows nearer
+    than this to the map's obstacles (path.GeodesicField). ``area`` (K, 2): outside this
+    polygon is a wall, as outside the training worlds' outline is (a goal outside it is
+    left its own cells)."""
     occupied, unknown, res, origin = grid
-    field = GeodesicField(occupied, res, origin, goal_xy, unknown=unknown)
+    if area is not None and len(area) >= 3:
+        inside = np.zeros(occupied.shape, dtype=np.uint8)
+        px = np.round((np.asarray(area, float) - origin) / res - 0.5).astype(np.int32)
+        cv2.fillPoly(inside, [px.reshape(-1, 1, 2)], 1)
+        gx, gy = int((goal_xy[0] - origin[0]) // res), int((goal_xy[1] - origin[1]) // res)
+        if 0 <= gy < inside.shape[0] and 0 <= gx < inside.shape[1] and inside[gy, gx]:
+            occupied = occupied | (inside == 0)
+    field = GeodesicField(occupied, res, origin, goal_xy, unknown=unknown,
+                          soft_clearance=max(soft_clearance, 0.46))
     if not field.ok:
         ix, iy = field.cell(goal_xy)
         where = f"goal ({goal_xy[0]:.2f}, {goal_xy[1]:.2f})"

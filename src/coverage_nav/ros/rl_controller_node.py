@@ -177,7 +177,7 @@ class RLControllerNode:
     def _field(self, goal_xy):
         """The goal's geodesic field on the latest /map (its pooled grid cached per map)."""
         with self.data_lock:
-            msg = self.map_msg
+            msg, area = self.map_msg, self.sensors.area
         if msg is None:
             raise GoalError(f"no map received on {self.map_topic}")
         if self._grid is None or self._grid[0] is not msg:
@@ -186,7 +186,7 @@ class RLControllerNode:
                 raise GoalError("the map's origin is rotated (yaw != 0): not supported")
             self._grid = (msg, field_grid(grid.data, grid.resolution, grid.origin,
                                           self.config.occupied_threshold, self.config.field_resolution))
-        return make_field(self._grid[1], goal_xy)
+        return make_field(self._grid[1], goal_xy, self.config.path_soft_clearance, area)
 
     def execute(self, goal) -> None:
         try:
