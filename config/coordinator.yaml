@@ -71,7 +71,7 @@ mission:
   robot_half_length: 0.40      # m, footprint half size along x (config/robot.yaml)
   robot_half_width: 0.42       # m, ... along y
   robot_circumradius: 0.58     # m, ... circumscribed
-  give_way: false              # drive off the path of tracked people (GiveWay; parameters: give_way below); `dynamic` had 26 collisions with the person without it, 0-1 with it; off: round obstacle_part's box it took a box corner for a walker and the robot hit the box (one CI run), and on dynamic_part its escape left the area by 0.10-0.26 m
+  give_way: false              # drive off the path of tracked people and machines (GiveWay; parameters: give_way below); off by default until the sustained-motion tracker is proven on missions (obstacle: one brief give-way to the box's corner in one run)
   planner_timeout: 120.0       # s (wall), a /plan_coverage call taking longer fails
   server_timeout: 10.0         # s (wall), wait this long for the navigation action server
 give_way:                    # coverage_nav.coordinator.give_way.GiveWayConfig (test_mission_cores checks the two agree)
@@ -98,24 +98,33 @@ moving_obstacles:            # the tracker's feed (coverage_nav.ros.moving_obsta
   max_range: 15.0              # m, farther points are left out
   cell: 0.15                   # m, clustering grid; points in 8-connected cells join
   min_points: 3                # points, smaller clusters are noise
-  max_extent: 2.5              # m, larger clusters (unmapped walls) are not tracked
+  max_extent: 3.0              # m, larger clusters (unmapped walls) are not tracked (a 1.1 m machine is 2.2 m across)
   map_clearance: 0.15          # m, points this near an occupied map cell are the map's
   gate: 0.6                    # m, a cluster farther than this from a track's prediction is not its
   gate_speed: 2.0              # m/s, ... plus this times the time since the track was last seen
   merge_margin: 0.2            # m, a track predicted this near a cluster's extent is in it
   max_age: 0.6                 # s, tracks not seen for longer are dropped
   min_hits: 4                  # updates before a track is reported
-  min_speed: 0.25              # m/s, slower tracks are not moving ...
-  moving_memory: 3.0           # s, ... unless they were within this long (a person turning round)
+  min_speed: 0.25              # m/s, a velocity this fast gives the track's direction
+  moving_memory: 3.0           # s, a track is moving this long after its motion last held (a person turning round)
   accel_noise: 3.0             # m/s^2, process noise of the constant-velocity model
   meas_noise: 0.05             # m, std of a cluster centroid
   init_speed_std: 1.5          # m/s, a new track's velocity uncertainty
   path_window: 4.0             # s, a track's direction is the axis of where it walked this long ...
   path_min_length: 1.0         # m, ... once that spreads this far along it (holds through a person's turn)
-  min_travel: 1.0              # m, a track is moving only once it got this far from where it was first (or last static) seen
+  motion_window: 1.0           # s, a track is moving when its centroid moved over at least this long (a 0.5 m/s walker: 0.5 m) ...
+  motion_max_window: 3.0       # s, ... or any span up to this (a slow machine, a large body)
+  motion_distance: 0.4         # m, ... by this much (a box's centroid moved <= 0.34 m in 1 s as faces came into view) ...
+  motion_size_factor: 1.0      # 1, ... and this x its cluster's radius (a static body's centroid wanders within it: 0.9 x passing 0.5 m off a box)
+  motion_max_residual: 0.12    # 1, ... at about one velocity: the centroids' RMS about that straight walk at most this x its length (a jump as a face comes into view: >= 1/6) ...
+  motion_spread_ratio: 2.0     # 1, ... its clusters' radii (at least min_radius) within this ratio (one body: not a box's fragment, then the whole box) ...
+  motion_min_spread: 0.08      # m, ... and none smaller than this (one lidar column on a box's face far off slid along it at the robot's speed) ...
+  motion_consistency: 0.5      # 1, ... each third of the span (mean position) making this share of its step on (not a creep, a jump, then a stand)
+  motion_max_gap: 0.5          # s, ... seen at least this often along it (a coasting track seen again elsewhere is no walk) ...
+  motion_max_missed: 1         # updates, ... and missing at most this many in a row (a box's sparse far returns: fragments to hop between)
   static_dwell: 2.5            # s, a cell seen occupied this long (leaky sum) is static: a box, not a walker
   static_memory: 20.0          # s, time constant of that sum's leak
   static_fraction: 0.3         # 1, a cluster with this share of its points on static cells is static
   static_window: 100.0         # m, side of the per-cell evidence grid (at least the map's side + 10)
   min_radius: 0.15             # m, a track's radius is at least this
-  max_radius: 1.0              # m, ... and at most this
+  max_radius: 1.5              # m, ... and at most this (a 1.1 m machine seen by its near half: ~1.3)

@@ -57,13 +57,13 @@ def test_a_walking_person_is_tracked_to_within_0_15_m_per_s():
     assert 0.2 <= m.radius <= 0.45
 
 
-def test_velocity_settles_and_a_walker_is_reported_once_it_walked_min_travel():
+def test_velocity_settles_and_a_walker_is_reported_once_its_motion_held_a_second():
     rng = np.random.default_rng(2)
     tr = Tracker()
     vel = np.array([0.0, -1.0])
     frames = lambda t, r: person_points(np.array([3.0, 8.0]) + vel * t, rng=r)  # noqa: E731
     walk_from(tr, frames, 0.0, 0.7, rng)
-    assert tr.moving() == []                     # 0.6 m from where it was first seen: not yet
+    assert tr.moving() == []                     # seen walking for 0.6 s (motion_window 1 s): not yet
     walk_from(tr, frames, 0.7, 1.2, rng)
     assert len(tr.moving()) == 1
     assert np.linalg.norm(tr.moving()[0].velocity - vel) < 0.25

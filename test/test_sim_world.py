@@ -85,6 +85,9 @@ BAD = [
     ({"actors": [{"waypoints": [[1, 1], ["a", 2]]}]}, "field 'actors[0].waypoints[1]'"),
     ({"actors": [{"waypoints": [[1, 1], [2, 2]], "speed": float("nan")}]}, "field 'actors[0].speed'"),
     ({"actors": [{"waypoints": [[1, 1], [2, 2]], "loop": "yes"}]}, "field 'actors[0].loop'"),
+    ({"actors": [{"waypoints": [[1, 1], [2, 2]], "wait": [60]}]}, "field 'actors[0].wait' must be 2 numbers"),
+    ({"actors": [{"waypoints": [[1, 1], [2, 2]], "wait": [1, -2]}]}, "field 'actors[0].wait' must be seconds >= 0"),
+    ({"actors": [{"waypoints": [[1, 1], [2, 2]], "once": 1}]}, "field 'actors[0].once'"),
 ]
 
 
@@ -184,3 +187,46 @@ area: [[0.5, 0.5], [9.5, 0.5], [9.5, 9.5], [0.5, 9.5]]
     assert world.obstacles[0].size == (1.0, 1.0, 1.2) and world.obstacles[1].radius == 0.4
     assert world.actors[0].position(0.0) == (1.0, 1.0)
     assert world.truth_map is world.map
+
+
+def _actor(**kw):
+    from coverage_nav.world import Actor
+    args = dict(type="person", radius=0.3, height=1.8, speed=1.0, loop=False, start_time=0.0,
+                waypoints=np.array([[0.0, 0.0], [4.0, 0.0]]))
+    return Actor(**{**args, **kw})
+
+
+def test_an_actor_without_waits_walks_back_and_forth_and_round_its_loop():
+    a = _actor()
+    assert a.position(2.5) == pytest.approx((2.5, 0.0)) and a.position(6.0) == pytest.approx((2.0, 0.0))
+    assert a.position(8.0 + 1.0) == pytest.approx((1.0, 0.0))              # an 8 s lap
+    sq = _actor(loop=True, waypoints=np.array([[0, 0], [2, 0], [2, 2], [0, 2]], float))
+    assert sq.position(3.0) == pytest.approx((2.0, 1.0)) and sq.position(7.5) == pytest.approx((0.0, 0.5))
+
+
+def test_an_actor_waits_at_its_waypoints_every_lap():
+    a = _actor(wait=np.array([2.0, 60.0]), start_time=10.0)
+    assert a.position(11.5) == (0.0, 0.0)                                  # waits 2 s at the first
+    assert a.position(14.0) == pytest.approx((2.0, 0.0))
+    for t in (16.0, 40.0, 75.9):
+        assert a.position(t) == pytest.approx((4.0, 0.0))                 # stands 60 s at the second
+    assert a.position(78.0) == pytest.approx((2.0, 0.0))                   # then walks back
+    assert a.position(80.0 + 1.0) == (0.0, 0.0)                            # the next lap's first wait
+    assert a.position(80.0 + 2.0 + 1.0) == pytest.approx((1.0, 0.0))
+
+
+def test_an_actor_walking_once_stays_at_its_last_waypoint():
+    a = _actor(once=True, loop=True, waypoints=np.array([[0, 0], [0, 3], [5, 3]], float), wait=np.array([0, 60, 0]))
+    assert a.position(2.0) == pytest.approx((0.0, 2.0))
+    assert a.position(62.9) == pytest.approx((0.0, 3.0))
+    assert a.position(65.0) == pytest.approx((2.0, 3.0))
+    assert a.position(1e6) == pytest.approx((5.0, 3.0))                    # and never comes back
+
+
+def test_wait_and_once_load_from_a_world_file(tmp_path):
+    path = write_world(tmp_path, walls=[(4.0, 4.0, 6.0, 6.0)], **GOOD, actors=[
+        {"type": "machine", "radius": 1.1, "speed": 1.5, "once": True, "wait": [0, 30],
+         "waypoints": [[-8, -8], [-8, 7]]}])
+    a = load_world(path, load_robot_config().footprint).actors[0]
+    assert (a.type, a.radius, a.once, list(a.wait)) == ("machine", 1.1, True, [0.0, 30.0])
+    assert a.position(5.0) == pytest.approx((-8.0, -0.5)) and a.position(1e4) == pytest.approx((-8.0, 7.0))

@@ -54,6 +54,9 @@ class Actor:
     """A person or machine (a cylinder) walking its waypoints at ``speed`` m/s.
 
     ``loop``: go round the closed polygon of waypoints; otherwise back and forth.
+    ``wait``: s it stands at each waypoint whenever it gets there (one per waypoint; None:
+    0), at the first one at the start of every lap. ``once``: it walks the waypoints once,
+    first to last, and stays at the last (``loop`` does not matter then).
     Before ``start_time`` (s of sim time) it stands at the first waypoint.
     """
 
@@ -64,28 +67,45 @@ class Actor:
     loop: bool
     start_time: float
     waypoints: np.ndarray
-    _cum: np.ndarray = field(init=False, repr=False)
-    _path: np.ndarray = field(init=False, repr=False)
+    wait: np.ndarray | None = None
+    once: bool = False
+    _times: np.ndarray = field(init=False, repr=False)    # s into a lap of each knot
+    _knots: np.ndarray = field(init=False, repr=False)    # (K, 2) where it is then
 
     def __post_init__(self):
         pts = np.asarray(self.waypoints, dtype=float).reshape(-1, 2)
         self.waypoints = pts
-        # One lap as a polyline: the closed polygon, or there and back again.
-        path = np.vstack([pts, pts[:1]]) if self.loop else np.vstack([pts, pts[-2::-1]])
-        self._path = path
-        self._cum = np.r_[0.0, np.cumsum(np.hypot(*np.diff(path, axis=0).T))]
+        n = len(pts)
+        self.wait = np.zeros(n) if self.wait is None else np.asarray(self.wait, float).reshape(n)
+        # One lap: the waypoints once, the closed polygon, or there and back again.
+        order = list(range(n)) if self.once else list(range(n)) + [0] if self.loop else \
+            list(range(n)) + list(range(n - 2, -1, -1))
+        self._times, self._knots = _lap(pts, self.wait, order, max(self.speed, 1e-9))
 
     def position(self, t: float) -> tuple:
         """(x, y) at sim time t (a pure function of time: deterministic, replayable)."""
-        lap = self._cum[-1]
+        lap = self._times[-1]
         if lap <= 0.0 or self.speed <= 0.0 or t <= self.start_time:
             return float(self.waypoints[0, 0]), float(self.waypoints[0, 1])
-        s = (self.speed * (t - self.start_time)) % lap
-        i = min(int(np.searchsorted(self._cum, s, side="right")) - 1, len(self._cum) - 2)
-        seg = self._cum[i + 1] - self._cum[i]
-        u = 0.0 if seg <= 0 else (s - self._cum[i]) / seg
-        p = self._path[i] + u * (self._path[i + 1] - self._path[i])
-        return float(p[0]), float(p[1])
+        s = min(t - self.start_time, lap) if self.once else (t - self.start_time) % lap
+        return (float(np.interp(s, self._times, self._knots[:, 0])),
+                float(np.interp(s, self._times, self._knots[:, 1])))
+
+
+def _lap(pts: np.ndarray, wait: np.ndarray, order: list, speed: float) -> tuple:
+    """(times, positions) of the corners of one lap through ``pts[order]``, walked at
+    ``speed`` and standing ``wait[i]`` at each waypoint but the lap's last (the next lap's
+    first wait is at its start); positions are linear in time between them."""
+    times, knots = [0.0], [pts[order[0]]]
+    for k, i in enumerate(order):
+        step = float(np.hypot(*(pts[i] - knots[-1]))) / speed
+        if step > 0.0:
+            times.append(times[-1] + step)
+            knots.append(pts[i])
+        if k < len(order) - 1 and wait[i] > 0.0:
+            times.append(times[-1] + float(wait[i]))
+            knots.append(pts[i])
+    return np.asarray(times), np.asarray(knots)
 
 
 @dataclass
@@ -139,6 +159,11 @@ def _actor(r: FieldReader, d, name: str) -> Actor:
     wps = r.points(g("waypoints"), name + ".waypoints", 2)
     if all(np.allclose(p, wps[0]) for p in wps):
         r.fail(name + ".waypoints", "must hold at least two distinct points")
+    wait = g("wait", None, False)
+    if wait is not None:
+        wait = r.numbers(wait, name + ".wait", len(wps))
+        if min(wait) < 0.0:
+            r.fail(name + ".wait", f"must be seconds >= 0, one per waypoint, got {wait}")
     return Actor(
         type=r.string(g("type", "person", False), name + ".type", ACTOR_TYPES),
         radius=r.number(g("radius", 0.3, False), name + ".radius", 0.0, lo_open=True),
@@ -146,7 +171,7 @@ def _actor(r: FieldReader, d, name: str) -> Actor:
         speed=r.number(g("speed", 1.0, False), name + ".speed", 0.0),
         loop=r.boolean(g("loop", True, False), name + ".loop"),
         start_time=r.number(g("start_time", 0.0, False), name + ".start_time", 0.0),
-        waypoints=np.asarray(wps))
+        waypoints=np.asarray(wps), wait=wait, once=r.boolean(g("once", False, False), name + ".once"))
 
 
 def _list(r: FieldReader, doc: dict, key: str) -> list:

@@ -110,10 +110,9 @@ class MissionConfig:
     robot_half_length: float = 0.40         # m, footprint half size along x (config/robot.yaml)
     robot_half_width: float = 0.42          # m, ... along y
     robot_circumradius: float = 0.58        # m, ... circumscribed
-    give_way: bool = False                  # GiveWay (coordinator.give_way) drives the robot off the
-    #   path of tracked people (dynamic: 26 -> 0-3 collisions); its parameters: the node's give_way.
-    #   Off by default: in a CI run round obstacle_part's box it took the box's corner for a walker
-    #   and the robot hit the box; on dynamic_part its escape left the area by 0.10-0.26 m
+    give_way: bool = False                  # GiveWay (coordinator.give_way) drives the robot off the path of
+    #   tracked people and machines (without it a worker was touched 9 times in 55 min, issue 20); its
+    #   parameters: the node's give_way. The tracker calls a track moving only on sustained motion; off until proven on missions
     planner_timeout: float = 120.0          # s (wall), a /plan_coverage call taking longer fails
     server_timeout: float = 10.0            # s (wall), wait for the navigation server
 

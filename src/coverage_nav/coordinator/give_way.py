@@ -25,7 +25,8 @@ the pose driven before is driven again afterwards). A pose pre-empted
 ``give_way_max_preempts`` times is skipped once the track has passed (a static thing
 taken for a walker must not hold the mission at one pose; the re-plans get its cells).
 
-On when the mission config's ``give_way`` is; the parameters are the mission's
+On when the mission config's ``give_way`` is (the default: the tracker reports only
+sustained motion, so a static box is no walker); the parameters are the mission's
 ``give_way_config`` (the node's ``give_way`` section, config/coordinator.yaml), else the
 defaults of ``GiveWayConfig``.
 """

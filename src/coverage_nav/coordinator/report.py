@@ -125,6 +125,37 @@ def reachable_coverage_percent(world, area, trajectory, robot_radius: float,
     return 100.0 * float((covered & coverable).sum()) / float(coverable.sum())
 
 
+# Beside people and machines (issue 20): the simulator's /sim/people figures
+# (coverage_nav.sim.people), and the safety_limiter's interventions from /safety/state.
+PEOPLE_FIGURES = ("contacts_moving", "contacts_total", "min_distance_to_people_m", "time_stopped_for_people_s")
+SAFETY_FIGURES = ("safety_stops", "safety_slowdowns")
+
+
+def safety_counts(state) -> tuple | None:
+    """(stops, slowdowns) so far of a /safety/state, a mapping (its JSON) or a message with
+    fields ``stops`` and ``slowdowns``; either may be None where it lacks it or it is not a
+    count; None when it has neither."""
+    get = state.get if isinstance(state, dict) else (lambda k: getattr(state, k, None))
+    counts = []
+    for key in ("stops", "slowdowns"):
+        v = get(key)
+        ok = isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) and v >= 0
+        counts.append(int(v) if ok else None)
+    return None if counts == [None, None] else tuple(counts)
+
+
+def people_and_safety(people: dict | None, safety: tuple | None, safety_start: tuple | None = None) -> dict:
+    """The report's PEOPLE_FIGURES (from the last /sim/people; None without one) and
+    SAFETY_FIGURES: the counts of the last /safety/state less those at the mission's start
+    (a limiter restarted since: its own counts), None without a /safety/state."""
+    out = {k: (people or {}).get(k) for k in PEOPLE_FIGURES}
+    now = safety or (None, None)
+    start = safety_start or (None, None)
+    for key, n, n0 in zip(SAFETY_FIGURES, now, start):
+        out[key] = None if n is None else n - n0 if n0 is not None and n >= n0 else n
+    return out
+
+
 def git_commit() -> str:
     try:
         return subprocess.run(["git", "rev-parse", "HEAD"], cwd=ROOT, capture_output=True,
@@ -176,7 +207,7 @@ def _save_figures(folder, grid, area, plans, subareas, trajectory, coverages) ->
 
 FIGURES = ("coverage_percent", "true_coverage_percent", "execution_time_min",
            "physical_limit_min", "collisions", "boundary_violation_max_m", "poses_reached",
-           "poses_skipped", "replans")
+           "poses_skipped", "replans") + PEOPLE_FIGURES + SAFETY_FIGURES
 
 
 def markdown(report: dict) -> str:

@@ -26,7 +26,7 @@ from coverage_nav.coordinator.give_way import GiveWayConfig
 from coverage_nav.coordinator.localization import LocalizationWatch, LocalizationWatchConfig
 from coverage_nav.coordinator.config import MissionConfig
 from coverage_nav.coordinator.mission import MissionError, MissionGoal, MissionState, check_goal
-from coverage_nav.coordinator.report import (boundary_violation, physical_limit_min,
+from coverage_nav.coordinator.report import (boundary_violation, people_and_safety, physical_limit_min,
                                              swept_coverage, write_report)
 from coverage_nav.coordinator.tree import create_root
 from coverage_nav.msg import CoverageMissionAction, CoverageMissionFeedback, CoverageMissionResult
@@ -48,6 +48,7 @@ class Coordinator:
         self.record = bool(rospy.get_param("~record", True))
         self.robot = load_robot_config(rospy.get_param("~robot_config", "") or None)
         self.map_msg = None
+        self.safety_start = None       # the safety_limiter's counts when the mission began
         self.give_way = GiveWayConfig.from_dict(rospy.get_param("~give_way", {}))
         self.world = RosWorld("map", "base_link", rospy.get_param("~obstacle_topic", ""),
                               rospy.get_param("~moving_obstacles", {}) if self.config.give_way else None)
@@ -114,6 +115,7 @@ class Coordinator:
                                give_way_config=self.give_way)
         self.world.grid = grid
         self.world.truth = []
+        self.safety_start = self.world.safety.counts   # the limiter's counts before this mission
         if _valid(mgoal, grid, self.config):
             # Only a goal that will run moves the virtual walls and the monitor's area.
             self.area_pub.publish(polygon_msg(mgoal.area, grid.frame_id))
@@ -222,6 +224,7 @@ class Coordinator:
             "poses_skipped_covered": m.poses_skipped_covered, "poses_skipped_failed": m.poses_skipped_failed,
             "poses_skipped_give_way": m.poses_skipped_give_way,
             "replans": m.replans, "arcs_driven": m.arcs_driven, "arcs_planned": m.arcs_planned,
+            **people_and_safety(self.world.people, self.world.safety.counts, self.safety_start),
             "events": m.events,
             "plans": [{k: v for k, v in p.items() if k != "poses"} | {"n_poses": len(p["poses"])} for p in m.plans],
         })

@@ -1,28 +1,32 @@
 """The coordinator's ROS collaborators (see coverage_nav.coordinator.behaviours): the
 MoveBase action client, the /plan_coverage client, and the world as the robot knows it
 (TF pose, /coverage/grid, the costmap's obstacles, moving obstacles tracked in the
-obstacle cloud), plus what simulation offers for the report (ground truth, collisions)
-and the mission bag.
+obstacle cloud), plus what simulation offers for the report (ground truth, collisions,
+the people figures of /sim/people), the safety_limiter's /safety/state counts, and the
+mission bag.
 """
 from __future__ import annotations
 
+import json
 import threading
 from concurrent.futures import ThreadPoolExecutor
 
 import actionlib
 import numpy as np
 import rosbag
+import roslib.message
 import rospy
 import tf2_ros
 from actionlib_msgs.msg import GoalStatus
 from geometry_msgs.msg import Point32, Pose2D, PolygonStamped, PoseWithCovarianceStamped, Twist
 from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
 from nav_msgs.msg import OccupancyGrid, Odometry, Path
-from std_msgs.msg import Float32, UInt32
+from std_msgs.msg import Float32, String, UInt32
 
 from coverage_nav.coordinator.gaps import plan_polygon, target_parts
 from coverage_nav.coordinator.behaviours import (NAV_ACTIVE, NAV_FAILED, NAV_LOST,
                                                  NAV_SUCCEEDED, PlanAnswer)
+from coverage_nav.coordinator.report import safety_counts
 from coverage_nav.ros.grid_msgs import gridmap_to_msg, msg_to_gridmap, quaternion_to_yaw, yaw_to_quaternion
 from coverage_nav.ros.moving_obstacles import feed_from_dict
 
@@ -171,6 +175,30 @@ def polygon_msg(points, frame: str) -> PolygonStamped:
     return msg
 
 
+class SafetyState:
+    """The safety_limiter's intervention counts from ``topic`` (/safety/state), whichever
+    type it has: coverage_nav/SafetyState, or std_msgs/String holding JSON; ``counts`` is
+    (stops, slowdowns) of the last message that had them, None before (no limiter)."""
+
+    def __init__(self, topic: str = "/safety/state"):
+        self.counts = None
+        self.sub = rospy.Subscriber(topic, rospy.AnyMsg, self._on_msg, queue_size=5)
+
+    def _on_msg(self, raw) -> None:
+        kind = raw._connection_header.get("type", "")
+        try:
+            msg = roslib.message.get_message_class(kind)().deserialize(raw._buff)
+            counts = safety_counts(json.loads(msg.data) if kind == "std_msgs/String" else msg)
+        except Exception as exc:  # noqa: BLE001 - an unknown or bad message: no counts, never a crash
+            rospy.logwarn_throttle(30.0, f"coordinator: /safety/state of type {kind!r} unread: {exc}")
+            return
+        if counts is not None:
+            self.counts = counts
+
+    def close(self) -> None:
+        self.sub.unregister()
+
+
 class RosWorld:
     """The robot's pose (TF), the believed coverage, the costmap's obstacles, the moving
     obstacles (people, machines: ``moving_obstacles()``, for GiveWay) and, in
@@ -193,12 +221,15 @@ class RosWorld:
         self.truth = []                # (t, x, y, yaw) ground truth at <= 10 Hz
         self.true_percent = None
         self.collisions = None
+        self.people = None             # the last /sim/people figures (dict), simulation only
+        self.safety = SafetyState()
         self.believed_percent = None
         self.subs = [rospy.Subscriber("/coverage/grid", OccupancyGrid, self._on_cov, queue_size=1),
                      rospy.Subscriber("/coverage/percent", Float32, self._set, "believed_percent"),
                      rospy.Subscriber("/ground_truth/odom", Odometry, self._on_truth, queue_size=5),
                      rospy.Subscriber("/ground_truth/coverage_percent", Float32, self._set, "true_percent"),
                      rospy.Subscriber("/sim/collisions", UInt32, self._set, "collisions"),
+                     rospy.Subscriber("/sim/people", String, self._on_people, queue_size=5),
                      rospy.Subscriber("/odom", Odometry, self._on_odom, queue_size=1)]
         self.odom_stamp = None
         if obstacle_topic:
@@ -221,6 +252,14 @@ class RosWorld:
 
     def _set(self, msg, name):
         setattr(self, name, msg.data)
+
+    def _on_people(self, msg):
+        try:
+            people = json.loads(msg.data)
+        except ValueError:
+            return
+        if isinstance(people, dict):
+            self.people = people
 
     def _on_cov(self, msg):
         with self.lock:
@@ -299,6 +338,7 @@ class RosWorld:
     def close(self):
         for s in self.subs:
             s.unregister()
+        self.safety.close()
         if self.moving is not None:
             self.moving.close()
 
@@ -315,7 +355,7 @@ class MissionBag:
 
     TOPICS = {"/map": OccupancyGrid, "/coverage_area": PolygonStamped, "/odom": Odometry,
               "/ground_truth/odom": Odometry, "/coverage/percent": Float32,
-              "/ground_truth/coverage_percent": Float32, "/sim/collisions": UInt32,
+              "/ground_truth/coverage_percent": Float32, "/sim/collisions": UInt32, "/sim/people": String,
               "/cmd_vel": Twist, "/coverage_mission/plan": Path,
               "/amcl_pose": PoseWithCovarianceStamped}
 

@@ -2,7 +2,10 @@
 (/points_2d: /points_obstacles flattened on a 5 cm grid, in base_link), moved into the
 map frame by TF at the cloud's stamp, into ``coordinator.tracks.Tracker``.
 
-``moving()`` gives the tracks, predicted to now, for GiveWay. No cloud for more than
+``moving()`` gives the moving tracks (people and machines alike, a machine's radius larger),
+predicted to now, for GiveWay: those whose motion held over time (``tracks.sustained_motion``),
+not merely those with a Kalman velocity (a static box's centroid wanders as the robot drives
+past it and other faces come into view). No cloud for more than
 ``stale_after`` s: a throttled warning and no tracks (move_base already stops on a stale
 scan; a made-up threat would only make the robot dodge nothing).
 """

@@ -2,6 +2,7 @@
 
 Publishes /clock, /odom + TF odom->base_link, static TF base_link->os_sensor,
 /ground_truth/odom, /ouster/points, /sim/points_labeled, /sim/collisions,
+/sim/people (std_msgs/String, JSON: the people figures of coverage_nav.sim.people, latched),
 /ground_truth/coverage_percent and, with ~fake_localization, TF map->odom from the
 ground truth. Serves /sim/teleport (coverage_nav/Teleport) and /sim/save_report
 (std_srvs/Trigger). Executes /cmd_vel (geometry_msgs/Twist) through the core's watchdog
@@ -11,6 +12,7 @@ and limits. Private parameters: ~world (required), ~robot_config, ~sim_config, ~
 from __future__ import annotations
 
 import datetime
+import json
 import os
 import threading
 import time
@@ -21,7 +23,7 @@ from geometry_msgs.msg import Pose2D, Twist
 from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import PointCloud2
-from std_msgs.msg import Float32, UInt32
+from std_msgs.msg import Float32, String, UInt32
 from std_srvs.srv import Trigger, TriggerResponse
 
 from coverage_nav.robot_config import RobotConfigError, load_robot_config
@@ -66,6 +68,7 @@ class SimNode:
             "labeled": rospy.Publisher("sim/points_labeled", PointCloud2, queue_size=2),
             "collisions": rospy.Publisher("sim/collisions", UInt32, queue_size=5, latch=True),
             "coverage": rospy.Publisher("ground_truth/coverage_percent", Float32, queue_size=5, latch=True),
+            "people": rospy.Publisher("sim/people", String, queue_size=5, latch=True),
         }
         self.tf = tf2_ros.TransformBroadcaster()
         self.static_tf = tf2_ros.StaticTransformBroadcaster()
@@ -149,6 +152,7 @@ class SimNode:
             rospy.logwarn("sim: collision #%d with %s at (%.2f, %.2f)", sim.collisions,
                           out.collision, truth[0], truth[1])
             self.pubs["collisions"].publish(UInt32(sim.collisions))
+            self._publish_people()
         if out.watchdog:
             rospy.loginfo_throttle(5.0, "sim: no cmd_vel for %.1f s, stopping" % sim.config.watchdog_timeout)
         if out.cloud is not None:
@@ -161,6 +165,10 @@ class SimNode:
             self._next_status = out.time + STATUS_PERIOD
             self.pubs["coverage"].publish(Float32(sim.coverage_percent()))
             self.pubs["collisions"].publish(UInt32(sim.collisions))
+            self._publish_people()
+
+    def _publish_people(self) -> None:
+        self.pubs["people"].publish(String(json.dumps(self.sim.people.figures())))
 
 
 def main() -> int:

@@ -43,6 +43,12 @@ def convex_overlap(a: np.ndarray, b: np.ndarray) -> bool:
     return True
 
 
+def convex_footprint(footprint) -> np.ndarray:
+    """The footprint's convex hull (N, 2), counter-clockwise."""
+    hull = cv2.convexHull(np.asarray(footprint, dtype=np.float32)).reshape(-1, 2).astype(float)
+    return hull[::-1].copy() if _signed_area(hull) < 0 else hull
+
+
 def polygon_disc_overlap(poly: np.ndarray, cx: float, cy: float, r: float) -> bool:
     """True when the convex polygon (N, 2, counter-clockwise) and the disc overlap."""
     p = poly
@@ -66,10 +72,7 @@ class CollisionChecker:
     """
 
     def __init__(self, truth: GridMap, footprint, obstacles=()):
-        hull = cv2.convexHull(np.asarray(footprint, dtype=np.float32)).reshape(-1, 2)
-        self.footprint = hull.astype(float)            # counter-clockwise (OpenCV hull, y up)
-        if _signed_area(self.footprint) < 0:
-            self.footprint = self.footprint[::-1].copy()
+        self.footprint = convex_footprint(footprint)
         self.reach = float(np.hypot(*self.footprint.T).max())
         self.truth = truth
         self._occ = truth.data >= OCCUPIED_THRESH

@@ -26,6 +26,7 @@ from coverage_nav.sim.collision import CollisionChecker
 from coverage_nav.sim.kinematics import CommandReport, Limits, SkidSteer, integrate_pose, sanitize_command
 from coverage_nav.sim.lidar import Lidar
 from coverage_nav.sim.odometry import Odometry
+from coverage_nav.sim.people import PeopleWatch
 from coverage_nav.sim.settings import SimConfig, load_sim_config
 
 _BISECTIONS = 5          # a blocked step is shortened to the last free 1/32 of it
@@ -81,6 +82,7 @@ class Simulator:
         self.pose = tuple(float(v) for v in world.start)
         self.collisions = 0
         self.collision_log = []          # (time, x, y, what)
+        self.people = PeopleWatch(self.robot.footprint)   # contacts with actors, nearness (issue 20)
         self.trajectory = []             # (t, x, y, yaw, odom x, odom y, odom yaw)
         self._contact = None
         self._target = (0.0, 0.0)
@@ -139,6 +141,8 @@ class Simulator:
         actors = [(x, y, r) for x, y, r, _ in self.actor_states()]
         v, w = self.base.step(target[0], target[1], dt)
         out.collision = self._move(v, w, dt, actors)
+        if actors:
+            self._watch_people(out.collision, v, actors)
         self._record_coverage()
         if self.lidar is not None and self.time + 1e-9 >= self._next_scan:
             out.cloud = self.lidar.scan(self.pose, self.time, self.actor_states())
@@ -186,6 +190,13 @@ class Simulator:
             self.collision_log.append((self.time, self.pose[0], self.pose[1], what))
             return what
         return None
+
+    def _watch_people(self, collision: str | None, v: float, actors) -> None:
+        """The step for the people figures: a new contact with an actor at the speed the
+        robot had (the base stops at it), then the state after the step."""
+        if collision is not None and collision.startswith("actors"):
+            self.people.contact(self.time, collision, v)
+        self.people.sample(self.time, self.pose, self.base.v, actors)
 
     def _free_fraction(self, v: float, w: float, dt: float, actors) -> float:
         lo, hi = 0.0, 1.0
