@@ -280,8 +280,8 @@ def test_in_the_sim_the_stack_takes_goals_and_a_cancel_stops_within_one_cycle(ro
         watch.close()
 
 
-@pytest.mark.skipif(not os.path.exists(SHIPPED), reason="no trained policy in models/rl_controller yet")
 def test_shipped_policy_reaches_goals(ros, rospy_node):
+    assert os.path.isfile(SHIPPED), f"the shipped policy {SHIPPED} is missing"
     procs, client = nav_stack.start_stack(ros, "circuit", "rlship", controller="rl")
     watch = nav_stack.Watch()
     try:
