@@ -18,7 +18,9 @@ yaw_goal_tolerance: 0.1      # rad, the turn in place ends this near the goal's 
 rotate_gain: 1.5             # rad/s per rad of yaw error while turning in place
 min_rotate_vel: 0.3          # rad/s, the turn is never slower (min_in_place_vel_theta) ...
 max_rotate_vel: 1.0          # rad/s, ... nor faster (max_vel_theta)
-rotate_margin: 0.05          # m, the footprint swept by the turn (short way, else long way) keeps this off every return; both blocked: abort ("cannot turn in place")
+rotate_margin: 0.03          # m, the footprint swept by the turn (short way, else long way) keeps this off every return
+turn_shift_max: 0.15         # m, no room to turn: creep this far along the heading first to where there is; none: abort ("cannot turn in place")
+turn_shift_speed: 0.1        # m/s, ... at this speed
 rotate_timeout: 15.0         # s, a turn in place taking longer aborts
 trans_stopped_vel: 0.1       # m/s, success waits until the base is this slow ...
 rot_stopped_vel: 0.1         # rad/s, ... and this (it brakes first; a stop past the yaw tolerance turns on)

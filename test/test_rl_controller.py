@@ -215,7 +215,8 @@ def test_a_quarter_turn_beside_a_wall_goes_when_its_sweep_is_clear():
 
 def test_the_turn_is_refused_with_an_obstacle_in_the_swept_circle():
     ctl = make_controller(goal=(10.0, 10.0, 1.5))
-    wall = np.c_[np.full(40, 0.55), np.linspace(-2.0, 2.0, 40)]     # 0.15 m off the front face
+    front = np.c_[np.full(40, 0.55), np.linspace(-2.0, 2.0, 40)]    # 0.15 m off the front face
+    wall = np.r_[front, front * (-1.0, 1.0)]                         # and off the back: no room
     cmd = ctl.step(sensors((10.0, 10.0, 0.0), 0.0, points=wall), 0.0)
     assert cmd.status == "aborted" and "cannot turn in place" in cmd.reason and (cmd.v, cmd.w) == (0.0, 0.0)
 
@@ -380,3 +381,14 @@ def test_the_path_keeps_inside_the_area_polygon():
     assert not np.isfinite(field.value([(1.0, 1.0)])[0])          # outside is wall
     free = C.make_field(grid, (1.0, 1.0), area=area)              # a goal outside keeps the map
     assert np.isfinite(free.value([(5.0, 5.0)])[0])
+
+
+def test_no_room_to_turn_creeps_back_to_where_there_is():
+    ctl = make_controller(goal=(10.0, 10.0, 1.5))
+    wall = np.c_[np.full(40, 0.50), np.linspace(-2.0, 2.0, 40)]     # 0.10 m off the front face
+    cmd = ctl.step(sensors((10.0, 10.0, 0.0), 0.0, points=wall), 0.0)
+    assert cmd.status == "rotate" and cmd.v < 0 and cmd.w == 0.0 and "room to turn" in cmd.reason
+    # 0.15 m back the quarter turn's corners (0.58 m out) clear the wall by 0.07 m.
+    back = wall + (0.15, 0.0)
+    cmd = ctl.step(sensors((9.85, 10.0, 0.0), 0.1, points=back), 0.1)
+    assert cmd.status == "rotate" and cmd.v == 0.0 and cmd.w > 0

@@ -48,7 +48,9 @@ class RLControllerConfig:
     rotate_gain: float = 1.5            # rad/s per rad of yaw error while turning in place
     min_rotate_vel: float = 0.3         # rad/s, the turn is never slower (min_in_place_vel_theta) ...
     max_rotate_vel: float = 1.0         # rad/s, ... nor faster (max_vel_theta)
-    rotate_margin: float = 0.05         # m, the footprint swept by the turn keeps this off every return
+    rotate_margin: float = 0.03         # m, the footprint swept by the turn keeps this off every return
+    turn_shift_max: float = 0.15        # m, no room to turn: the robot may creep this far along its heading first ...
+    turn_shift_speed: float = 0.1       # m/s, ... at this speed
     rotate_timeout: float = 15.0        # s, a turn in place taking longer aborts
     trans_stopped_vel: float = 0.1      # m/s, success waits for the base to be this slow ...
     rot_stopped_vel: float = 0.1        # rad/s, ... and this (dwa_local_planner's names)
@@ -290,6 +292,7 @@ class RLController:
         self.goal_inference = RunningStats()  # this goal's, wall ms (preemption on a busy CPU included) ...
         self.goal_inference_cpu = RunningStats()  # ... and this thread's CPU ms
         self.clamp_interventions = 0
+        self.turn_shifts = 0                 # cycles spent creeping to room for the final turn
         self.rotate_time = 0.0
 
     # --- goal lifecycle ---------------------------------------------------------------
@@ -316,7 +319,7 @@ class RLController:
         g = self.goal_inference
         return (f"clamp_interventions {self.clamp_interventions}; inference_ms mean {g.mean:.3f} "
                 f"max {g.max:.3f} (cpu {self.goal_inference_cpu.mean:.3f}; {g.count} steps); "
-                f"rotate_s {self.rotate_time:.1f}")
+                f"rotate_s {self.rotate_time:.1f}; turn_shift_cycles {self.turn_shifts}")
 
     # --- one cycle ----------------------------------------------------------------------
     def step(self, s: Sensors, now: float) -> Command:
@@ -412,17 +415,37 @@ class RLController:
         return float(v), float(w)
 
     # --- ROTATE -----------------------------------------------------------------------------
-    def _turn_direction(self, points, err: float):
-        """The signed turn to make: the short way if the footprint swept over it (sampled
-        every 5 deg) keeps ``rotate_margin`` off every return, else the long way, else None.
-        A rectangle turning a quarter sweeps far less than its circumscribed circle, so a
-        lane-end pose 0.11 m off a wall can still turn where a circle test would refuse."""
+    def _turn_direction(self, points, err: float, shift: float = 0.0):
+        """The signed turn to make from ``shift`` m ahead (behind if < 0): the short way if
+        the footprint swept over it (sampled every 5 deg) keeps ``rotate_margin`` off every
+        return, else the long way, else None. A rectangle turning a quarter sweeps far less
+        than its circumscribed circle, so a lane-end pose 0.11 m off a wall can still turn
+        where a circle test would refuse."""
         margin = self.config.rotate_margin
         for turn in (err, err - math.copysign(2 * math.pi, err)):
             yaws = np.linspace(0.0, turn, max(2, int(abs(turn) / math.radians(5)) + 2))
-            poses = np.c_[np.zeros_like(yaws), np.zeros_like(yaws), yaws]
+            poses = np.c_[np.full_like(yaws, shift), np.zeros_like(yaws), yaws]
             if footprint_clearance(points, poses, self.hx, self.hy).min() > margin:
                 return turn
+        return None
+
+    def _room_to_turn(self, pose, points, err: float):
+        """The nearest shift along the heading (m, within ``turn_shift_max`` and the goal's
+        tolerance + turn_shift_max) from where the turn is free and to which the straight
+        drive is too; None if there is none."""
+        c = self.config
+        gx, gy = self.goal[0] - pose[0], self.goal[1] - pose[1]
+        for shift in sorted(np.arange(-c.turn_shift_max, c.turn_shift_max + 1e-9, 0.02), key=abs):
+            if abs(shift) < 1e-9:
+                continue
+            off = math.hypot(gx - shift * math.cos(pose[2]), gy - shift * math.sin(pose[2]))
+            if off > c.xy_goal_tolerance + c.turn_shift_max:
+                continue
+            path = np.c_[np.linspace(0.0, shift, 5), np.zeros(5), np.zeros(5)]
+            if footprint_clearance(points, path, self.hx, self.hy).min() <= c.rotate_margin:
+                continue
+            if self._turn_direction(points, err, shift) is not None:
+                return float(shift)
         return None
 
     def _rotate(self, pose, vel, points, now: float) -> Command:
@@ -438,9 +461,16 @@ class RLController:
         if self.rotate_time > c.rotate_timeout:
             return self._abort(f"no progress: the turn in place took over {c.rotate_timeout:g} s "
                                f"({abs(err):.2f} rad to go)")
-        err = self._turn_direction(points, err)
-        if err is None:
+        turn = self._turn_direction(points, err)
+        if turn is not None:
+            w = math.copysign(min(max(c.rotate_gain * abs(turn), c.min_rotate_vel), c.max_rotate_vel), turn)
+            return Command(0.0, w, Phase.ROTATE.value)
+        # No room to turn here: creep along the heading to where there is (a pose a few cm
+        # too near a wall for the sweep of its corners), as a driver would before turning.
+        shift = self._room_to_turn(pose, points, err)
+        if shift is None:
             return self._abort("cannot turn in place: the footprint would sweep within "
-                               f"{c.rotate_margin:g} m of a return either way round")
-        w = math.copysign(min(max(c.rotate_gain * abs(err), c.min_rotate_vel), c.max_rotate_vel), err)
-        return Command(0.0, w, Phase.ROTATE.value)
+                               f"{c.rotate_margin:g} m of a return either way round, here and "
+                               f"within {c.turn_shift_max:g} m ahead or behind")
+        self.turn_shifts += 1
+        return Command(math.copysign(c.turn_shift_speed, shift), 0.0, Phase.ROTATE.value, "making room to turn")
