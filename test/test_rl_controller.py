@@ -392,3 +392,21 @@ def test_no_room_to_turn_creeps_back_to_where_there_is():
     back = wall + (0.15, 0.0)
     cmd = ctl.step(sensors((9.85, 10.0, 0.0), 0.1, points=back), 0.1)
     assert cmd.status == "rotate" and cmd.v == 0.0 and cmd.w > 0
+
+
+def test_a_wall_that_drops_out_of_the_cloud_near_the_body_is_remembered():
+    from coverage_nav.rl.controller import Sensors
+    ctl = make_controller(goal=(13.0, 10.0, 0.0))
+    wall = np.c_[np.full(40, 0.60), np.linspace(-2.0, 2.0, 40)]         # 0.2 m ahead, in base_link
+    far = np.c_[np.full(10, -5.0), np.linspace(-1.0, 1.0, 10)]          # something behind, always seen
+
+    def at(x, t, pts):
+        s = sensors((10.0 + x, 10.0, 0.0), t, points=pts)
+        return Sensors(**{**vars(s), "odom_pose": (x, 0.0, 0.0), "cloud_odom_pose": (x, 0.0, 0.0)})
+    ctl.step(at(0.0, 0.0, np.r_[wall, far]), 0.0)
+    # 0.15 m on, the wall is 0.05 m off the front face: the cloud filter has dropped it.
+    pts, _ = ctl._fresh_points(at(0.15, 0.5, far + (-0.15, 0.0)), 0.5)
+    ahead = pts[(pts[:, 0] > 0) & (np.abs(pts[:, 1]) < 0.4)]
+    assert len(ahead) and np.allclose(ahead[:, 0], 0.45, atol=1e-6)
+    pts, _ = ctl._fresh_points(at(0.15, 3.0, far + (-0.15, 0.0)), 3.0)   # forgotten after 2 s
+    assert not ((pts[:, 0] > 0) & (np.abs(pts[:, 1]) < 0.4)).any()

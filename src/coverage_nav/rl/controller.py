@@ -62,6 +62,8 @@ class RLControllerConfig:
     clamp_horizon: float = 0.2          # s, ... over the command's arc this far ahead
     area_wall_step: float = 0.05        # m, the area polygon's edges become points this far apart
     path_soft_clearance: float = 0.6    # m, the carrot's path keeps off the map's walls up to this (training: 1.0)
+    near_memory_time: float = 2.0       # s, returns near the body are remembered this long (odom frame) ...
+    near_memory_distance: float = 0.5   # m, ... those within this of the footprint; 0: no memory
     occupied_threshold: int = 65        # map cells >= this are occupied (map_server's occupied_thresh 0.65)
     field_resolution: float = 0.1       # m, finer maps are downsampled to this for the field (the training grid)
 
@@ -97,6 +99,8 @@ class Sensors:
     vel: tuple | None = None            # (v, w) of the base (odom)
     odom_stamp: float | None = None
     area: np.ndarray | None = None      # (K, 2) the coverage area polygon in map (its edges are walls)
+    odom_pose: tuple | None = None      # (x, y, yaw) of the base in odom, latest ...
+    cloud_odom_pose: tuple | None = None  # ... and when the cloud came (for the near-field memory)
 
 
 @dataclass
@@ -216,6 +220,22 @@ def area_wall_points(polygon, pose, step: float, reach: float) -> np.ndarray:
     return local[np.hypot(local[:, 0], local[:, 1]) < reach]
 
 
+def _to_frame(points, pose, inverse: bool = False) -> np.ndarray:
+    """Points (N, 2) from the frame of ``pose`` to its parent (inverse: the other way)."""
+    c, s = math.cos(pose[2]), math.sin(pose[2])
+    p = np.asarray(points, dtype=float).reshape(-1, 2)
+    if inverse:
+        d = p - np.asarray(pose[:2], dtype=float)
+        return np.c_[c * d[:, 0] + s * d[:, 1], -s * d[:, 0] + c * d[:, 1]]
+    return np.c_[c * p[:, 0] - s * p[:, 1] + pose[0], s * p[:, 0] + c * p[:, 1] + pose[1]]
+
+
+def footprint_clearance_each(points, hx: float, hy: float) -> np.ndarray:
+    """(N,) distance of each base_link point to the footprint rectangle (0 inside)."""
+    p = np.asarray(points, dtype=float).reshape(-1, 2)
+    return np.hypot(np.maximum(np.abs(p[:, 0]) - hx, 0.0), np.maximum(np.abs(p[:, 1]) - hy, 0.0))
+
+
 def _arc_poses(v: float, w: float, times: np.ndarray) -> np.ndarray:
     """(T, 3) poses of the unicycle arc from the origin at the times given."""
     th = w * times
@@ -285,6 +305,7 @@ class RLController:
         self.hx, self.hy = float(np.abs(fp[:, 0]).max()), float(np.abs(fp[:, 1]).max())
         self.circumradius = float(np.hypot(fp[:, 0], fp[:, 1]).max())
         self.phase, self.reason = Phase.IDLE, ""
+        self._memory, self._memory_stamp = [], None   # near-field returns: [(stamp, odom points)]
         self.inference = RunningStats()       # all goals of this controller
         self._reset_goal_stats()
 
@@ -348,10 +369,30 @@ class RLController:
         points = outside_body(s.points, self.hx, self.hy, self.obs_cfg.footprint_margin)
         if not len(points):
             return None, "blind cloud (no return outside the body)"
+        points = self._with_near_memory(points, s, now)
         if s.area is not None and len(s.area) >= 3:
             walls = area_wall_points(s.area, s.pose, self.config.area_wall_step, self.obs_cfg.max_range + 1.0)
             points = np.concatenate([points, outside_body(walls, self.hx, self.hy, self.obs_cfg.footprint_margin)])
         return points, None
+
+    def _with_near_memory(self, points, s: Sensors, now: float) -> np.ndarray:
+        """The cloud plus the returns seen near the body in the last ``near_memory_time`` s,
+        carried along by odometry. The cloud filter drops returns within 0.1 m of the body:
+        a wall the robot edged up to would vanish from the policy's and the clamp's sight
+        just before contact (the house benchmark's three collisions)."""
+        c = self.config
+        if c.near_memory_distance <= 0 or s.odom_pose is None or s.cloud_odom_pose is None:
+            return points
+        if s.cloud_stamp != self._memory_stamp:           # a new cloud: remember its near returns
+            self._memory_stamp = s.cloud_stamp
+            near = points[footprint_clearance_each(points, self.hx, self.hy) < c.near_memory_distance]
+            self._memory.append((s.cloud_stamp, _to_frame(near, s.cloud_odom_pose)))
+        self._memory = [(t, p) for t, p in self._memory if now - t <= c.near_memory_time]
+        if len(self._memory) <= 1:
+            return points
+        old = np.concatenate([p for _, p in self._memory[:-1]])
+        return np.concatenate([points, outside_body(_to_frame(old, s.odom_pose, inverse=True), self.hx, self.hy,
+                                                    self.obs_cfg.footprint_margin)])
 
     def _stale(self, why: str, now: float) -> Command:
         if self.stale_since is None:

@@ -112,10 +112,13 @@ class RLControllerNode:
         points = cloud_xy(msg)
         with self.data_lock:
             self.sensors.points, self.sensors.cloud_stamp = points, msg.header.stamp.to_sec()
+            self.sensors.cloud_odom_pose = self.sensors.odom_pose   # where the base was, in odom
 
     def _on_odom(self, msg: Odometry) -> None:
         t = msg.twist.twist
+        p = msg.pose.pose
         with self.data_lock:
+            self.sensors.odom_pose = (p.position.x, p.position.y, quaternion_to_yaw(p.orientation))
             self.sensors.vel, self.sensors.odom_stamp = (t.linear.x, t.angular.z), msg.header.stamp.to_sec()
 
     def _on_area(self, msg: PolygonStamped) -> None:
