@@ -31,6 +31,10 @@ progress_timeout: 15.0       # s, ... within this long, else abort ("no progress
 clamp_distance: 0.03         # m, safety clamp: a command whose arc would bring the footprint nearer a return than this (and nearer than now) loses its linear part (else its turn, else both); 0: off
 clamp_horizon: 0.2           # s, ... looking this far along the arc (lane ends leave the body 0.11-0.13 m off the virtual wall)
 area_wall_step: 0.05         # m, the /coverage_area polygon's edges become wall points this far apart (always seen, even within the cloud filter's 0.1 m self-filter)
+stall_time: 4.0              # s, standing still this long while driving (a symmetric state, near-zero action): a scripted turn towards the carrot, counted (stall_turns); 0: off
+stall_distance: 0.05         # m, still = moved less than this ...
+stall_angle: 0.1             # rad, ... and turned less than this
+stall_turn_time: 1.5         # s, the turn lasts this long, where its sweep is clear
 near_memory_time: 2.0        # s, returns within near_memory_distance of the footprint are remembered this long, carried by odometry (the cloud filter drops those within 0.1 m of the body) ...
 near_memory_distance: 0.5    # m, ... 0: no memory
 path_soft_clearance: 0.6     # m, the carrot's path costs more nearer the map's walls than this (training: 1.0); at 1.0 a lane 0.53 m off a wall was driven ~0.5 m farther off it

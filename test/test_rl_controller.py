@@ -410,3 +410,12 @@ def test_a_wall_that_drops_out_of_the_cloud_near_the_body_is_remembered():
     assert len(ahead) and np.allclose(ahead[:, 0], 0.45, atol=1e-6)
     pts, _ = ctl._fresh_points(at(0.15, 3.0, far + (-0.15, 0.0)), 3.0)   # forgotten after 2 s
     assert not ((pts[:, 0] > 0) & (np.abs(pts[:, 1]) < 0.4)).any()
+
+
+def test_a_standstill_while_driving_gets_a_counted_turn_towards_the_carrot():
+    ctl = make_controller(goal=(5.0, 10.0, 0.0))                    # behind the robot
+    cmds = [ctl.step(sensors((10.0, 10.0, 0.0), 0.1 * k), 0.1 * k) for k in range(0, 46)]
+    turns = [c for c in cmds if c.reason == "stall turn"]
+    assert turns and all(c.v == 0.0 and c.w != 0.0 for c in turns)
+    assert 3.9 <= 0.1 * cmds.index(turns[0]) <= 4.2 and ctl.stall_turns == 1
+    assert "stall_turns 1" in ctl.summary()

@@ -62,6 +62,10 @@ class RLControllerConfig:
     clamp_horizon: float = 0.2          # s, ... over the command's arc this far ahead
     area_wall_step: float = 0.05        # m, the area polygon's edges become points this far apart
     path_soft_clearance: float = 0.6    # m, the carrot's path keeps off the map's walls up to this (training: 1.0)
+    stall_time: float = 4.0             # s standing still in DRIVE (policy near-zero) -> a scripted turn to the carrot; 0: off
+    stall_distance: float = 0.05        # m, ... still = moved less than this ...
+    stall_angle: float = 0.1            # rad, ... and turned less than this
+    stall_turn_time: float = 1.5        # s, the turn lasts this long (at 0.6 max_rotate_vel)
     near_memory_time: float = 2.0       # s, returns near the body are remembered this long (odom frame) ...
     near_memory_distance: float = 0.5   # m, ... those within this of the footprint; 0: no memory
     occupied_threshold: int = 65        # map cells >= this are occupied (map_server's occupied_thresh 0.65)
@@ -314,6 +318,7 @@ class RLController:
         self.goal_inference_cpu = RunningStats()  # ... and this thread's CPU ms
         self.clamp_interventions = 0
         self.turn_shifts = 0                 # cycles spent creeping to room for the final turn
+        self.stall_turns = 0                 # scripted turns out of a standstill (_stall_turn)
         self.rotate_time = 0.0
 
     # --- goal lifecycle ---------------------------------------------------------------
@@ -326,6 +331,7 @@ class RLController:
         self.phase, self.reason = Phase.DRIVE, ""
         self.stale_since = self.rotate_started = None
         self.progress_ref = None              # (cost-to-go, time) of the last progress
+        self._still_ref, self._stall_until, self._stall_w = None, None, 0.0
         self._reset_goal_stats()
 
     def cancel(self) -> None:
@@ -340,7 +346,8 @@ class RLController:
         g = self.goal_inference
         return (f"clamp_interventions {self.clamp_interventions}; inference_ms mean {g.mean:.3f} "
                 f"max {g.max:.3f} (cpu {self.goal_inference_cpu.mean:.3f}; {g.count} steps); "
-                f"rotate_s {self.rotate_time:.1f}; turn_shift_cycles {self.turn_shifts}")
+                f"rotate_s {self.rotate_time:.1f}; turn_shift_cycles {self.turn_shifts}; "
+                f"stall_turns {self.stall_turns}")
 
     # --- one cycle ----------------------------------------------------------------------
     def step(self, s: Sensors, now: float) -> Command:
@@ -421,10 +428,42 @@ class RLController:
         stuck = self._no_progress(pose, now)
         if stuck:
             return self._abort(stuck)
+        turn = self._stall_turn(pose, points, now)
+        if turn is not None:
+            return turn
         v, w = self._policy_command(s, points)
         v, w, clamped = clamp_command(points, v, w, self.hx, self.hy, c.clamp_distance, c.clamp_horizon)
         self.clamp_interventions += clamped
         return Command(v, w, Phase.DRIVE.value, "clamped" if clamped else "")
+
+    def _stall_turn(self, pose, points, now: float):
+        """A counted, scripted turn towards the carrot when the robot has stood still for
+        ``stall_time`` (neither ``stall_distance`` moved nor ``stall_angle`` turned): a
+        deterministic policy can sit in a symmetric state (the carrot straight behind, a
+        wall straight ahead) with a near-zero action. The turn lasts ``stall_turn_time``,
+        only where the footprint's sweep is clear; None: the policy drives."""
+        c = self.config
+        if c.stall_time <= 0:
+            return None
+        ref = self._still_ref
+        if ref is None or math.hypot(pose[0] - ref[0], pose[1] - ref[1]) > c.stall_distance \
+                or abs(_wrap(pose[2] - ref[2])) > c.stall_angle:
+            self._still_ref = (pose[0], pose[1], pose[2], now)
+            return None
+        if self._stall_until is None and now - ref[3] >= c.stall_time:
+            carrot = self.follower.carrot(np.asarray(pose[:2], float))
+            bearing = _wrap(math.atan2(carrot[1] - pose[1], carrot[0] - pose[0]) - pose[2])
+            turn = self._turn_direction(points, bearing if abs(bearing) > 0.3 else math.copysign(1.0, bearing or 1.0))
+            if turn is None:
+                return None
+            self._stall_until, self._stall_w = now + c.stall_turn_time, math.copysign(c.max_rotate_vel * 0.6, turn)
+            self.stall_turns += 1
+        if self._stall_until is not None:
+            if now < self._stall_until:
+                return Command(0.0, self._stall_w, Phase.DRIVE.value, "stall turn")
+            self._stall_until = None
+            self._still_ref = (pose[0], pose[1], pose[2], now)
+        return None
 
     def _no_progress(self, pose, now: float) -> str:
         """Why the goal is given up for lack of progress, or ''."""
