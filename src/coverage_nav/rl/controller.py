@@ -208,19 +208,22 @@ def outside_body(points, hx: float, hy: float, margin: float) -> np.ndarray:
     return pts[(np.abs(pts[:, 0]) > hx + margin) | (np.abs(pts[:, 1]) > hy + margin)]
 
 
-def area_wall_points(polygon, pose, step: float, reach: float) -> np.ndarray:
-    """The area polygon's edges (map) as points every ``step`` m, in base_link, within
-    ``reach`` of the robot. virtual_boundary puts the same walls into the cloud, but the
-    cloud filter drops returns within 0.1 m of the body: a wall the robot drives along at
-    0.11 m would flicker out of sight there, and the policy was trained seeing it."""
+def sample_edges(polygon, step: float) -> np.ndarray:
+    """A closed polygon's edges (K, 2) as points every ``step`` m, in its own frame."""
     poly = np.asarray(polygon, dtype=float).reshape(-1, 2)
     a, b = poly, np.roll(poly, -1, axis=0)
     n = np.maximum(1, np.ceil(np.hypot(*(b - a).T) / step).astype(int))
-    pts = np.concatenate([a[i] + np.linspace(0.0, 1.0, n[i], endpoint=False)[:, None] * (b[i] - a[i])
-                          for i in range(len(a))])
-    c, s = math.cos(pose[2]), math.sin(pose[2])
-    d = pts - np.asarray(pose[:2], dtype=float)
-    local = np.c_[c * d[:, 0] + s * d[:, 1], -s * d[:, 0] + c * d[:, 1]]
+    return np.concatenate([a[i] + np.linspace(0.0, 1.0, n[i], endpoint=False)[:, None] * (b[i] - a[i])
+                           for i in range(len(a))])
+
+
+def area_wall_points(polygon, pose, step: float, reach: float, edges=None) -> np.ndarray:
+    """The area polygon's edges (map) as points every ``step`` m, in base_link, within
+    ``reach`` of the robot (``edges``: sample_edges' output, when the caller keeps it).
+    virtual_boundary puts the same walls into the cloud, but the cloud filter drops
+    returns within 0.1 m of the body: a wall the robot drives along at 0.11 m would
+    flicker out of sight there, and the policy was trained seeing it."""
+    local = _to_frame(sample_edges(polygon, step) if edges is None else edges, pose, inverse=True)
     return local[np.hypot(local[:, 0], local[:, 1]) < reach]
 
 
@@ -310,6 +313,7 @@ class RLController:
         self.circumradius = float(np.hypot(fp[:, 0], fp[:, 1]).max())
         self.phase, self.reason = Phase.IDLE, ""
         self._memory, self._memory_stamp = [], None   # near-field returns: [(stamp, odom points)]
+        self._edges = None                    # (area array, its sampled edges in map)
         self.inference = RunningStats()       # all goals of this controller
         self._reset_goal_stats()
 
@@ -378,7 +382,10 @@ class RLController:
             return None, "blind cloud (no return outside the body)"
         points = self._with_near_memory(points, s, now)
         if s.area is not None and len(s.area) >= 3:
-            walls = area_wall_points(s.area, s.pose, self.config.area_wall_step, self.obs_cfg.max_range + 1.0)
+            if self._edges is None or self._edges[0] is not s.area:     # sampled once per polygon
+                self._edges = (s.area, sample_edges(s.area, self.config.area_wall_step))
+            walls = area_wall_points(s.area, s.pose, self.config.area_wall_step, self.obs_cfg.max_range + 1.0,
+                                     edges=self._edges[1])
             points = np.concatenate([points, outside_body(walls, self.hx, self.hy, self.obs_cfg.footprint_margin)])
         return points, None
 
