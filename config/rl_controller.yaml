@@ -28,8 +28,9 @@ sensor_timeout: 0.5          # s, an older cloud, pose or odometry (or a blind c
 stale_abort_time: 5.0        # s, stale this long in a row: abort the goal with the reason
 progress_distance: 0.3       # m, the geodesic cost-to-go must drop this much ...
 progress_timeout: 15.0       # s, ... within this long, else abort ("no progress")
-clamp_distance: 0.03         # m, safety clamp: a command whose arc would bring the footprint nearer a return than this (and nearer than now) loses its linear part (else its turn, else both); 0: off
+clamp_distance: 0.03         # m, safety clamp: a command whose arc would bring the footprint nearer a return than this (and nearer than now) is slowed along its arc, else turns only, else drives straight, else stops; 0: off
 clamp_horizon: 0.2           # s, ... looking this far along the arc (lane ends leave the body 0.11-0.13 m off the virtual wall)
+clamp_braking: true          # ... then on for its braking distance at acc_lim_x (v^2 / 2a): slows a drive at a wall it could not stop short of
 area_wall_step: 0.05         # m, the /coverage_area polygon's edges become wall points this far apart (always seen, even within the cloud filter's 0.1 m self-filter)
 stall_time: 4.0              # s, standing still this long while driving (a symmetric state, near-zero action): a scripted turn towards the carrot, counted (stall_turns); 0: off
 stall_distance: 0.05         # m, still = moved less than this ...

@@ -244,13 +244,30 @@ def test_progress_resets_the_no_progress_clock():
         assert ctl.step(sensors((x, 10.0, 0.0), t), t).status == "drive"
 
 
-def test_the_clamp_stops_the_drive_into_a_return_and_counts_it():
+def test_the_clamp_slows_the_drive_into_a_return_to_what_can_stop_and_counts_it():
     ctl = make_controller(FixedPolicy((1.0, 0.0)))
     wall = np.c_[np.full(40, 0.60), np.linspace(-2.0, 2.0, 40)]     # 0.20 m ahead of the front face
     for k in range(3):
         cmd = ctl.step(sensors((5.0, 10.0, 0.0), 0.1 * k, points=wall), 0.1 * k)
-        assert cmd.status == "drive" and (cmd.v, cmd.w) == (0.0, 0.0) and cmd.reason == "clamped"
+        assert cmd.status == "drive" and cmd.reason == "clamped" and cmd.w == 0.0
+        # 0.2 s at v, then v^2 / 2 (acc_lim_x 1.0) to stop, within 0.20 - 0.03 m: v = 0.25.
+        assert cmd.v == pytest.approx(0.25)
+        assert cmd.v * 0.2 + cmd.v ** 2 / 2.0 <= 0.17
     assert ctl.clamp_interventions == 3 and "clamp_interventions 3" in ctl.summary()
+
+
+def test_the_clamp_allows_for_braking_only_when_asked():
+    wall = np.c_[np.full(40, 0.90), np.linspace(-2.0, 2.0, 40)]     # 0.50 m ahead of the front face
+    # The arc alone (0.2 s at 0.8 m/s = 0.16 m) stays clear; with its 0.32 m to stop it does not.
+    assert C.clamp_command(wall, 0.8, 0.0, HX, HY, 0.03, 0.2) == (0.8, 0.0, False)
+    v, w, clamped = C.clamp_command(wall, 0.8, 0.0, HX, HY, 0.03, 0.2, decel=1.0)
+    assert clamped and w == 0.0 and v == pytest.approx(0.6)       # 3/4 of 0.8: 0.30 m
+    assert v * 0.2 + v ** 2 / 2.0 <= 0.47
+
+
+def test_the_clamp_still_stops_at_a_return_on_the_face():
+    wall = np.c_[np.full(40, 0.42), np.linspace(-2.0, 2.0, 40)]     # 0.02 m ahead
+    assert C.clamp_command(wall, 0.5, 0.3, HX, HY, 0.03, 0.2, decel=1.0)[:2] in ((0.0, 0.3), (0.0, 0.0))
 
 
 def test_the_clamp_lets_the_robot_back_off_and_drive_along_a_wall():

@@ -59,7 +59,8 @@ class RLControllerConfig:
     progress_distance: float = 0.3      # m, the cost-to-go must drop this much ...
     progress_timeout: float = 15.0      # s, ... within this long, else abort ("no progress")
     clamp_distance: float = 0.03        # m, the clamp keeps the footprint this far from returns; 0: off
-    clamp_horizon: float = 0.2          # s, ... over the command's arc this far ahead
+    clamp_horizon: float = 0.2          # s, ... over the command's arc this far ahead ...
+    clamp_braking: bool = True          # ... and then its braking distance at acc_lim_x
     area_wall_step: float = 0.05        # m, the area polygon's edges become points this far apart
     path_soft_clearance: float = 0.6    # m, the carrot's path keeps off the map's walls up to this (training: 1.0)
     stall_time: float = 4.0             # s standing still in DRIVE (policy near-zero) -> a scripted turn to the carrot; 0: off
@@ -264,35 +265,49 @@ def footprint_clearance(points, poses, hx: float, hy: float) -> np.ndarray:
 
 
 def clamp_command(points, v: float, w: float, hx: float, hy: float, distance: float,
-                  horizon: float, samples: int = 6) -> tuple:
-    """(v, w, intervened): a command whose arc over ``horizon`` s would bring the
-    footprint nearer than ``distance`` to a return, and nearer than it is now, loses its
-    linear part (moving away, or along a wall at the same distance, stays allowed); if the
-    turn alone still does so (a corner swinging into a wall beside the robot), it keeps
-    the linear part without the turn, if that is clear, else it stops. The arc is the
-    command's, not the base's deceleration towards it: the clamp is the last check, the
-    policy does the braking."""
+                  horizon: float, decel: float = 0.0) -> tuple:
+    """(v, w, intervened): the fastest of the command and its slower variants whose arc
+    does not bring the footprint nearer than ``distance`` to a return, and nearer than it
+    is now (moving away, or along a wall at the same distance, stays allowed). The arc
+    runs ``horizon`` s at the command, then as far again as braking from it at ``decel``
+    m/s^2 takes (v^2 / 2 decel; 0: no braking allowance): a policy that drives at a
+    virtual wall at 0.8 m/s and only then brakes slid 0.3 m on, a corner 0.13 m through
+    it. The variants, in order: the same arc slower (3/4, 1/2, 1/4), the turn alone (a
+    corner swinging into a wall beside the robot), the linear part alone (full, 1/2,
+    1/4), else stop."""
     if distance <= 0 or (v == 0.0 and w == 0.0) or not len(points):
         return v, w, False
-    reach = math.hypot(hx, hy) + abs(v) * horizon + distance
+    reach = math.hypot(hx, hy) + abs(v) * (horizon + _braking_time(v, decel)) + distance
     near = points[np.hypot(points[:, 0], points[:, 1]) < reach]
     if not len(near):
         return v, w, False
     now = footprint_clearance(near, np.zeros((1, 3)), hx, hy)[0]
-    times = np.linspace(horizon / samples, horizon, samples)
 
     def closes_in(v_, w_) -> bool:
-        ahead = footprint_clearance(near, _arc_poses(v_, w_, times), hx, hy).min()
+        ahead = footprint_clearance(near, _arc_poses(v_, w_, _clamp_times(v_, w_, horizon, decel)), hx, hy).min()
         # Within ``distance`` no motion may come nearer at all (1 mm of numerical slack):
         # a centimetre allowed per cycle added up to a corner 0.14 m through a virtual wall.
         return ahead < distance and ahead < now - 0.001
 
     if not closes_in(v, w):
         return v, w, False
-    for v_, w_ in ((0.0, w), (v, 0.0)):
+    variants = [(k * v, k * w) for k in (0.75, 0.5, 0.25)] + [(0.0, w)] + [(k * v, 0.0) for k in (1.0, 0.5, 0.25)]
+    for v_, w_ in variants:
         if (v_ or w_) and not closes_in(v_, w_):
             return v_, w_, True
     return 0.0, 0.0, True
+
+
+def _braking_time(v: float, decel: float) -> float:
+    """s at speed |v| that cover its braking distance v^2 / 2 decel (0 without decel)."""
+    return abs(v) / (2.0 * decel) if decel > 0 else 0.0
+
+
+def _clamp_times(v: float, w: float, horizon: float, decel: float) -> np.ndarray:
+    """Sample times along the clamp's arc: at least 6, one per 5 cm or 0.1 rad."""
+    t_end = horizon + _braking_time(v, decel)
+    n = int(min(24, max(6, math.ceil(max(abs(v) * t_end / 0.05, abs(w) * t_end / 0.1)))))
+    return np.linspace(t_end / n, t_end, n)
 
 
 def _wrap(a: float) -> float:
@@ -439,7 +454,8 @@ class RLController:
         if turn is not None:
             return turn
         v, w = self._policy_command(s, points)
-        v, w, clamped = clamp_command(points, v, w, self.hx, self.hy, c.clamp_distance, c.clamp_horizon)
+        v, w, clamped = clamp_command(points, v, w, self.hx, self.hy, c.clamp_distance, c.clamp_horizon,
+                                      self.limits.acc_lim_x if c.clamp_braking else 0.0)
         self.clamp_interventions += clamped
         return Command(v, w, Phase.DRIVE.value, "clamped" if clamped else "")
 
