@@ -15,13 +15,12 @@ from __future__ import annotations
 import datetime
 import json
 import os
-import platform
-import subprocess
 
 import numpy as np
 
 from coverage_nav.evaluation.benchmark import EXTRA_FIGURES
 from coverage_nav.evaluation.metrics import FIGURES
+from coverage_nav.evaluation.results_file import git_commit, machine  # noqa: F401 (report.json's git, machine)
 
 COVERAGE_TARGET = 98.0        # % of free pixels, the target for every planner
 MAX_LISTED = 100              # map ids listed per algorithm in report.json
@@ -81,30 +80,6 @@ def summarize(rows: list, algorithms: list) -> dict:
         low = [r["map_id"] for r in ok if (_number(r["coverage_free"]) or 0.0) < COVERAGE_TARGET]
         out["below_target"][name] = {"count": len(low), "maps": low[:MAX_LISTED]}
     return out
-
-
-def git_commit(cwd: str) -> dict:
-    def git(*args):
-        try:
-            return subprocess.run(["git", *args], cwd=cwd, capture_output=True, text=True,
-                                  timeout=5).stdout.strip()
-        except (OSError, subprocess.SubprocessError):
-            return ""
-    status = git("status", "--porcelain", "--untracked-files=no", "src/coverage_nav")
-    return {"commit": git("rev-parse", "HEAD") or None, "dirty": bool(status)}
-
-
-def machine() -> dict:
-    info = {"host": platform.node(), "cpus": os.cpu_count(), "python": platform.python_version(),
-            "platform": platform.platform()}
-    try:
-        with open("/proc/cpuinfo", encoding="utf-8") as f:
-            names = [ln.split(":", 1)[1].strip() for ln in f if ln.startswith("model name")]
-        info["cpu"] = names[0] if names else platform.processor()
-    except OSError:
-        info["cpu"] = platform.processor()
-    info["load_avg"] = list(os.getloadavg())
-    return info
 
 
 def build_report(rows, algorithms, run: dict, dataset_spec: str, extra: dict) -> dict:
