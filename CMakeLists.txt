@@ -26,6 +26,29 @@ catkin_package(
 
 include_directories(include ${catkin_INCLUDE_DIRS})
 
+# gtests, one layout: test/cpp/<component>/test_<part>.cpp becomes the target
+# test_<component>_<part> (test_<component> when the part is the component), linked with LIBS.
+function(cn_add_gtests component)
+  if(NOT CATKIN_ENABLE_TESTING)
+    return()
+  endif()
+  file(GLOB sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/test/cpp/${component}/test_*.cpp)
+  list(SORT sources)
+  foreach(source IN LISTS sources)
+    get_filename_component(part ${source} NAME_WE)
+    string(REGEX REPLACE "^test_" "" part ${part})
+    if(part STREQUAL component)
+      set(target test_${component})
+    else()
+      set(target test_${component}_${part})
+    endif()
+    catkin_add_gtest(${target} ${source})
+    if(TARGET ${target})
+      target_link_libraries(${target} ${ARGN} gtest_main)
+    endif()
+  endforeach()
+endfunction()
+
 # C++ components: each folder src/<component>/ brings its own targets in component.cmake.
 # CONFIGURE_DEPENDS re-runs CMake when a component appears or goes.
 file(GLOB CN_COMPONENTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*/component.cmake)

@@ -1,10 +1,28 @@
-"""Shared fixtures. ROS integration tests share one private roscore per session and
-init rospy once in the test process (rospy cannot re-init); each test ends its nodes."""
+"""Shared by the three tiers (test/unit, test/ros, test/mission; see pytest.ini): the
+helpers' folder on sys.path, a tier marker per test from its folder, and the ROS fixtures.
+ROS integration tests share one private roscore per session and init rospy once in the
+test process (rospy cannot re-init); each test ends its nodes."""
 import os
+import sys
 
 import pytest
 
+HERE = os.path.dirname(os.path.abspath(__file__))
+TIERS = ("unit", "ros", "mission")
+# The helpers (rosutil, sim_helpers, nav_stack, ...) are plain modules that every tier imports
+# by name; one path entry here keeps the test modules free of path juggling.
+sys.path.insert(0, os.path.join(HERE, "helpers"))
+
 from coverage_nav.ros.processes import RosProcesses
+
+
+def pytest_collection_modifyitems(items):
+    """Marks each test with its tier (the folder under test/), so `-m "not mission"` works
+    across folders."""
+    for item in items:
+        parts = os.path.relpath(str(item.fspath), HERE).split(os.sep)
+        if parts[0] in TIERS:
+            item.add_marker(parts[0])
 
 
 @pytest.fixture(scope="session")

@@ -3,7 +3,6 @@
 # Included by the root CMakeLists.txt after catkin_package().
 find_package(Eigen3 REQUIRED)
 set(CN_LOC_DIR ${CMAKE_CURRENT_LIST_DIR})
-set(CN_LOC_TEST_DIR ${CMAKE_CURRENT_LIST_DIR}/../../test/localizer)
 
 add_library(cn_localizer_core STATIC
   ${CN_LOC_DIR}/pf/kld.cpp
@@ -30,11 +29,4 @@ if(DEFINED CATKIN_DEVEL_PREFIX)
   add_dependencies(localizer ${catkin_EXPORTED_TARGETS})
 endif()
 
-if(CATKIN_ENABLE_TESTING)
-  foreach(part likelihood_field motion_model laser_model particle_filter injection convergence)
-    catkin_add_gtest(test_localizer_${part} ${CN_LOC_TEST_DIR}/test_${part}.cpp)
-    if(TARGET test_localizer_${part})
-      target_link_libraries(test_localizer_${part} cn_localizer_testing gtest_main)
-    endif()
-  endforeach()
-endif()
+cn_add_gtests(localizer cn_localizer_testing)

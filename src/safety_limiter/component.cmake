@@ -15,9 +15,4 @@ add_dependencies(safety_limiter ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXP
 add_executable(safety_limiter_bench src/safety_limiter/bench_safety_limiter.cpp)
 target_link_libraries(safety_limiter_bench coverage_nav_safety_limiter)
 
-if(CATKIN_ENABLE_TESTING)
-  catkin_add_gtest(test_safety_limiter test/cpp/test_safety_limiter.cpp)
-  if(TARGET test_safety_limiter)
-    target_link_libraries(test_safety_limiter coverage_nav_safety_limiter gtest_main)
-  endif()
-endif()
+cn_add_gtests(safety_limiter coverage_nav_safety_limiter)

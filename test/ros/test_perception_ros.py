@@ -30,7 +30,7 @@ from coverage_nav.ros.conversions import array_to_pointcloud2, make_transform, p
 from coverage_nav.sim import cloud as C  # noqa: E402
 from rosutil import wait_for
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 CONFIG = yaml.safe_load(open(os.path.join(ROOT, "config", "cloud_filter.yaml")))
 CF = CONFIG["cloud_filter"]
 MOUNT_Z = 0.5                      # m, os_sensor above base_link (config/robot.yaml)

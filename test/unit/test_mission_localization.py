@@ -10,7 +10,7 @@ import yaml
 
 from coverage_nav.coordinator.localization import LocalizationWatch, LocalizationWatchConfig, spread
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 
 
 def cov(sx, sy, syaw, rho=0.0):

@@ -20,9 +20,9 @@ from coverage_nav.evaluation.benchmark import (COLUMNS, Settings, choose_start, 
 from coverage_nav.evaluation.executors import DaskExecutor, ProcessPool
 from coverage_nav.evaluation.metrics import FIGURES
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 SCRIPT = os.path.join(ROOT, "scripts", "benchmark")
-HERE = os.path.dirname(os.path.abspath(__file__))
+HELPERS = os.path.join(ROOT, "test", "helpers")   # bench_fakes, named on the command line
 
 
 def _layout(map_id, w, h, verts=None):
@@ -142,7 +142,7 @@ def test_start_is_the_reachable_cell_nearest_the_free_centroid(maps):
 
 
 def _script(args, cwd, **kw):
-    env = dict(os.environ, PYTHONPATH=os.pathsep.join([os.path.join(ROOT, "src"), HERE]))
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([os.path.join(ROOT, "src"), HELPERS]))
     return subprocess.Popen(["/usr/bin/python3", SCRIPT] + args, cwd=cwd, env=env, text=True,
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, **kw)
 

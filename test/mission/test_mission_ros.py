@@ -15,7 +15,7 @@ import sys
 
 import pytest
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 
 MIN_TRUE_COVERAGE = 97.0       # %, issue 8. With amcl (the tests' localization since the ninth session):
                                # 97.8-98.1 in 5 runs (3.9-5.6 sim min, 62-88 s wall); with fake 97.8-98.0

@@ -14,7 +14,7 @@ from coverage_nav.coordinator.mission import MissionConfig, corner_flags
 from coverage_nav.coordinator.subareas import split_area
 from coverage_nav.geometry import PolygonError
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 SQUARE = [[0, 0], [10, 0], [10, 10], [0, 10]]
 
 

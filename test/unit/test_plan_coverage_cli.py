@@ -8,7 +8,7 @@ import yaml
 from coverage_nav.mapio import save_map
 from planner_rooms import ROOMS
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 SCRIPT = os.path.join(ROOT, "scripts", "plan_coverage")
 
 

@@ -12,7 +12,7 @@ from matplotlib.path import Path
 from coverage_nav.robot_config import load_robot_config
 from coverage_nav.world import load_world
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 SCENARIOS = ("worker_crossing", "person_standing", "two_people", "machine")
 STEP = 0.1
 

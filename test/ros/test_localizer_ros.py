@@ -16,7 +16,7 @@ import pytest
 import localizer_bags as lb
 from rosutil import wait_for
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 RATE = 4.0  # replay speed (x sim time); the filter needs ~1 ms per update
 KIDNAP_AT = 35.0  # s into the synthesised circuit drive
 

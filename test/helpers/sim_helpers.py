@@ -12,7 +12,7 @@ from coverage_nav.robot_config import load_robot_config
 from coverage_nav.sim.settings import load_sim_config
 from coverage_nav.world import load_world
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 RES = 0.05
 
 

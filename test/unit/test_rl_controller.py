@@ -14,7 +14,7 @@ from coverage_nav.rl import controller as C
 from coverage_nav.rl.observation import ObservationConfig
 from coverage_nav.robot_config import load_robot_config
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 ROBOT = load_robot_config()
 HX, HY = 0.40, 0.42
 

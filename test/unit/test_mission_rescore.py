@@ -14,7 +14,7 @@ from coverage_nav.coordinator.report import boundary_violation, swept_coverage  
 from coverage_nav.coordinator.rescore import rescore  # noqa: E402
 from coverage_nav.gridmap import GridMap  # noqa: E402
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 FOOT = [[0.4, 0.42], [-0.4, 0.42], [-0.4, -0.42], [0.4, -0.42]]
 AREA = np.array([[0, 0], [4, 0], [4, 4], [0, 4]], float)
 

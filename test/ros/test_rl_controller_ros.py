@@ -7,9 +7,8 @@ or blind cloud within sensor_timeout (and aborts after stale_abort_time), bad go
 refused with the reason, the turn in place reaches the goal's yaw, and a missing or
 invalid model file ends the node with an error naming the path. With the simulator
 (circuit, rtf 4): the stack with perception takes goals and a cancel stops the base within
-0.2 s sim; the shipped policy reaches 5 goals without a collision (skipped until
-models/rl_controller/policy.pt exists). A placeholder (untrained) policy drives the rest."""
-import json
+0.2 s sim. A placeholder (untrained) policy drives it all; the shipped policy's goals are
+a mission-tier test (test/mission/test_rl_policy_mission.py)."""
 import math
 import os
 import subprocess
@@ -24,8 +23,7 @@ sys.path.insert(0, os.path.dirname(__file__))
 import nav_stack  # noqa: E402
 from rosutil import wait_for  # noqa: E402
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-SHIPPED = os.path.join(ROOT, "models", "rl_controller", "policy.pt")
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 SUCCEEDED, ABORTED, PREEMPTED = 3, 4, 2
 CYCLE = 0.1   # s, controller_frequency 10 Hz
 
@@ -279,20 +277,3 @@ def test_in_the_sim_the_stack_takes_goals_and_a_cancel_stops_within_one_cycle(ro
         assert all(v == 0.0 and w == 0.0 for t, v, w in watch.cmds if t > t_zero)
     finally:
         watch.close()
-
-
-def test_shipped_policy_reaches_goals():
-    """Through scripts/bench_navigation, on its own roscore and rospy node: on the session's
-    master (after the other ROS test files) the same goals failed 0 of 5 twice in clean-clone
-    runs while they passed 4-5 of 5 alone; the cause is not found, a private master keeps
-    this a test of the policy."""
-    assert os.path.isfile(SHIPPED), f"the shipped policy {SHIPPED} is missing"
-    proc = subprocess.run([sys.executable, os.path.join(ROOT, "scripts", "bench_navigation"), "--controller", "rl",
-                           "--world", "circuit", "--goals", "5", "--seed", "3", "--json"],
-                          cwd=ROOT, capture_output=True, text=True, timeout=600)
-    lines = [ln for ln in proc.stdout.splitlines() if ln.startswith("{")]
-    assert proc.returncode == 0 and lines, proc.stdout[-2000:] + proc.stderr[-2000:]
-    rl = json.loads(lines[-1])["rl"]
-    print(rl)
-    # Measured 4 and 5 of 5 on these goals: at least 3 of 5, never a collision.
-    assert rl["success_rate"] >= 0.6 and rl["collisions"] == 0, rl

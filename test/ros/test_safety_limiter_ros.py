@@ -24,7 +24,7 @@ from sensor_msgs.msg import LaserScan  # noqa: E402
 from coverage_nav.msg import SafetyState  # noqa: E402
 from rosutil import wait_for  # noqa: E402
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 CONFIG = yaml.safe_load(open(os.path.join(ROOT, "config", "safety_limiter.yaml")))
 ROBOT = yaml.safe_load(open(os.path.join(ROOT, "config", "robot.yaml")))
 NAME = "sl_test"

@@ -8,7 +8,7 @@ import time
 
 import pytest
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 SQUARE = [[0, 0], [10, 0], [10, 10], [0, 10]]
 
 

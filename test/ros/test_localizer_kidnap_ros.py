@@ -17,7 +17,7 @@ import pytest
 
 import localizer_bags as lb
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 RTF = 3.0              # sim speed (x real time)
 TRACKED_BEFORE = 0.10  # m: the localizer tracks the robot before the kidnap
 # Carried from the left leg of the loop (x = 4, y >= KIDNAP_FROM_Y, heading +y) 10 m away
