@@ -1,4 +1,4 @@
-# /safety/state: what the safety_limiter decided in its latest cycle (DESIGN §5, issue 20).
+# /safety/state: what the safety_limiter decided in its latest cycle (docs/architecture.md §5, issue 20).
 # Distances of the fields are "sweep lengths": metres driven for a straight drive, metres
 # of the corners' arc for a turn on the spot (include/coverage_nav/safety_limiter.h).
 Header header                 # stamp: the cycle's time; frame_id: the robot frame (bearings)

@@ -1,4 +1,4 @@
-"""Coverage footprints on a grid (DESIGN §7): stamp at poses, sweep along a trajectory.
+"""Coverage footprints on a grid (docs/architecture.md §7): stamp at poses, sweep along a trajectory.
 
 Shared by the planners' metrics (a-priori coverage), the simulator's ground-truth
 recorder and the coverage monitor (real coverage), so the three agree by construction.

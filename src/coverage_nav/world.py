@@ -1,4 +1,4 @@
-"""World files (DESIGN §6): the map, the real world, obstacles, actors, start and area.
+"""World files (docs/architecture.md §6): the map, the real world, obstacles, actors, start and area.
 
 ``load_world(path)`` reads ``maps/<name>.world.yaml`` and checks every field; anything
 malformed raises WorldFormatError whose message names the file and the field, e.g.

@@ -1,5 +1,5 @@
 """Integration: the sim node, headless against a private roscore, publishes every topic of
-DESIGN §5 it owns, executes /cmd_vel, teleports, and writes its report on request and on
+docs/architecture.md §5 it owns, executes /cmd_vel, teleports, and writes its report on request and on
 shutdown. Every process is ended by the fixtures."""
 import math
 import os

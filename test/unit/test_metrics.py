@@ -1,4 +1,4 @@
-"""Plan metrics (DESIGN §7) against values worked out by hand on tiny maps."""
+"""Plan metrics (docs/architecture.md §7) against values worked out by hand on tiny maps."""
 import math
 
 import numpy as np

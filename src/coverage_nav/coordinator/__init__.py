@@ -1,4 +1,4 @@
-"""Coverage mission coordinator (DESIGN §1, issue 8): the behaviour tree that cuts the area
+"""Coverage mission coordinator (docs/architecture.md §1, issue 8): the behaviour tree that cuts the area
 into sub-areas, plans each, drives it pose by pose and re-plans what was missed.
 
 ROS-free: ``subareas`` (tiling), ``gaps`` (re-plan targets), ``mission`` (config and state),

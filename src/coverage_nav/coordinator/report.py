@@ -1,4 +1,4 @@
-"""Mission figures and report files (DESIGN §7, §8), without ROS: used by the coordinator
+"""Mission figures and report files (docs/architecture.md §7, §8), without ROS: used by the coordinator
 node at the end of a mission and by scripts/rescore_bag on a recorded one, so a live run
 and its replay are scored by the same code.
 """
@@ -104,7 +104,7 @@ def truth_grid(world):
 
 def reachable_coverage_percent(world, area, trajectory, robot_radius: float,
                                coverage_radius: float) -> float | None:
-    """C_R over the area's coverable cells of the real world (DESIGN §7: free cells that
+    """C_R over the area's coverable cells of the real world (docs/architecture.md §7: free cells that
     some collision-free placement of a robot of ``robot_radius`` reachable from the start
     covers): what issue 8 asks 95 % of around an unmapped obstacle. None when the area
     has no coverable cell."""

@@ -54,7 +54,7 @@ def read_mission(path: str) -> dict:
 
 
 def rescore(path: str, footprint, coverage_radius: float) -> dict:
-    """Figures of DESIGN §8 from the bag: ``true_coverage_percent`` recomputed by sweeping
+    """Figures of docs/architecture.md §8 from the bag: ``true_coverage_percent`` recomputed by sweeping
     the disc along the recorded ground truth, ``boundary_violation_max_m``, collisions,
     ``execution_time_min`` (first to last ground-truth stamp), driven length."""
     rec = read_mission(path)

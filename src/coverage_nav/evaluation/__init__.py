@@ -1,1 +1,1 @@
-"""Figures of coverage plans and runs (DESIGN §7, §8)."""
+"""Figures of coverage plans and runs (docs/architecture.md §7, §8)."""

@@ -5,7 +5,7 @@
         columns: the algorithms; each panel the map, the poses in driving order and the
         straight segments between them (as the paper's fig:benchmark-preview).
     box_plots(rows, out_dir, algorithms)  -> ["box_<figure>.png", ...]
-        one figure per metric of DESIGN §8, one box per algorithm, over the ok rows.
+        one figure per metric of docs/architecture.md §8, one box per algorithm, over the ok rows.
 
 Paths are returned relative to out_dir, as report.md links them.
 """

@@ -1,4 +1,4 @@
-"""The benchmark's summary: report.json and report.md (DESIGN §8).
+"""The benchmark's summary: report.json and report.md (docs/architecture.md §8).
 
 report.json = {"summary": {algorithm: {figure: {"mean", "std", "n"}}},
                "failures": {algorithm: count}, "status": {algorithm: {status: count}},

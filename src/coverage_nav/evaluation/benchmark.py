@@ -5,7 +5,7 @@
     run_benchmark(open_dataset("synthetic:60"), ["boustrophedon"], "results/b", Settings())
 
 One job plans one (map, algorithm) pair and scores the plan with
-``metrics.evaluate_plan`` (DESIGN §7); its row carries the figure names of DESIGN §8.
+``metrics.evaluate_plan`` (docs/architecture.md §7); its row carries the figure names of docs/architecture.md §8.
 The problem is the same for every algorithm on a map: the whole free space is the
 target (no area polygon), radii from ``Settings``, and the start is fixed by
 ``choose_start`` (the reachable cell nearest the free-space centroid).

@@ -1,4 +1,4 @@
-"""A-priori figures of a coverage plan, as DESIGN §7 defines them.
+"""A-priori figures of a coverage plan, as docs/architecture.md §7 defines them.
 
     figures = evaluate_plan(problem, poses, planning_time)
     # {"coverage_free", "coverage_coverable", "planning_time", "path_length",
@@ -155,7 +155,7 @@ def path_length(prep: common.PreparedArea, poses) -> float:
 
 def evaluate_plan(problem: CoverageProblem, poses, planning_time: float = 0.0,
                   mode: str = "disc", prep: common.PreparedArea | None = None) -> dict:
-    """The seven plan figures of DESIGN §8, by their names."""
+    """The seven plan figures of docs/architecture.md §8, by their names."""
     prep = prep or common.prepare(problem)
     free, cov = coverage_figures(problem, poses, mode, prep)
     return {"coverage_free": free, "coverage_coverable": cov,

@@ -30,7 +30,7 @@ class CoverageProblem:
             intersected with the area.
         start: (x, y, yaw) start pose in the map frame.
         robot_radius: m, radius used to keep poses collision-free (configuration space).
-        coverage_radius: m, r_c of the coverage disc (DESIGN §7).
+        coverage_radius: m, r_c of the coverage disc (docs/architecture.md §7).
         footprint: optional polygon (base_link) for footprint-mode coverage.
         params: algorithm-specific parameters (documented in each module).
         seed: for any randomness.

@@ -5,7 +5,7 @@ Reference: M. A. Arain, M. Cirillo, V. Hernandez Bennetts, E. Schaffernicht, M. 
 and A. J. Lilienthal, "Efficient measurement planning for remote gas sensing with mobile
 robots" (ICRA 2015); as in ipa_coverage_planning (Bormann et al., ICRA 2018), the paper's
 "Planificación mediante colocación de sensores convexos". The sensor's field of view is
-the coverage disc of radius r_c (DESIGN §7).
+the coverage disc of radius r_c (docs/architecture.md §7).
 
 Steps:
     I.   prepare the area - common.prepare
