@@ -8,8 +8,9 @@ import numpy as np
 
 from coverage_nav.config_fields import FieldReader
 from coverage_nav.geometry import PolygonError, validate_polygon
+from coverage_nav.paths import config_path
 
-DEFAULT_PATH = os.path.join(os.path.dirname(__file__), "..", "..", "config", "robot.yaml")
+DEFAULT_PATH = config_path("robot.yaml")
 
 
 class RobotConfigError(ValueError):

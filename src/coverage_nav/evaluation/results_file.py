@@ -28,7 +28,8 @@ MAX_CHANGED_LISTED = 5        # changed paths named in the header
 
 def _repo_dir() -> str:
     """A folder inside the checkout (git finds the repository from there)."""
-    return os.environ.get("COVERAGE_NAV_ROOT") or os.path.dirname(os.path.abspath(__file__))
+    from coverage_nav.paths import package_root      # honours $COVERAGE_NAV_ROOT
+    return package_root()
 
 
 def _git(cwd: str, *args: str) -> str:

@@ -14,7 +14,9 @@ import time
 
 import psutil
 
-ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
+from coverage_nav.paths import package_root
+
+ROOT = package_root()   # nodes run from here (scripts/..., .venv): the package's folder
 
 
 def _node_path() -> str:

@@ -5,8 +5,9 @@ import os
 from dataclasses import dataclass, field, fields
 
 from coverage_nav.config_fields import FieldReader
+from coverage_nav.paths import config_path
 
-DEFAULT_PATH = os.path.join(os.path.dirname(__file__), "..", "..", "..", "config", "sim.yaml")
+DEFAULT_PATH = config_path("sim.yaml")
 
 
 class SimConfigError(ValueError):
