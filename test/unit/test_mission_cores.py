@@ -168,7 +168,7 @@ def test_config_yaml_sets_exactly_the_declared_parameters():
 def test_config_yaml_give_way_and_tracker_sections_are_the_declared_defaults():
     from dataclasses import asdict
     from coverage_nav.coordinator.give_way import GiveWayConfig
-    from coverage_nav.coordinator.tracks import TrackerConfig
+    from coverage_nav.perception.tracks import TrackerConfig
     from coverage_nav.ros.moving_obstacles import FEED_DEFAULTS
     with open(os.path.join(ROOT, "config", "coordinator.yaml")) as f:
         doc = yaml.safe_load(f)
@@ -333,7 +333,7 @@ def _lanes(x0, x1, y0, y1, spacing):
 
 
 def test_reachable_coverage_leaves_the_unmapped_box_out():
-    from coverage_nav.coordinator.report import reachable_coverage_percent, truth_grid
+    from coverage_nav.evaluation.mission_report import reachable_coverage_percent, truth_grid
     from coverage_nav.world import load_world
     world = load_world(os.path.join(ROOT, "maps", "obstacle.world.yaml"))
     grid = truth_grid(world)

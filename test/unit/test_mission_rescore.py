@@ -10,8 +10,8 @@ import pytest
 
 rosbag = pytest.importorskip("rosbag")
 
-from coverage_nav.coordinator.report import boundary_violation, swept_coverage  # noqa: E402
-from coverage_nav.coordinator.rescore import rescore  # noqa: E402
+from coverage_nav.evaluation.mission_report import boundary_violation, swept_coverage  # noqa: E402
+from coverage_nav.evaluation.rescore import rescore  # noqa: E402
 from coverage_nav.gridmap import GridMap  # noqa: E402
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from coverage_nav.coordinator.tracks import Tracker, TrackerConfig
+from coverage_nav.perception.tracks import Tracker, TrackerConfig
 from coverage_nav.gridmap import GridMap
 
 DT = 0.1

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from coverage_nav.coordinator.tracks import Tracker, TrackerConfig, sustained_motion
+from coverage_nav.perception.tracks import Tracker, TrackerConfig, sustained_motion
 from test_mission_tracks import DT, box_segments, lidar
 
 NO_STATIC_EVIDENCE = {"static_dwell": 1e9}     # the motion test alone must hold

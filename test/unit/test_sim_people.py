@@ -9,7 +9,7 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from coverage_nav.coordinator.report import FIGURES, markdown, people_and_safety, safety_counts
+from coverage_nav.evaluation.mission_report import FIGURES, markdown, people_and_safety, safety_counts
 from coverage_nav.robot_config import load_robot_config
 from coverage_nav.sim.people import PeopleWatch, people_figures, polygon_distance
 

@@ -26,8 +26,8 @@ from coverage_nav.coordinator.give_way import GiveWayConfig
 from coverage_nav.coordinator.localization import LocalizationWatch, LocalizationWatchConfig
 from coverage_nav.coordinator.config import MissionConfig
 from coverage_nav.coordinator.mission import MissionError, MissionGoal, MissionState, check_goal
-from coverage_nav.coordinator.report import (boundary_violation, people_and_safety, physical_limit_min,
-                                             swept_coverage, write_report)
+from coverage_nav.evaluation.mission_report import (boundary_violation, people_and_safety, physical_limit_min,
+                                                    swept_coverage, write_report)
 from coverage_nav.coordinator.tree import create_root
 from coverage_nav.msg import CoverageMissionAction, CoverageMissionFeedback, CoverageMissionResult
 from coverage_nav.planners.base import ALGORITHMS

@@ -26,7 +26,7 @@ from std_msgs.msg import Float32, String, UInt32
 from coverage_nav.coordinator.gaps import plan_polygon, target_parts
 from coverage_nav.coordinator.behaviours import (NAV_ACTIVE, NAV_FAILED, NAV_LOST,
                                                  NAV_SUCCEEDED, PlanAnswer)
-from coverage_nav.coordinator.report import safety_counts
+from coverage_nav.evaluation.mission_report import safety_counts
 from coverage_nav.ros.grid_msgs import gridmap_to_msg, msg_to_gridmap, quaternion_to_yaw, yaw_to_quaternion
 from coverage_nav.ros.moving_obstacles import feed_from_dict
 

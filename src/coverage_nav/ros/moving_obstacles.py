@@ -1,6 +1,6 @@
 """The coordinator's moving-obstacle feed: the cloud_filter's flat obstacle cloud
 (/points_2d: /points_obstacles flattened on a 5 cm grid, in base_link), moved into the
-map frame by TF at the cloud's stamp, into ``coordinator.tracks.Tracker``.
+map frame by TF at the cloud's stamp, into ``perception.tracks.Tracker``.
 
 ``moving()`` gives the moving tracks (people and machines alike, a machine's radius larger),
 predicted to now, for GiveWay: those whose motion held over time (``tracks.sustained_motion``),
@@ -21,7 +21,7 @@ import rospy
 import tf2_ros
 from sensor_msgs.msg import PointCloud2
 
-from coverage_nav.coordinator.tracks import Tracker, TrackerConfig
+from coverage_nav.perception.tracks import Tracker, TrackerConfig
 from coverage_nav.ros.conversions import pointcloud2_to_array
 from coverage_nav.ros.grid_msgs import quaternion_to_yaw
 

@@ -1,5 +1,5 @@
 """Re-score a recorded mission (mission.bag) without ROS, with the ``rosbags`` library:
-the same figures as the live report (coordinator.report), so a change to the scoring can
+the same figures as the live report (evaluation.mission_report), so a change to the scoring can
 be checked against old runs."""
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ import numpy as np
 from rosbags.rosbag1 import Reader
 from rosbags.typesys import Stores, get_typestore
 
-from coverage_nav.coordinator.report import boundary_violation, swept_coverage
+from coverage_nav.evaluation.mission_report import boundary_violation, swept_coverage
 from coverage_nav.gridmap import GridMap
 
 

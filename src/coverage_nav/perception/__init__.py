@@ -1,0 +1,1 @@
+"""Perception, ROS-free: moving obstacles tracked in the obstacle cloud (``tracks``)."""
