@@ -6,12 +6,10 @@ cloud_filter:
   target_frame: base_link        # frame of every output (TF target at the cloud's stamp)
   transform_tolerance: 0.1       # s, how long to wait for TF at the cloud's stamp
   max_cloud_age: 1.0             # s, clouds older than this (against ros::Time::now) are dropped; 0: never
-  scan_time: 0.1                 # s, LaserScan.scan_time (the lidar's period)
   debug: false                   # also publish each stage's cloud on ~debug/{valid,cropped,ground,obstacles}
 
-  # validity and range band, from the sensor origin
-  min_range: 0.3                 # m, nearer returns are dropped
-  max_range: 35.0                # m, farther returns are dropped
+  # The range band (min_range, max_range; /scan's range_min, range_max), the scan period and
+  # the body box's x/y (the footprint's bounds) come from the robot description on /robot.
 
   # outlier removal: a return with no neighbour at a similar range is isolated (dust, spurious)
   outlier_removal: true          # on/off
@@ -21,12 +19,7 @@ cloud_filter:
   outlier_radius: 0.3            # m, unorganized clouds: neighbourhood voxel edge
   outlier_max_range: 10.0        # m, unorganized clouds: farther points are kept untested
 
-  # robot body, removed as a box in target_frame: the footprint bounds of config/robot.yaml
-  # (a test checks they agree)
-  body_min_x: -0.4               # m
-  body_max_x: 0.4                # m
-  body_min_y: -0.42              # m
-  body_max_y: 0.42               # m
+  # robot body, removed as a box in target_frame: the footprint's bounds in x/y, these in z
   body_min_z: -0.3               # m, below the wheels
   body_max_z: 0.6                # m, above the sensor (os_sensor is 0.5 m up)
   footprint_padding: 0.1         # m, added to the box on x and y
@@ -54,8 +47,6 @@ cloud_filter:
   angle_min: -3.141592653589793       # rad, first bin's angle (-pi: full digits, or the seam loses points)
   angle_max: 3.141592653589793        # rad, last angle covered (pi)
   angle_increment: 0.017453292519943295  # rad, bin width (1 deg, not finer than the lidar's 512 columns)
-  range_min: 0.3                 # m, nearer points are ignored
-  range_max: 35.0                # m, farther points are ignored
   use_inf: true                  # empty bins read +inf (false: range_max + inf_epsilon)
   inf_epsilon: 1.0               # m, added to range_max for empty bins when use_inf is false
 

@@ -5,7 +5,6 @@ tick_rate: 10.0              # Hz (sim time), behaviour-tree ticks and feedback
 obstacle_topic: /move_base/global_costmap/costmap  # lethal cells the map lacks go to the planner; "" = none
 report_root: results         # missions write results/coverage_mission-<stamp>/ unless told otherwise
 record: true                 # write mission.bag beside the report
-robot_config: ""             # "" = config/robot.yaml (footprint and speed limits for the figures)
 localization_watch:          # coverage_nav.coordinator.localization.LocalizationWatchConfig: a mission aborts (robot stopped) when the localizer's estimate spreads
   topic: /amcl_pose            # PoseWithCovarianceStamped; "" = no watch (fake localization publishes none: nothing to watch)
   max_position_std: 0.5        # m, largest standard deviation along any direction
@@ -39,7 +38,7 @@ mission:
   unstick_half: 0.44           # m, half side of the square checked for obstacles ahead of that drive (footprint 0.80 x 0.84 + padding); 0: unchecked (it drove into circuit's fountain 3 times)
   unstick_look: 0.15           # m, how far ahead (or behind) along the drive
   unstick_time: 4.0            # s (sim), at most this long
-  robot_radius: 0.53           # m, planner's radius: lanes this far from the area edge (inscribed 0.42 + padding 0.02 + 0.09: a localization error, a few degrees of yaw and the local costmap's raster of a wall at an angle eat 0.06; with amcl at 0.50 the robot got stuck for good beside a wall, "the footprint at the robot already touches an obstacle")
+  lane_offset: 0.53            # m, planner's robot_radius: lanes this far from the area edge (inscribed 0.42 + padding 0.02 + 0.09: a localization error, a few degrees of yaw and the local costmap's raster of a wall at an angle eat 0.06; with amcl at 0.50 the robot got stuck for good beside a wall, "the footprint at the robot already touches an obstacle")
   approach_distance: 1.5      # m, a pose nearer the edge than turn_clearance and farther than this from the robot is approached through a stop turn_clearance off the edge
   jog_tolerance: 0.08          # m, plan poses off the line of their neighbours by less are dropped (a planner's cell-sized jogs would each be a stop and two turns)
   rejoin_distance: 0.8         # m, a lane whose end turn moved off the edge goes back to the planned line this far from the turn (a lane along a wall stays on it)
@@ -47,7 +46,6 @@ mission:
   approach_angle: 0.4          # rad, a nearer pose at the edge gets the stop too when the way to it heads into the edge more steeply than this
   turn_clearance: 0.66         # m, poses where the robot turns in place move this far from the area edge (circumscribed 0.58 + padding + cells); 0: off
   corner_turn_clearance: 0.74  # m, the same in a corner of the area (two edges): arriving along one wall the robot stops a few cm short of the pose's offset from the other; at 0.66 it could not turn there (stalls up to 100 s); 0: as turn_clearance
-  coverage_radius: 0.58        # m, r_c (config/robot.yaml)
   headland: true               # each sub-area first drives its piece of the area's outline, headland_offset inside it; the planner gets the rest
   headland_offset: 0.53        # m, from the area edge (as robot_radius; the 0.58 coverage disc still reaches the edge)
   headland_step: 1.0           # m, pose spacing along the headland
@@ -68,9 +66,6 @@ mission:
   arc_pull_back: 0.6           # m, lane ends move back at most this far for an arc's room (the headland covers the edge they leave)
   arc_entry: 0.15              # m, the arc starts this near the lane's end, the robot still moving
   arc_rate: 1.0                # rad/s, yaw rate on the arc (max_vel_theta)
-  robot_half_length: 0.40      # m, footprint half size along x (config/robot.yaml)
-  robot_half_width: 0.42       # m, ... along y
-  robot_circumradius: 0.58     # m, ... circumscribed
   give_way: false              # drive off the path of tracked people and machines (GiveWay; parameters: give_way below); off by default until the sustained-motion tracker is proven on missions (obstacle: one brief give-way to the box's corner in one run)
   planner_timeout: 120.0       # s (wall), a /plan_coverage call taking longer fails
   server_timeout: 10.0         # s (wall), wait this long for the navigation action server
@@ -84,14 +79,10 @@ give_way:                    # coverage_nav.coordinator.give_way.GiveWayConfig (
   give_way_brake: 0.8          # m/s^2, the drive is never faster than stops it in its room at this deceleration (acc_lim_x 1.0)
   give_way_latency: 0.3        # s, the pose a tick acts on is this old, on top of the tick interval: the brake allows for both
   give_way_edge_limit: 0.0     # m, the footprint never leaves the area by more (the mission's bound: 0.1; 0.05 ended 0.09 outside)
-  give_way_edge_clearance: 0.42  # m, the robot's centre stays this far inside the area (inscribed radius)
   give_way_obstacle_clearance: 0.45  # m, ... and this far from map and costmap obstacles
   give_way_field_period: 1.0   # s (sim), the costmap's obstacles are re-read this often while giving way
   give_way_max_preempts: 3     # times one pose may be pre-empted; then it is skipped once the track has passed
   give_way_timeout: 30.0       # s (sim), a track waited for longer is ignored as long again
-  robot_circumradius: 0.58     # m, config/robot.yaml's footprint, circumscribed
-  robot_half_length: 0.40      # m, footprint half size along x
-  robot_half_width: 0.42       # m, ... along y
 moving_obstacles:            # the tracker's feed (coverage_nav.ros.moving_obstacles) and coordinator.tracks.TrackerConfig
   topic: /points_2d            # flat obstacle points in base_link (cloud_filter)
   stale_after: 0.5             # s (sim), older clouds: no tracks

@@ -1,5 +1,4 @@
 # coverage_monitor node: what the robot believes it has covered (DESIGN §5, §7).
-coverage_radius: 0.58      # m, r_c of the coverage disc (config/robot.yaml; the sim's recorder uses the same)
 map_frame: map             # frame of /map and /coverage_area
 base_frame: base_link      # the robot's localized pose: TF map_frame -> base_frame
 rate: 10.0                 # Hz (sim time), TF samples swept into the grid

@@ -11,7 +11,6 @@ map_topic: /map              # latched OccupancyGrid; the geodesic field of each
 area_topic: /coverage_area   # latched PolygonStamped (coordinator); its edges are walls to the policy; none: the cloud's virtual walls only
 global_frame: map            # goals are transformed into this frame; the pose is TF global_frame -> robot_base_frame
 robot_base_frame: base_link  # the cloud's frame too
-robot_config: ""             # "" = config/robot.yaml (footprint and limits)
 
 xy_goal_tolerance: 0.15      # m, the drive ends this near the goal (the policy was trained to 0.15)
 yaw_goal_tolerance: 0.1      # rad, the turn in place ends this near the goal's yaw (dwa.yaml's)

@@ -20,6 +20,8 @@
   <arg name="lane_spacing" default="1.7"/>          <!-- x r_c between boustrophedon lanes (< 2) -->
   <arg name="give_way" default=""/>                 <!-- true | false: GiveWay for moving people; "" = config/coordinator.yaml -->
 
+  <include file="$(find coverage_nav)/launch/robot.launch"/>
+
   <node if="$(eval map != '')" pkg="coverage_nav" type="map_server" name="map_server" args="$(arg map)"/>
 
   <include file="$(find coverage_nav)/launch/perception.launch"/>

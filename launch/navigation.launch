@@ -6,6 +6,8 @@
   <arg name="config_dir" default="$(find coverage_nav)/config/navigation"/>
   <arg name="cmd_vel_topic" default="/cmd_vel"/>    <!-- /cmd_vel/navigation behind the safety limiter -->
 
+  <include file="$(find coverage_nav)/launch/robot.launch"/>
+
   <node pkg="coverage_nav" type="move_base" name="move_base" output="screen" required="true">
     <remap from="cmd_vel" to="$(arg cmd_vel_topic)"/>
     <rosparam file="$(arg config_dir)/costmap_common.yaml" command="load" ns="global_costmap"/>

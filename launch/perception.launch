@@ -1,4 +1,4 @@
-<!-- Point-cloud pipeline (DESIGN §1, §5): /ouster/points -> cloud_filter -> /scan, /points_2d,
+<!-- Point-cloud pipeline (docs/architecture.md §1, §5): /ouster/points -> cloud_filter -> /scan, /points_2d,
      /points_obstacles; virtual_boundary adds the /coverage_area walls -> /scan_bounded,
      /points_2d_bounded. TF base_link -> os_sensor and map -> base_link come from the sim or
      the robot. The sim launch can include this file. -->
@@ -7,6 +7,7 @@
   <arg name="debug" default="false"/>
   <arg name="virtual_boundary" default="true"/>
 
+  <include file="$(find coverage_nav)/launch/robot.launch"/>
   <rosparam file="$(arg config)" command="load"/>
 
   <node pkg="coverage_nav" type="cloud_filter" name="cloud_filter" output="screen">

@@ -8,6 +8,8 @@
   <arg name="config" default="$(find coverage_nav)/config/rl_controller.yaml"/>
   <arg name="cmd_vel_topic" default="/cmd_vel"/>
 
+  <include file="$(find coverage_nav)/launch/robot.launch"/>
+
   <node pkg="coverage_nav" type="rl_controller" name="rl_controller" output="screen" required="true">
     <rosparam file="$(arg config)" command="load" subst_value="true"/>
     <param if="$(eval model != '')" name="model_path" value="$(arg model)"/>

@@ -1,4 +1,4 @@
-<!-- Headless simulator of the robot and its world (config/robot.yaml, config/sim.yaml).
+<!-- Headless simulator of the robot (/robot: config/robot.yaml) and its world (config/sim.yaml).
      roslaunch coverage_nav sim.launch world:=circuit rtf:=0 lidar:=64x1024 fake_localization:=true -->
 <launch>
   <arg name="world" default="simple"/>                 <!-- maps/<world>.world.yaml, or a path -->
@@ -11,11 +11,11 @@
   <arg name="map_server" default="true"/>              <!-- serve the world's map on /map -->
 
   <param name="use_sim_time" value="true"/>
+  <include file="$(find coverage_nav)/launch/robot.launch"/>
   <arg name="world_file" value="$(eval world if world.endswith('.yaml') else find('coverage_nav') + '/maps/' + world + '.world.yaml')"/>
 
   <node pkg="coverage_nav" type="sim" name="sim" output="screen" required="true">
     <param name="world" value="$(arg world_file)"/>
-    <param name="robot_config" value="$(find coverage_nav)/config/robot.yaml"/>
     <param name="sim_config" value="$(find coverage_nav)/config/sim.yaml"/>
     <param name="rtf" value="$(arg rtf)"/>
     <param name="lidar" value="$(arg lidar)"/>

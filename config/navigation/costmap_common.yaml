@@ -1,5 +1,5 @@
 # Shared by the global and the local costmap (loaded into both namespaces), costmap_2d names.
-footprint: [[0.40, 0.42], [-0.40, 0.42], [-0.40, -0.42], [0.40, -0.42]]  # m, Panther 0.80 x 0.84 (config/robot.yaml)
+# The footprint is the robot description's (/robot/footprint, config/robot.yaml), padded here.
 footprint_padding: 0.02      # m, added around the footprint
 robot_base_frame: base_link
 transform_tolerance: 0.5     # s, older robot poses count as stale

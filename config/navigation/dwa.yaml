@@ -1,12 +1,9 @@
 # Local planner (dwa_local_planner names; reverse_penalty, reverse_only_when_blocked and
-# rotate_to_heading_min_angle are ours). Panther limits (DESIGN §4).
+# rotate_to_heading_min_angle are ours). max_vel_x, max_vel_theta, acc_lim_x and
+# acc_lim_theta are the robot description's (/robot, config/robot.yaml).
 DWAPlannerROS:
-  max_vel_x: 1.0             # m/s
   min_vel_x: -0.3            # m/s, reverse allowed down to this speed (backs out of tight spots)
-  max_vel_theta: 1.0         # rad/s
   min_in_place_vel_theta: 0.2  # rad/s
-  acc_lim_x: 1.0             # m/s^2
-  acc_lim_theta: 2.0         # rad/s^2
   sim_time: 1.7              # s
   sim_granularity: 0.025     # m
   angular_sim_granularity: 0.1  # rad

@@ -4,7 +4,8 @@
 // clouds) is dropped with a throttled warning; the node never stops on it.
 //
 // `cloud_filter --print-defaults` prints the compiled-in defaults as YAML (the test compares
-// them with config/cloud_filter.yaml, so the two cannot drift apart).
+// them with config/cloud_filter.yaml, so the two cannot drift apart). The body box's x/y, the
+// range band and the scan period come from the robot description on /robot.
 #include <cstdio>
 #include <cstring>
 #include <memory>
@@ -20,6 +21,7 @@
 
 #include "coverage_nav/cloud_filter.h"
 #include "coverage_nav/cloud_io.h"
+#include "coverage_nav/robot_params.h"
 #include "coverage_nav/scan_binner.h"
 
 namespace coverage_nav {
@@ -35,7 +37,21 @@ struct NodeParams {
   bool debug = false;                      // publish each stage's cloud on ~debug/<stage>
 };
 
-// Every parameter, named once: loading, printing the defaults and checks use this table.
+// The robot's facts come from its description on /robot, not from this node's parameters:
+// the body box is the footprint's bounds, the range band the lidar's, the scan period the
+// lidar's (body_min_z / body_max_z stay here: they are the crop box's height, not the body's).
+void applyRobot(const RobotParams& r, CloudFilterParams& f, ScanParams& sc, NodeParams& n) {
+  const std::array<double, 4> b = r.bounds();
+  f.body_min_x = b[0];
+  f.body_max_x = b[1];
+  f.body_min_y = b[2];
+  f.body_max_y = b[3];
+  f.min_range = sc.range_min = r.lidar_min_range;
+  f.max_range = sc.range_max = r.lidar_max_range;
+  n.scan_time = 1.0 / r.lidar_rate;
+}
+
+// Every own parameter, named once: loading, printing the defaults and checks use this table.
 struct ParamRef {
   const char* name;
   double* d = nullptr;
@@ -48,14 +64,12 @@ std::vector<ParamRef> paramTable(CloudFilterParams& f, ScanParams& sc, NodeParam
   GroundParams& g = f.ground;
   return {{"target_frame", nullptr, nullptr, nullptr, &n.target_frame},
           {"transform_tolerance", &n.transform_tolerance}, {"max_cloud_age", &n.max_cloud_age},
-          {"scan_time", &n.scan_time}, {"debug", nullptr, nullptr, &n.debug},
-          {"min_range", &f.min_range}, {"max_range", &f.max_range},
+          {"debug", nullptr, nullptr, &n.debug},
           {"outlier_removal", nullptr, nullptr, &f.outlier_removal},
           {"outlier_min_neighbors", nullptr, &f.outlier_min_neighbors},
           {"outlier_range_tolerance", &f.outlier_range_tolerance}, {"outlier_range_ratio", &f.outlier_range_ratio},
           {"outlier_radius", &f.outlier_radius}, {"outlier_max_range", &f.outlier_max_range},
-          {"body_min_x", &f.body_min_x}, {"body_max_x", &f.body_max_x}, {"body_min_y", &f.body_min_y},
-          {"body_max_y", &f.body_max_y}, {"body_min_z", &f.body_min_z}, {"body_max_z", &f.body_max_z},
+          {"body_min_z", &f.body_min_z}, {"body_max_z", &f.body_max_z},
           {"footprint_padding", &f.footprint_padding},
           {"min_obstacle_height", &f.min_obstacle_height}, {"max_obstacle_height", &f.max_obstacle_height},
           {"ground_cell_size", &g.ground_cell_size}, {"ground_grid_range", &g.ground_grid_range},
@@ -66,7 +80,7 @@ std::vector<ParamRef> paramTable(CloudFilterParams& f, ScanParams& sc, NodeParam
           {"ground_max_step_angle", &g.ground_max_step_angle},
           {"voxel_size", &f.voxel_size},
           {"angle_min", &sc.angle_min}, {"angle_max", &sc.angle_max}, {"angle_increment", &sc.angle_increment},
-          {"range_min", &sc.range_min}, {"range_max", &sc.range_max}, {"use_inf", nullptr, nullptr, &sc.use_inf},
+          {"use_inf", nullptr, nullptr, &sc.use_inf},
           {"inf_epsilon", &sc.inf_epsilon}};
 }
 
@@ -104,6 +118,7 @@ class CloudFilterNode {
       if (p.b) pnh.param(p.name, *p.b, *p.b);
       if (p.s) pnh.param(p.name, *p.s, *p.s);
     }
+    applyRobot(readRobotParams(), fp_, sp_, np_);
     const std::string bad = checkParams(fp_, sp_);
     if (!bad.empty()) throw std::invalid_argument("cloud_filter parameters: " + bad);
     filter_ = std::make_unique<CloudFilter>(fp_);

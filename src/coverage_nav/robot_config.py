@@ -1,4 +1,4 @@
-"""The robot and its lidar (DESIGN §4), loaded and checked from ``config/robot.yaml``."""
+"""The robot and its lidar (docs/architecture.md §4), loaded and checked from ``config/robot.yaml``."""
 from __future__ import annotations
 
 import os
@@ -63,7 +63,19 @@ class RobotConfig:
 
     @property
     def circumradius(self) -> float:
+        """m, base_link to the farthest footprint vertex (a turn in place sweeps this circle)."""
         return float(np.hypot(self.footprint[:, 0], self.footprint[:, 1]).max())
+
+    @property
+    def half_length(self) -> float:
+        """m, the footprint's largest reach from base_link along x."""
+        return float(np.abs(self.footprint[:, 0]).max())
+
+    @property
+    def half_width(self) -> float:
+        """m, the footprint's largest reach from base_link along y: driving along a wall, the
+        body keeps off it while base_link is this far from it."""
+        return float(np.abs(self.footprint[:, 1]).max())
 
 
 def parse_profile(profile: str) -> tuple:
@@ -109,7 +121,19 @@ def load_robot_config(path: str | None = None) -> RobotConfig:
     """Read ``config/robot.yaml`` (or ``path``); raises RobotConfigError naming the field."""
     path = os.path.normpath(path or DEFAULT_PATH)
     r = FieldReader(path, RobotConfigError)
-    doc = r.load()
+    return _robot_from_doc(r, r.load())
+
+
+def robot_config_from_dict(doc, source: str = "/robot") -> RobotConfig:
+    """The robot description as a mapping (the parameter server's /robot, which launch/robot.launch
+    loads from config/robot.yaml); errors name ``source`` and the field."""
+    r = FieldReader(source, RobotConfigError)
+    if not isinstance(doc, dict):
+        raise RobotConfigError(f"{source}: expected a mapping (load config/robot.yaml: launch/robot.launch)")
+    return _robot_from_doc(r, doc)
+
+
+def _robot_from_doc(r: FieldReader, doc: dict) -> RobotConfig:
     d = RobotConfig()
     get = lambda key, default: r.get(doc, key, key, default, required=False)  # noqa: E731
     fp = r.points(get("footprint", d.footprint.tolist()), "footprint", 3)

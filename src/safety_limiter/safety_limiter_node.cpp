@@ -1,4 +1,4 @@
-// safety_limiter node: the only publisher of the base's /cmd_vel (DESIGN §5, issue 20).
+// safety_limiter node: the only publisher of the base's /cmd_vel (docs/architecture.md §5, issue 20).
 //   inputs  /cmd_vel/<source> (geometry_msgs/Twist, one per entry of ~topics, as twist_mux),
 //           /scan (sensor_msgs/LaserScan, the raw one), /odom (nav_msgs/Odometry)
 //   outputs /cmd_vel (geometry_msgs/Twist), /safety/state (coverage_nav/SafetyState)
@@ -7,9 +7,9 @@
 // publishes at ~frequency and at once on every input command and every scan. A stop
 // publishes zero at once: the base then brakes at its own deceleration limit.
 //
-// The robot's geometry (~footprint, ~acc_lim_x, ~acc_lim_theta, ~max_vel_x, ~max_vel_theta)
-// has no default here: the launch loads config/robot.yaml into the node's namespace, and the
-// node refuses to start without it. `safety_limiter --print-defaults` prints the other
+// The robot's geometry (footprint, acc_lim_x, acc_lim_theta, max_vel_x, max_vel_theta) has
+// no default here: it is the robot description on /robot (config/robot.yaml, loaded by
+// launch/robot.launch), and the node refuses to start without it. `safety_limiter --print-defaults` prints the other
 // parameters' compiled-in defaults as YAML (a test compares them with
 // config/safety_limiter.yaml).
 #include <cmath>
@@ -30,6 +30,7 @@
 #include <tf2_ros/transform_listener.h>
 
 #include "coverage_nav/SafetyState.h"
+#include "coverage_nav/robot_params.h"
 #include "coverage_nav/safety_limiter.h"
 
 namespace coverage_nav {
@@ -94,43 +95,6 @@ std::vector<MuxInput> readInputs(const ros::NodeHandle& pnh) {
   return out;
 }
 
-// ~footprint: [[x, y], ...] or its costmap_2d string form "[[x, y], ...]".
-safety::Polygon readFootprint(const ros::NodeHandle& pnh) {
-  const std::string where = pnh.resolveName("footprint");
-  XmlRpc::XmlRpcValue v;
-  if (!pnh.getParam("footprint", v))
-    throw ConfigError(where + ": not set (load config/robot.yaml into the node's namespace)");
-  safety::Polygon fp;
-  if (v.getType() == XmlRpc::XmlRpcValue::TypeArray) {
-    for (int i = 0; i < v.size(); ++i) {
-      XmlRpc::XmlRpcValue& p = v[i];
-      if (p.getType() != XmlRpc::XmlRpcValue::TypeArray || p.size() != 2)
-        throw ConfigError(where + ": point " + std::to_string(i) + " is not a pair [x, y]");
-      fp.emplace_back(number(p[0], where), number(p[1], where));
-    }
-  } else if (v.getType() == XmlRpc::XmlRpcValue::TypeString) {
-    std::string text = static_cast<std::string>(v);
-    for (char& c : text)
-      if (c == '[' || c == ']' || c == ',') c = ' ';
-    std::istringstream is(text);
-    std::vector<double> xs;
-    double x;
-    while (is >> x) xs.push_back(x);
-    if (!is.eof() || xs.size() % 2) throw ConfigError(where + ": cannot read '" + static_cast<std::string>(v) + "'");
-    for (std::size_t i = 0; i + 1 < xs.size(); i += 2) fp.emplace_back(xs[i], xs[i + 1]);
-  } else {
-    throw ConfigError(where + ": must be a list [[x, y], ...] or its string form");
-  }
-  return fp;
-}
-
-double required(const ros::NodeHandle& pnh, const std::string& name) {
-  double x;
-  if (!pnh.getParam(name, x))
-    throw ConfigError(pnh.resolveName(name) + ": not set (load config/robot.yaml into the node's namespace)");
-  return x;
-}
-
 // Every optional parameter, named once: loading and --print-defaults use this table.
 struct ParamRef {
   const char* name;
@@ -181,11 +145,12 @@ class SafetyLimiterNode {
       else if (r.i) pnh.param(r.name, *r.i, *r.i);
       else pnh.param(r.name, *r.s, *r.s);
     }
-    f.footprint = readFootprint(pnh);
-    f.acc_lim_x = required(pnh, "acc_lim_x");
-    f.acc_lim_theta = required(pnh, "acc_lim_theta");
-    f.max_vel_x = required(pnh, "max_vel_x");
-    f.max_vel_theta = required(pnh, "max_vel_theta");
+    const RobotParams robot = readRobotParams();
+    for (const auto& p : robot.footprint) f.footprint.emplace_back(p[0], p[1]);
+    f.acc_lim_x = robot.acc_lim_x;
+    f.acc_lim_theta = robot.acc_lim_theta;
+    f.max_vel_x = robot.max_vel_x;
+    f.max_vel_theta = robot.max_vel_theta;
     std::string why;
     if (!safety::validate(f, why)) throw ConfigError(pnh.getNamespace() + "/" + why);
     if (!(np_.frequency > 0.0) || !(l.scan_timeout > 0.0) || !(l.odom_timeout > 0.0))

@@ -221,6 +221,9 @@ def test_cancel_during_recovery_stops_at_once(ros, rospy_node, tmp_path):
 def test_unparsable_footprint_refuses_to_start(ros):
     env = dict(ros.env)
     cfg = os.path.join(nav_stack.ROOT, "config", "navigation")
+    # The robot description is there (the limits): only the costmap's own footprint is bad.
+    subprocess.run(["rosparam", "load", os.path.join(nav_stack.ROOT, "config", "robot.yaml"), "/robot"],
+                   env=env, check=True)
     subprocess.run(["rosparam", "set", "/bad_move_base/global_costmap/footprint", "[[0.4, 0.4], [0.4]]"],
                    env=env, check=True)
     for ns in ("global_costmap", "local_costmap"):

@@ -33,7 +33,12 @@ from rosutil import wait_for
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 CONFIG = yaml.safe_load(open(os.path.join(ROOT, "config", "cloud_filter.yaml")))
 CF = CONFIG["cloud_filter"]
-MOUNT_Z = 0.5                      # m, os_sensor above base_link (config/robot.yaml)
+ROBOT_YAML = os.path.join(ROOT, "config", "robot.yaml")
+ROBOT = yaml.safe_load(open(ROBOT_YAML))   # the node reads its body box's x/y and range band here
+BODY_X = max(abs(p[0]) for p in ROBOT["footprint"])   # m, the footprint's reach along x (0.40)
+BODY_Y = max(abs(p[1]) for p in ROBOT["footprint"])   # m, ... along y (0.42)
+RANGE_MIN, RANGE_MAX = ROBOT["lidar"]["min_range"], ROBOT["lidar"]["max_range"]
+MOUNT_Z = ROBOT["lidar"]["mount"][2]   # m, os_sensor above base_link
 KEEP_LABELS = (C.STATIC, C.OBSTACLE, C.ACTOR)
 LEAK_LABELS = (C.GROUND, C.SELF, C.OUTLIER)
 _static_tf = None
@@ -143,7 +148,7 @@ def score(records, height, obstacles, flat):
     assert d2.max() < 1e-4, "a /points_2d point matches no /points_obstacles point"
     leak = np.isin(label[idx[j]], LEAK_LABELS).mean()
     pad = CF["footprint_padding"]
-    in_body = (np.abs(base[:, 0]) <= CF["body_max_x"] + pad) & (np.abs(base[:, 1]) <= CF["body_max_y"] + pad)
+    in_body = (np.abs(base[:, 0]) <= BODY_X + pad) & (np.abs(base[:, 1]) <= BODY_Y + pad)
     wanted = np.isin(label, KEEP_LABELS) & ~in_body & (h >= CF["min_obstacle_height"] + 0.05) & \
         (h <= CF["max_obstacle_height"] - 0.05)
     reach = CF["voxel_size"] * math.sqrt(2) + 1e-3
@@ -159,7 +164,7 @@ def reference_scan(flat, n):
     r = np.hypot(flat[:, 0], flat[:, 1])
     a = np.arctan2(flat[:, 1], flat[:, 0])
     b = np.minimum(np.floor((a - a0) / inc).astype(int), n - 1)
-    ok = (r >= CF["range_min"]) & (r <= CF["range_max"]) & (a >= a0) & (a <= a1)
+    ok = (r >= RANGE_MIN) & (r <= RANGE_MAX) & (a >= a0) & (a <= a1)
     np.minimum.at(ref, b[ok], r[ok])
     return ref
 
@@ -410,14 +415,13 @@ def test_bench_cloud_filter_prints_its_figures_within_reach_of_the_targets():
         assert 0.0 < figures[key] <= 3 * target, figures
 
 
-def test_body_box_matches_the_robot_config():
+def test_body_box_takes_the_robot_description_and_spans_the_body_in_z():
     from coverage_nav.robot_config import load_robot_config
     robot = load_robot_config()
-    fp = np.asarray(robot.footprint)
-    assert (CF["body_min_x"], CF["body_max_x"]) == pytest.approx((fp[:, 0].min(), fp[:, 0].max()))
-    assert (CF["body_min_y"], CF["body_max_y"]) == pytest.approx((fp[:, 1].min(), fp[:, 1].max()))
+    # x/y, the range band and the scan period are read from /robot, never restated here.
+    assert not set(CF) & {"body_min_x", "body_max_x", "body_min_y", "body_max_y", "min_range",
+                          "max_range", "range_min", "range_max", "scan_time"}
     assert CF["body_max_z"] > robot.lidar.mount[2] > robot.body_height and CF["body_min_z"] < 0.0
-    assert CF["range_max"] <= robot.lidar.max_range and CF["min_range"] >= robot.lidar.min_range
 
 
 @pytest.mark.parametrize("node,param", [("cloud_filter", "_voxel_size:=-1.0"), ("cloud_filter", "_angle_increment:=0.0"),
@@ -425,6 +429,7 @@ def test_body_box_matches_the_robot_config():
 def test_nodes_refuse_unusable_parameters_with_a_message(ros, node, param):
     key = param.split(":=")[0].lstrip("_")
     name = f"{node}_bad_{key}"   # private parameters outlive the node on the master: one name each
+    subprocess.run(["rosparam", "load", ROBOT_YAML, "/robot"], env=ros.env, check=True)
     proc = ros.spawn(["rosrun", "coverage_nav", node, f"__name:={name}", param], name)
     assert proc.wait(60) == 1
     assert key in ros.log(name), ros.log(name)

@@ -5,7 +5,7 @@ and commands on /cmd_vel/navigation and /cmd_vel/mission. Checked on /cmd_vel an
 field gives zero, one in the slow field a scaled command; a stale scan and a blind (all-NaN)
 scan give zero; the mux follows the higher-priority input while it is live and falls back
 when it times out; non-finite commands are rejected. The node's parameters are loaded as a
-launch file would: config/robot.yaml, then config/safety_limiter.yaml, into its namespace.
+launch file would: config/robot.yaml onto /robot, config/safety_limiter.yaml into its namespace.
 """
 import math
 import os
@@ -130,8 +130,8 @@ class Fake:
 
 
 def load_params(env, ns):
-    for f in ("robot.yaml", "safety_limiter.yaml"):
-        subprocess.run(["rosparam", "load", os.path.join(ROOT, "config", f), ns], env=env, check=True)
+    for f, where in (("robot.yaml", "/robot"), ("safety_limiter.yaml", ns)):
+        subprocess.run(["rosparam", "load", os.path.join(ROOT, "config", f), where], env=env, check=True)
 
 
 @pytest.fixture(scope="module")
@@ -304,7 +304,7 @@ def test_config_yaml_equals_the_compiled_defaults():
             assert value == CONFIG[key]
         else:
             assert CONFIG[key] == pytest.approx(value, rel=1e-9) if not isinstance(value, str) else CONFIG[key] == value
-    # The robot's geometry is not restated here: it comes from config/robot.yaml.
+    # The robot's geometry is not restated here: it comes from /robot (config/robot.yaml).
     assert not set(CONFIG) & {"footprint", "acc_lim_x", "acc_lim_theta", "max_vel_x", "max_vel_theta"}
 
 
@@ -312,7 +312,12 @@ def test_it_refuses_to_start_without_the_robot_config(ros_master):
     env = dict(ros_master.env)
     subprocess.run(["rosparam", "load", os.path.join(ROOT, "config", "safety_limiter.yaml"), "/sl_bare"],
                    env=env, check=True)
-    out = subprocess.run(["rosrun", "coverage_nav", "safety_limiter", "__name:=sl_bare"], env=env,
-                         capture_output=True, text=True, timeout=30)
+    subprocess.run(["rosparam", "delete", "/robot"], env=env, capture_output=True)  # another test's
+    try:
+        out = subprocess.run(["rosrun", "coverage_nav", "safety_limiter", "__name:=sl_bare"], env=env,
+                             capture_output=True, text=True, timeout=30)
+    finally:
+        subprocess.run(["rosparam", "load", os.path.join(ROOT, "config", "robot.yaml"), "/robot"], env=env,
+                       check=True)
     assert out.returncode != 0
     assert "refusing to start" in out.stderr and "footprint" in out.stderr, out.stderr

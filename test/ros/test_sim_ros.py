@@ -3,6 +3,7 @@ docs/architecture.md §5 it owns, executes /cmd_vel, teleports, and writes its r
 shutdown. Every process is ended by the fixtures."""
 import math
 import os
+import subprocess
 import threading
 import time
 
@@ -57,6 +58,12 @@ class Inbox:
             s.unregister()
 
 
+def _load_robot(ros):
+    """The robot description on /robot, as launch/robot.launch loads it (the sim reads it there)."""
+    subprocess.run(["rosparam", "load", os.path.join(ROOT, "config", "robot.yaml"), "/robot"],
+                   env=ros.env, check=True)
+
+
 def _teleport(x, y, yaw):
     from coverage_nav.srv import Teleport        # built by make setup (catkin workspace)
     from geometry_msgs.msg import Pose2D
@@ -68,6 +75,7 @@ def test_sim_node_publishes_every_topic_drives_teleports_and_reports(ros, tmp_pa
     report = tmp_path / "report"
     env = {"PYTHONPATH": os.path.join(ROOT, "src") + os.pathsep + os.environ.get("PYTHONPATH", "")}
     inbox = Inbox()
+    _load_robot(ros)
     proc = ros.spawn(["/usr/bin/python3", os.path.join(ROOT, "scripts", "sim"),
                       "__name:=sim", "_world:=" + os.path.join(ROOT, "maps", "dynamic.world.yaml"),
                       "_rtf:=2.0", "_fake_localization:=true", "_report_dir:=" + str(report)],
@@ -119,6 +127,7 @@ def test_sim_node_publishes_every_topic_drives_teleports_and_reports(ros, tmp_pa
 def test_sim_node_refuses_a_bad_world_and_exits(ros, tmp_path):
     bad = tmp_path / "bad.world.yaml"
     bad.write_text("map: nothere.yaml\nrobot: {start: [0, 0, 0]}\narea: [[0, 0], [1, 0], [1, 1]]\n")
+    _load_robot(ros)
     proc = ros.spawn(["/usr/bin/python3", os.path.join(ROOT, "scripts", "sim"), "__name:=sim_bad",
                       "_world:=" + str(bad)], "sim_bad",
                      {"PYTHONPATH": os.path.join(ROOT, "src") + os.pathsep + os.environ.get("PYTHONPATH", "")})

@@ -26,7 +26,7 @@ def make(area=AREA, algorithm="boustrophedon", subarea_size=2.0, world_kw=None,
     clock = Clock()
     # The tree's branches on an ideal robot: poses stay where the planner put them (the
     # turn room a real robot's in-place turns need is tested in test_mission_cores).
-    cfg = MissionConfig(**{"blocked_wait": 2.0, "pose_timeout": 20.0, "robot_radius": 0.42,
+    cfg = MissionConfig(**{"blocked_wait": 2.0, "pose_timeout": 20.0, "lane_offset": 0.42,
                            "pass_distance": 0.35, "drive_runs": False,
                            "turn_clearance": 0.0, "headland": False, **config})
     mission = MissionState(MissionGoal(np.asarray(area, float), algorithm, "move_base", subarea_size),

@@ -152,17 +152,19 @@ def test_corner_flags_mark_turns_and_ends_only():
 def test_config_yaml_sets_exactly_the_declared_parameters():
     with open(os.path.join(ROOT, "config", "coordinator.yaml")) as f:
         doc = yaml.safe_load(f)["mission"]
+    from coverage_nav.coordinator.config import ROBOT_FIELDS
+    from coverage_nav.robot_config import load_robot_config
     declared = set(MissionConfig.__dataclass_fields__)
-    assert set(doc) == declared
+    assert set(doc) == declared - set(ROBOT_FIELDS)
     cfg = MissionConfig.from_dict(doc)
     defaults = MissionConfig()
     # The file and the declared defaults agree (one place for a default's value).
     assert {k: getattr(cfg, k) for k in declared} == {k: getattr(defaults, k) for k in declared}
-    with open(os.path.join(ROOT, "config", "robot.yaml")) as f:
-        assert yaml.safe_load(f)["coverage_radius"] == cfg.coverage_radius
-    with open(os.path.join(ROOT, "config", "coverage_planner.yaml")) as f:
-        # The coordinator keeps its poses at least the planner's inscribed radius from walls.
-        assert yaml.safe_load(f)["robot_radius"] <= cfg.robot_radius
+    robot = load_robot_config()
+    assert (cfg.coverage_radius, cfg.robot_circumradius) == (robot.coverage_radius, robot.circumradius)
+    assert (cfg.robot_half_length, cfg.robot_half_width) == (robot.half_length, robot.half_width)
+    # Lanes keep at least the planner's default radius (the footprint's half width) off the edge.
+    assert robot.half_width < cfg.lane_offset == cfg.robot_radius <= robot.half_width + 0.15
 
 
 def test_config_yaml_give_way_and_tracker_sections_are_the_declared_defaults():
@@ -173,8 +175,9 @@ def test_config_yaml_give_way_and_tracker_sections_are_the_declared_defaults():
     with open(os.path.join(ROOT, "config", "coordinator.yaml")) as f:
         doc = yaml.safe_load(f)
     assert doc["mission"]["give_way"] is MissionConfig().give_way is False
-    assert doc["give_way"] == asdict(GiveWayConfig())
-    assert GiveWayConfig.from_dict(doc["give_way"]) == GiveWayConfig()
+    from coverage_nav.coordinator.config import GIVE_WAY_ROBOT_FIELDS, give_way_config
+    assert doc["give_way"] == {k: v for k, v in asdict(GiveWayConfig()).items() if k not in GIVE_WAY_ROBOT_FIELDS}
+    assert give_way_config(doc["give_way"]) == GiveWayConfig()
     assert doc["moving_obstacles"] == {**FEED_DEFAULTS, **asdict(TrackerConfig())}
     with pytest.raises(ValueError, match="give_way_horizn"):
         GiveWayConfig.from_dict({"give_way_horizn": 2.0})

@@ -36,7 +36,7 @@ def person(a, b, start_time=0.0, speed=1.0):
 def make(actors=(), give_way=True, start=(0.5, 0.5, 0.0)):
     grid = free_grid(9.0, origin=(-2.5, -2.5))
     clock = Clock()
-    cfg = MissionConfig(blocked_wait=2.0, pose_timeout=30.0, robot_radius=0.42, pass_distance=0.35,
+    cfg = MissionConfig(blocked_wait=2.0, pose_timeout=30.0, lane_offset=0.42, pass_distance=0.35,
                         drive_runs=False, turn_clearance=0.0, headland=False)
     cfg.give_way = give_way                    # a GiveWay parameter the mission config may carry
     mission = MissionState(MissionGoal(np.asarray(AREA, float), "boustrophedon", "move_base", 4.0),

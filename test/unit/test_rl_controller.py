@@ -338,7 +338,7 @@ def test_config_yaml_sets_the_declared_defaults_and_unknown_keys_are_refused():
     with open(os.path.join(ROOT, "config", "rl_controller.yaml")) as f:
         doc = yaml.safe_load(f)
     own = {"model_path", "controller_frequency", "cmd_vel_topic", "cloud_topic", "odom_topic",
-           "map_topic", "area_topic", "global_frame", "robot_base_frame", "robot_config"}
+           "map_topic", "area_topic", "global_frame", "robot_base_frame"}
     core = {k: v for k, v in doc.items() if k not in own}
     assert C.RLControllerConfig.from_dict(core) == C.RLControllerConfig()
     assert set(core) == set(vars(C.RLControllerConfig()))

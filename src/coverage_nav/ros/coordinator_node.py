@@ -22,16 +22,15 @@ from nav_msgs.msg import OccupancyGrid, Path
 from py_trees.common import Status
 from std_srvs.srv import Trigger
 
-from coverage_nav.coordinator.give_way import GiveWayConfig
 from coverage_nav.coordinator.localization import LocalizationWatch, LocalizationWatchConfig
-from coverage_nav.coordinator.config import MissionConfig
+from coverage_nav.coordinator.config import MissionConfig, give_way_config
 from coverage_nav.coordinator.mission import MissionError, MissionGoal, MissionState, check_goal
 from coverage_nav.evaluation.mission_report import (boundary_violation, people_and_safety, physical_limit_min,
                                                     swept_coverage, write_report)
 from coverage_nav.coordinator.tree import create_root
 from coverage_nav.msg import CoverageMissionAction, CoverageMissionFeedback, CoverageMissionResult
 from coverage_nav.planners.base import ALGORITHMS
-from coverage_nav.robot_config import load_robot_config
+from coverage_nav.ros.robot_params import robot_from_params
 from coverage_nav.ros.grid_msgs import msg_to_gridmap
 from coverage_nav.ros.mission_io import (MissionBag, RosNavigation, RosPlanner, RosWorld,
                                          polygon_msg, stop_robot, truth_trajectory)
@@ -41,15 +40,15 @@ from coverage_nav.ros.processes import ROOT
 
 class Coordinator:
     def __init__(self):
-        self.config = MissionConfig.from_dict(rospy.get_param("~mission", {}))
+        self.robot = robot_from_params()
+        self.config = MissionConfig.from_dict(rospy.get_param("~mission", {}), self.robot)
         self.tick_rate = float(rospy.get_param("~tick_rate", 10.0))
         self.report_root = rospy.get_param("~report_root", "results")
         self.report_dir = rospy.get_param("~report_dir", "")
         self.record = bool(rospy.get_param("~record", True))
-        self.robot = load_robot_config(rospy.get_param("~robot_config", "") or None)
         self.map_msg = None
         self.safety_start = None       # the safety_limiter's counts when the mission began
-        self.give_way = GiveWayConfig.from_dict(rospy.get_param("~give_way", {}))
+        self.give_way = give_way_config(rospy.get_param("~give_way", {}), self.robot)
         self.world = RosWorld("map", "base_link", rospy.get_param("~obstacle_topic", ""),
                               rospy.get_param("~moving_obstacles", {}) if self.config.give_way else None)
         self.area_pub = rospy.Publisher("/coverage_area", PolygonStamped, queue_size=1, latch=True)
@@ -230,7 +229,7 @@ class Coordinator:
         })
         coverages = {}
         if area_ok:
-            limit = physical_limit_min(grid, m.goal.area, poses, start, self.config.robot_radius,
+            limit = physical_limit_min(grid, m.goal.area, poses, start, self.config.lane_offset,
                                        self.config.coverage_radius, self.robot.max_vel_x, self.robot.max_vel_theta)
             report.update(limit)
             if limit["physical_limit_min"] > 0:

@@ -22,12 +22,13 @@ from std_srvs.srv import Trigger, TriggerResponse
 from coverage_nav.coverage import CoverageFootprint, CoverageGrid
 from coverage_nav.geometry import PolygonError, rasterize_polygon, validate_polygon
 from coverage_nav.ros.grid_msgs import gridmap_to_msg, msg_to_gridmap, quaternion_to_yaw
+from coverage_nav.ros.robot_params import robot_from_params
 
 
 class CoverageMonitor:
     def __init__(self):
         p = lambda name: rospy.get_param("~" + name)  # noqa: E731 - all come from the yaml
-        self.radius = float(p("coverage_radius"))
+        self.radius = robot_from_params().coverage_radius
         self.map_frame, self.base_frame = p("map_frame"), p("base_frame")
         self.jump = float(p("jump_distance"))
         self.lock = threading.Lock()

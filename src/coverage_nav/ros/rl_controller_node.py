@@ -32,7 +32,8 @@ from std_msgs.msg import Float32
 
 from coverage_nav.rl.controller import (STALE, GoalError, Phase, RLController, RLControllerConfig,
                                         Sensors, check_policy, field_grid, goal_from_pose, make_field)
-from coverage_nav.robot_config import RobotConfigError, load_robot_config
+from coverage_nav.robot_config import RobotConfigError
+from coverage_nav.ros.robot_params import robot_from_params
 from coverage_nav.ros.grid_msgs import msg_to_gridmap, quaternion_to_yaw, yaw_to_quaternion
 from coverage_nav.ros.moving_obstacles import cloud_xy
 from coverage_nav.ros.processes import ROOT
@@ -49,7 +50,6 @@ NODE_DEFAULTS = {
     "area_topic": "/coverage_area",
     "global_frame": "map",
     "robot_base_frame": "base_link",
-    "robot_config": "",
 }
 
 
@@ -82,7 +82,7 @@ class RLControllerNode:
         self.frequency = float(own["controller_frequency"])
         self.global_frame, self.base_frame = own["global_frame"], own["robot_base_frame"]
         self.model_path, self.map_topic = own["model_path"], own["map_topic"]
-        robot = load_robot_config(own["robot_config"] or None)
+        robot = robot_from_params()
         self.core = RLController(load_policy(self.model_path), robot, self.config)
         self.data_lock = threading.Lock()    # the sensor callbacks' data
         self.cmd_lock = threading.Lock()     # a command and a cancel's zero never cross

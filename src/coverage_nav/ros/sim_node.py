@@ -6,8 +6,9 @@ Publishes /clock, /odom + TF odom->base_link, static TF base_link->os_sensor,
 /ground_truth/coverage_percent and, with ~fake_localization, TF map->odom from the
 ground truth. Serves /sim/teleport (coverage_nav/Teleport) and /sim/save_report
 (std_srvs/Trigger). Executes /cmd_vel (geometry_msgs/Twist) through the core's watchdog
-and limits. Private parameters: ~world (required), ~robot_config, ~sim_config, ~rtf,
-~lidar (profile), ~fake_localization, ~seed, ~report_dir (also written at shutdown).
+and limits. The robot is the description on /robot (launch/robot.launch). Private
+parameters: ~world (required), ~sim_config, ~rtf, ~lidar (profile), ~fake_localization,
+~seed, ~report_dir (also written at shutdown).
 """
 from __future__ import annotations
 
@@ -26,7 +27,8 @@ from sensor_msgs.msg import PointCloud2
 from std_msgs.msg import Float32, String, UInt32
 from std_srvs.srv import Trigger, TriggerResponse
 
-from coverage_nav.robot_config import RobotConfigError, load_robot_config
+from coverage_nav.robot_config import RobotConfigError
+from coverage_nav.ros.robot_params import robot_from_params
 from coverage_nav.ros.conversions import array_to_pointcloud2, make_odometry, make_transform
 from coverage_nav.sim.report import save_report
 from coverage_nav.sim.settings import SimConfigError, load_sim_config
@@ -50,7 +52,7 @@ def _param(name: str, default):
 
 class SimNode:
     def __init__(self):
-        robot = load_robot_config(_param("robot_config", None))
+        robot = robot_from_params()
         config = load_sim_config(_param("sim_config", None))
         self.rtf = float(_param("rtf", config.rtf))
         world = load_world(rospy.get_param("~world"), robot.footprint)

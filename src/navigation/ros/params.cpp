@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include "coverage_nav/navigation/footprint.hpp"
+#include "coverage_nav/robot_params.h"
 
 namespace coverage_nav {
 namespace nav {
@@ -47,9 +48,24 @@ Polygon readFootprint(const ros::NodeHandle& nh) {
     if (r <= 0.0) throw ConfigError(nh.getNamespace() + "/robot_radius: must be > 0");
     fp = circleFootprint(r);
   } else {
-    throw ConfigError(where + ": not set (and no robot_radius)");
+    // The usual case: the robot description's footprint (config/robot.yaml on /robot).
+    try {
+      for (const auto& p : readRobotFootprint()) fp.push_back({p[0], p[1]});
+    } catch (const RobotParamError& e) {
+      throw ConfigError(where + " and robot_radius not set, and " + e.what());
+    }
   }
   return padFootprint(fp, param(nh, "footprint_padding", 0.0));
+}
+
+double robotLimit(const ros::NodeHandle& nh, const std::string& name) {
+  double v;
+  if (nh.getParam(name, v)) return v;
+  const ros::NodeHandle robot("/robot");
+  if (!robot.getParam(name, v))
+    throw ConfigError(nh.resolveName(name) + " and " + robot.resolveName(name) +
+                      ": not set (load config/robot.yaml onto /robot: launch/robot.launch)");
+  return v;
 }
 
 NavfnParams readNavfnParams(const ros::NodeHandle& nh) {
@@ -65,12 +81,12 @@ NavfnParams readNavfnParams(const ros::NodeHandle& nh) {
 
 DwaParams readDwaParams(const ros::NodeHandle& nh, double controller_frequency) {
   DwaParams p;
-  p.max_vel_x = param(nh, "max_vel_x", p.max_vel_x);
+  p.max_vel_x = robotLimit(nh, "max_vel_x");
   p.min_vel_x = param(nh, "min_vel_x", p.min_vel_x);
-  p.max_vel_theta = param(nh, "max_vel_theta", p.max_vel_theta);
+  p.max_vel_theta = robotLimit(nh, "max_vel_theta");
   p.min_in_place_vel_theta = param(nh, "min_in_place_vel_theta", p.min_in_place_vel_theta);
-  p.acc_lim_x = param(nh, "acc_lim_x", p.acc_lim_x);
-  p.acc_lim_theta = param(nh, "acc_lim_theta", p.acc_lim_theta);
+  p.acc_lim_x = robotLimit(nh, "acc_lim_x");
+  p.acc_lim_theta = robotLimit(nh, "acc_lim_theta");
   p.sim_time = param(nh, "sim_time", p.sim_time);
   p.sim_granularity = param(nh, "sim_granularity", p.sim_granularity);
   p.angular_sim_granularity = param(nh, "angular_sim_granularity", p.angular_sim_granularity);

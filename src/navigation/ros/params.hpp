@@ -25,10 +25,17 @@ T param(const ros::NodeHandle& nh, const std::string& name, const T& fallback) {
 }
 
 /**
- * The footprint of a costmap namespace: `footprint` (string or list of [x, y]) with
- * `footprint_padding`, else a circle of `robot_radius`. Throws ConfigError when it does not parse.
+ * The footprint of a costmap namespace: its own `footprint` (string or list of [x, y]), else a
+ * circle of its `robot_radius`, else the robot description's /robot/footprint; padded by the
+ * namespace's `footprint_padding`. Throws ConfigError when it is missing or does not parse.
  */
 Polygon readFootprint(const ros::NodeHandle& nh);
+
+/**
+ * A velocity or acceleration limit (max_vel_x, acc_lim_x, ...): the namespace's own, else the
+ * robot description's /robot/<name>. Throws ConfigError when neither is set.
+ */
+double robotLimit(const ros::NodeHandle& nh, const std::string& name);
 
 NavfnParams readNavfnParams(const ros::NodeHandle& nh);
 DwaParams readDwaParams(const ros::NodeHandle& nh, double controller_frequency);
