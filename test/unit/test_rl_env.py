@@ -189,3 +189,22 @@ def test_training_smoke_raises_success_above_the_untrained_policy(tmp_path):
     resumed = Trainer(TrainConfig(**{**cfg.__dict__, "steps": 8800, "resume": True}))
     resumed.load_checkpoint()
     assert resumed.env_steps == 8000 and resumed.replay.size == 8000
+    # Fine-tuning from that checkpoint: p starts at the measured success, not at 0 (all IL).
+    fine = Trainer(TrainConfig(**{**cfg.__dict__, "steps": 16, "out": str(tmp_path / "ft"), "eval_worlds": 5,
+                                  "init_from": str(tmp_path / "checkpoint.pt")}))
+    fine.run()
+    first = evaluate(Policy.load(str(tmp_path / "ft" / "policy.pt")).act, 5)["success"]
+    assert len(fine.outcomes) == cfg.performance_window
+    assert fine.performance() == pytest.approx(first, abs=1.0 / cfg.performance_window + 1e-9)
+
+
+def test_policies_rank_by_success_then_collisions_then_time():
+    from coverage_nav.rl.train import seeded_outcomes, selection_key
+    fast_but_hits = {"success": 0.9, "collision": 0.1, "time_ratio": 1.1}
+    slow_and_safe = {"success": 0.9, "collision": 0.0, "time_ratio": 1.4}
+    better = {"success": 0.92, "collision": 0.08, "time_ratio": 1.5}
+    assert selection_key(slow_and_safe) > selection_key(fast_but_hits)
+    assert selection_key(better) > selection_key(slow_and_safe)
+    assert selection_key({"success": 0.0, "collision": 0.0, "time_ratio": None}) > (-1.0, -math.inf, -math.inf)
+    assert seeded_outcomes(0.76, 100).count(1.0) == 76 and len(seeded_outcomes(0.76, 100)) == 100
+    assert seeded_outcomes(1.3, 10) == [1.0] * 10

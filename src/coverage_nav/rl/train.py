@@ -86,7 +86,7 @@ class Trainer:
         self.outcomes = deque(maxlen=cfg.performance_window)
         self.env_steps = self.updates = self.episodes = 0
         self.wall_before = 0.0          # wall time of earlier runs (resumed)
-        self.best = (-1.0, -math.inf)
+        self.best = (-1.0, -math.inf, -math.inf)
         self.next_eval = 0
         self.last_losses = {}
         self.log_path = os.path.join(cfg.out, "train_log.csv")
@@ -114,7 +114,8 @@ class Trainer:
         self.agent.load(state["agent"])
         self.replay.load(state["replay"])
         self.env_steps, self.updates, self.episodes, self.wall_before, self.next_eval = state["counters"]
-        self.best = tuple(state["best"])
+        best = tuple(state["best"])          # (success, time) before collisions joined the key
+        self.best = best if len(best) == 3 else (best[0], -math.inf, best[1])
         self.outcomes.extend(state["outcomes"])
         self.rng.bit_generator.state = state["rng"]
         self.env.rng.bit_generator.state = state["env_rng"]
@@ -136,7 +137,10 @@ class Trainer:
         obs, _ = self.env.reset(seed=None)
         while self.env_steps < cfg.steps:
             if self.env_steps >= self.next_eval:
-                self.log_eval(time.time() - t0 + self.wall_before, (self.env_steps - steps_at_t0) / max(time.time() - t0, 1e-6))
+                res = self.log_eval(time.time() - t0 + self.wall_before,
+                                    (self.env_steps - steps_at_t0) / max(time.time() - t0, 1e-6))
+                if cfg.init_from and not self.outcomes:
+                    self.outcomes.extend(seeded_outcomes(res["success"], cfg.performance_window))
                 self.next_eval += cfg.eval_every
             obs = self.collect(obs)
             if self.env_steps >= cfg.learning_starts:
@@ -170,7 +174,7 @@ class Trainer:
     def log_eval(self, wall: float, rate: float) -> None:
         policy = Policy(self.agent.actor, self.env.obs_cfg)
         res = evaluate(policy.act, self.cfg.eval_worlds, env_cfg=self.cfg.env)
-        key = (res["success"], -(res["time_ratio"] or math.inf))
+        key = selection_key(res)
         if key > self.best:
             self.best = key
             policy.meta = {"env_steps": self.env_steps, "eval": res, "il": self.cfg.il, "seed": self.cfg.seed,
@@ -191,6 +195,21 @@ class Trainer:
                 w.writeheader()
             w.writerow(row)
         print("[train] " + " ".join(f"{k}={v}" for k, v in row.items()), flush=True)
+        return res
+
+
+def selection_key(res: dict) -> tuple:
+    """The order in which evaluations rank policies (higher is better): success rate, then
+    fewer collisions (a timeout is cheaper than a contact beside people), then speed."""
+    return (res["success"], -res["collision"], -(res["time_ratio"] or math.inf))
+
+
+def seeded_outcomes(success: float, window: int) -> list:
+    """A performance window filled to ``success``: a fine-tuned policy's p starts at its
+    measured success, not 0 (an empty window would mean all imitation, pulling a policy
+    that already beats the teacher back towards it)."""
+    wins = int(round(float(np.clip(success, 0.0, 1.0)) * window))
+    return [1.0] * wins + [0.0] * (window - wins)
 
 
 def steps_to_success(log_path: str, level: float = 0.9):
