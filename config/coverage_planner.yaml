@@ -1,3 +1,5 @@
-# coverage_planner node (/plan_coverage). Requests may override the radii (0 = these).
-algorithm: boustrophedon     # default when a request leaves `algorithm` empty (DESIGN §5 names)
-params: {}                   # per-algorithm parameters, passed as CoverageProblem.params
+# coverage_planner node (/plan_coverage, docs/architecture.md §5). The radii a request leaves 0
+# default to the robot description's (/robot): robot_radius = the footprint's half width,
+# coverage_radius = its coverage_radius.
+algorithm: boustrophedon     # when a request leaves it empty: fewest turns on open areas
+params: {}                   # per-algorithm parameters (CoverageProblem.params): the planners' own

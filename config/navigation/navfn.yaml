@@ -1,5 +1,5 @@
 # Global planner (navfn / global_planner names).
-NavfnROS:
+NavfnROS:                    # the global planner's namespace, as in ROS
   allow_unknown: true        # plan through unknown cells (at the highest cost)
   default_tolerance: 0.0     # m, a blocked goal is refused (not moved)
   use_dijkstra: true         # false: A* on 8-connected edge costs
