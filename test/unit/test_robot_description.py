@@ -162,3 +162,27 @@ def test_robot_keys_and_the_old_name_are_refused_in_the_coordinator_config():
         MissionConfig.from_dict({"robot_radius": 0.53})
     with pytest.raises(ValueError, match="give_way_edge_clearance"):
         give_way_config({"give_way_edge_clearance": 0.42})
+
+
+def test_clearances_and_rates_in_other_configs_fit_the_robot():
+    """Values chosen as the robot plus a margin, or at most its limits: a new robot.yaml that
+    outgrows them fails here instead of on a mission."""
+    load = lambda *p: yaml.safe_load(open(os.path.join(ROOT, "config", *p)))  # noqa: E731
+    coord, rl = load("coordinator.yaml"), load("rl_controller.yaml")
+    m, gw = coord["mission"], coord["give_way"]
+    r = ROBOT
+    assert r.circumradius < m["turn_clearance"] <= m["corner_turn_clearance"] <= r.circumradius + 0.2
+    for key in ("lane_offset", "headland_offset", "obstacle_clearance", "unstick_half"):
+        assert r.half_width < m[key] <= r.half_width + 0.15, key
+    assert r.half_width < gw["give_way_obstacle_clearance"] <= r.half_width + 0.15
+    assert m["arc_rate"] <= r.max_vel_theta and gw["give_way_turn_speed"] <= r.max_vel_theta
+    assert gw["give_way_speed"] <= r.max_vel_x and gw["give_way_brake"] <= r.acc_lim_x
+    assert rl["min_rotate_vel"] < rl["max_rotate_vel"] <= r.max_vel_theta
+    dwa = load("navigation", "dwa.yaml")["DWAPlannerROS"]
+    assert -r.max_vel_x <= dwa["min_vel_x"] <= 0.0 and dwa["min_in_place_vel_theta"] < r.max_vel_theta
+    # move_base's rule for the aggressive reset: 4 x the circumradius.
+    reset = load("navigation", "move_base.yaml")["aggressive_reset"]["reset_distance"]
+    assert reset == pytest.approx(4 * r.circumradius, abs=0.01)
+    # The mission's global inflation stops short of the lanes: they are driven on their line.
+    inflation = load("navigation_mission.yaml")["global_costmap"]["inflation_layer"]["inflation_radius"]
+    assert r.half_width < inflation < m["lane_offset"]
