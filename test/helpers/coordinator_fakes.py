@@ -10,7 +10,7 @@ from types import SimpleNamespace
 
 import numpy as np
 
-from coverage_nav.coordinator.behaviours import (NAV_ACTIVE, NAV_FAILED, NAV_LOST,
+from coverage_nav.coordinator.interfaces import (NAV_ACTIVE, NAV_FAILED, NAV_LOST,
                                                  NAV_SUCCEEDED, PlanAnswer)
 from coverage_nav.coverage import CoverageFootprint, CoverageGrid
 from coverage_nav.geometry import rasterize_polygon

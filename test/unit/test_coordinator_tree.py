@@ -13,9 +13,10 @@ from py_trees.common import Status
 sys.path.insert(0, os.path.dirname(__file__))
 from coordinator_fakes import AREA, Clock, FakePlanner, FakeWorld, free_grid, lanes  # noqa: E402
 
-from coverage_nav.coordinator.behaviours import PlanAnswer  # noqa: E402
-from coverage_nav.coordinator.mission import MissionConfig, MissionGoal, MissionState  # noqa: E402
-from coverage_nav.coordinator.tree import create_root  # noqa: E402
+from coverage_nav.coordinator.bt.tree import create_root  # noqa: E402
+from coverage_nav.coordinator.config import MissionConfig  # noqa: E402
+from coverage_nav.coordinator.interfaces import PlanAnswer  # noqa: E402
+from coverage_nav.coordinator.mission import MissionGoal, MissionState  # noqa: E402
 
 DT = 0.1
 

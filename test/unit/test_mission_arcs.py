@@ -4,7 +4,8 @@ import math
 
 import numpy as np
 
-from coverage_nav.coordinator.arcs import ArcTracker, plan_u_turns, u_turn_at
+from coverage_nav.coordinator.motion.arc import ArcTracker
+from coverage_nav.coordinator.stages.u_turns import plan_u_turns, u_turn_at
 
 AREA = [[0, 0], [10, 0], [10, 10], [0, 10]]
 # Two boustrophedon lanes 0.9 m apart, their ends 0.66 m off the east edge (turn_clearance).
@@ -96,7 +97,7 @@ TWO_LANES = np.array([[0.7, 1.0, 0.0], [2.6, 1.0, 0.0], [2.6, 1.9, math.pi], [0.
 
 
 def _two_lanes(target, n):
-    from coverage_nav.coordinator.behaviours import PlanAnswer
+    from coverage_nav.coordinator.interfaces import PlanAnswer
     if n:
         return PlanAnswer(True, np.zeros((0, 3)), "nothing left")
     return PlanAnswer(True, TWO_LANES.copy(), "two lanes")

@@ -1,4 +1,4 @@
-"""Poses kept clear of obstacles the plan did not know (coordinator.clearance and the
+"""Poses kept clear of obstacles the plan did not know (coordinator.stages.clearance and the
 tree's ClearOfObstacles): pushed off an obstacle beside them, refused inside one, and in
 the tree never sent to move_base when blocked."""
 import math
@@ -12,7 +12,11 @@ sys.path.insert(0, os.path.dirname(__file__))
 from coordinator_fakes import free_grid  # noqa: E402
 from test_coordinator_tree import make, patch, run  # noqa: E402
 
-from coverage_nav.coordinator import clearance  # noqa: E402
+from coverage_nav.coordinator.bt import obstacles  # noqa: E402
+from coverage_nav.coordinator.bt.unstick import Unstick  # noqa: E402
+from coverage_nav.coordinator.stages import clearance  # noqa: E402
+from coverage_nav.coordinator.stages.subareas import split_goal  # noqa: E402
+from coverage_nav.coordinator.stages.turn_room import drivable_poses  # noqa: E402
 
 BOX = patch(2.0, 2.0, half=0.5)          # a 1 m unmapped box in the middle of the 4 m area
 
@@ -146,12 +150,11 @@ def test_a_box_seen_from_one_corner_is_filled_and_large_or_open_groups_are_not()
 
 
 def test_a_pose_blocked_by_an_obstacle_seen_for_blocked_wait_is_skipped_without_waiting():
-    from coverage_nav.coordinator import behaviours as b
     root, mission, world, planner, clock = make(world_kw={"unmapped": BOX}, blocked_wait=3.0)
     mission.area_mask = np.ones(mission.grid.data.shape, bool)
     mission.set_plan(np.array([[2.0, 2.0, 0.0], [0.6, 0.6, 0.0]]))
-    check = b.ClearOfObstacles("c", mission, world=world)
-    wait = b.BlockedWait("w", mission, world=world)
+    check = obstacles.ClearOfObstacles("c", mission, world=world)
+    wait = obstacles.BlockedWait("w", mission, world=world)
 
     def tick(leaf):
         leaf.tick_once()
@@ -171,14 +174,13 @@ def test_a_pose_blocked_by_an_obstacle_seen_for_blocked_wait_is_skipped_without_
 
 
 def test_unstick_does_not_drive_off_the_edge_into_an_obstacle():
-    from coverage_nav.coordinator import behaviours as b
     wall = patch(1.1, 2.0, half=0.25)              # 0.25 m ahead of the footprint's front
     for unmapped, drives in ((None, True), (wall, False)):
         root, mission, world, planner, clock = make(world_kw={"unmapped": unmapped, "drivable": True,
                                                               "start": (0.3, 2.0, 0.0)})
         mission.area_mask = np.ones(mission.grid.data.shape, bool)
         mission.set_plan(np.array([[2.0, 2.0, 0.0]]))
-        leaf = b.Unstick("u", mission, nav=world, world=world)
+        leaf = Unstick("u", mission, nav=world, world=world)
         leaf.tick_once()
         assert (world.nudges > 0) == drives, (unmapped is not None, world.nudges)
         assert leaf.status == (Status.RUNNING if drives else Status.SUCCESS)
@@ -189,14 +191,13 @@ def test_unstick_drives_a_robot_parallel_to_the_wall_off_it_past_the_virtual_wal
     # The costmap marks the virtual wall's scan hits in the cells the edge runs through
     # (inside the area by their centres): they are the wall the drive leaves, not an
     # obstacle ahead. The robot stands 0.47 m off the south edge, heading along it.
-    from coverage_nav.coordinator import behaviours as b
     grid = free_grid()
     xs, ys = grid.cell_to_world(*np.meshgrid(np.arange(grid.width), np.arange(grid.height)))
     scan_hits = (ys > 0.0) & (ys < 0.05) & (xs > 0.0) & (xs < 4.0)
     root, mission, world, planner, clock = make(world_kw={"unmapped": scan_hits, "drivable": True,
                                                           "start": (2.0, 0.47, 0.0)})
     mission.set_plan(np.array([[2.0, 2.0, 0.0]]))
-    leaf = b.Unstick("u", mission, nav=world, world=world)
+    leaf = Unstick("u", mission, nav=world, world=world)
     leaf.tick_once()
     assert world.nudges > 0 and leaf.status == Status.RUNNING
     assert not any("an obstacle" in text for _, text in mission.events)
@@ -211,11 +212,11 @@ def test_the_virtual_walls_cells_at_the_area_edge_are_not_obstacles_for_the_miss
     xs, ys = grid.cell_to_world(*np.meshgrid(np.arange(grid.width), np.arange(grid.height)))
     smear = (ys > -0.3) & (ys < 0.17) & (xs > 0.0) & (xs < 4.0)   # the south wall's band, 17 cm in
     seen = smear | BOX
-    solid = mission.solid_obstacles(seen)
+    solid = mission.unmapped.solid(seen)
     assert not solid[smear].any()
     assert solid[BOX].all()                                    # a box inside still is one
-    assert mission.solid_obstacles(seen) is solid              # once per grid
-    assert mission.solid_obstacles(None) is None
+    assert mission.unmapped.solid(seen) is solid              # once per grid
+    assert mission.unmapped.solid(None) is None
 
 
 def test_cells_beside_a_map_obstacle_are_that_obstacle_seen_off_not_a_new_one():
@@ -228,7 +229,7 @@ def test_cells_beside_a_map_obstacle_are_that_obstacle_seen_off_not_a_new_one():
     root.tick_once()
     ring = (np.hypot(xs - 2.0, ys - 3.0) >= 0.4) & (np.hypot(xs - 2.0, ys - 3.0) < 0.5)
     box = patch(2.0, 1.5, half=0.3)
-    solid = mission.solid_obstacles(ring | box)
+    solid = mission.unmapped.solid(ring | box)
     assert not solid[ring].any()
     assert solid[box].all()
 
@@ -242,32 +243,31 @@ def test_a_box_the_costmap_forgot_stays_in_the_planners_obstacles_and_a_walker_d
     for t in range(0, 13):                     # the box seen 12 s, a person crossing 2 s of it
         clock.t = float(t)
         seen = BOX | walker if 4 <= t <= 5 else BOX.copy()
-        mission.solid_obstacles(seen)
+        mission.unmapped.solid(seen)
     clock.t = 14.0
     forgotten = np.zeros_like(BOX)             # the costmap reset: nothing seen any more
-    kept = mission.planning_obstacles(forgotten)
+    kept = mission.unmapped.planning(forgotten)
     assert kept[BOX].all() and not kept[walker].any()
-    assert not mission.solid_obstacles(forgotten).any()       # the pose checks see what is there
+    assert not mission.unmapped.solid(forgotten).any()       # the pose checks see what is there
     clock.t = 80.0                             # 60 s after it was last seen
-    assert not mission.planning_obstacles(np.zeros_like(BOX).copy()).any()
+    assert not mission.unmapped.planning(np.zeros_like(BOX).copy()).any()
 
 
 def test_a_corner_pose_by_a_map_block_at_the_wall_is_moved_along_the_wall_not_refused():
     # circuit's block in the area's corner: the corner pose 0.66 m off the wall and 0.62 m
     # off the block's side; the block's nearest cell centre 1.5 cm higher, the move off it
     # went 1 mm nearer the wall and cleared_pose refused it (stood 10 s, three times).
-    from coverage_nav.coordinator import behaviours as b
-    from coverage_nav.coordinator.mission import check_goal
+    from coverage_nav.coordinator.stages.area_check import check_goal
     _, mission, *_ = make(subarea_size=0.0, turn_clearance=0.66)
     grid = mission.grid
     xs, ys = grid.cell_to_world(*np.meshgrid(np.arange(grid.width), np.arange(grid.height)))
     grid.data[(xs > 3.5) & (ys < 0.675 + 0.03)] = 100        # the block, 0.5 m into the area's corner
     mission.area_mask = check_goal(mission.goal, grid, mission.config)
-    mission.split()
+    mission.subareas, mission.subarea_masks = split_goal(mission.goal, grid, mission.area_mask, mission.config)
     mission.set_plan(np.array([[2.0, 0.66, 0.0], [2.88, 0.66, 0.0], [2.88, 2.0, math.pi / 2]]))
-    mission.note_blocked(mission.blocked_cells(None))
-    assert mission.corners[1] and mission.clearance_needed(1) == 0.66
-    moved = b.cleared_pose(mission, 1)
+    mission.note_blocked(mission.unmapped.blocked_cells(None))
+    assert mission.corners[1] and clearance.clearance_needed(mission, 1) == 0.66
+    moved = clearance.cleared_pose(mission, 1)
     assert moved is not None
     assert moved[0] <= 3.5 - 0.66 and abs(moved[1] - 0.66) < 0.03
 
@@ -275,14 +275,14 @@ def test_a_corner_pose_by_a_map_block_at_the_wall_is_moved_along_the_wall_not_re
 def test_turn_room_moves_a_corner_by_a_map_block_off_it_and_adds_the_approach():
     # The headland round a block in the area's corner turns 0.5 m from the block's side:
     # the corner pose goes corner_turn_clearance off it (it stood 30 s there in circuit).
-    from coverage_nav.coordinator.mission import check_goal
+    from coverage_nav.coordinator.stages.area_check import check_goal
     _, mission, *_ = make(subarea_size=0.0, turn_clearance=0.66, corner_turn_clearance=0.74)
     grid = mission.grid
     xs, ys = grid.cell_to_world(*np.meshgrid(np.arange(grid.width), np.arange(grid.height)))
     grid.data[(xs > 3.5) & (ys < 1.0)] = 100
     mission.area_mask = check_goal(mission.goal, grid, mission.config)
     poses = np.array([[0.66, 0.53, 0.0], [2.97, 0.53, 0.0], [2.97, 1.53, math.pi / 2], [3.47, 1.53, 0.0]])
-    out = mission.turn_room(poses)
+    out = drivable_poses(mission, poses)
     corner = out[np.argmin(np.hypot(out[:, 0] - 2.97, out[:, 1] - 0.66))]
     assert corner[0] <= 3.5 - 0.74 + 0.03, out                 # off the block's side
     assert corner[1] >= 0.66 - 0.03, out                       # still off the area's edge

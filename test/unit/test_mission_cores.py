@@ -9,9 +9,14 @@ import yaml
 from shapely.geometry import Polygon
 from shapely.ops import unary_union
 
-from coverage_nav.coordinator import gaps
-from coverage_nav.coordinator.mission import MissionConfig, corner_flags
-from coverage_nav.coordinator.subareas import split_area
+from coverage_nav.coordinator.config import MissionConfig
+from coverage_nav.coordinator.stages import runs
+from coverage_nav.coordinator.stages.area_maps import edge_distance
+from coverage_nav.coordinator.stages.coverage_gain import pose_new_cells, sweep_new_cells
+from coverage_nav.coordinator.stages.plan_requests import target_parts
+from coverage_nav.coordinator.stages.replan_targets import grow_gaps, uncovered
+from coverage_nav.coordinator.stages.subareas import split_area
+from coverage_nav.coordinator.stages.turn_room import approach_pose, corner_flags, drivable_poses
 from coverage_nav.geometry import PolygonError
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
@@ -84,7 +89,7 @@ def test_thin_gap_grows_to_the_footprint_width_and_wide_gap_stays():
     g = _blank()
     g[10:13, 10:40] = True            # 3 cells wide: thinner than 20
     g[50:90, 50:90] = True            # 40 x 40: plannable as it is
-    out = gaps.grow_gaps(g, np.ones_like(g), min_width_px=20.0, min_cells=1)
+    out = grow_gaps(g, np.ones_like(g), min_width_px=20.0, min_cells=1)
     assert (out[50:90, 50:90] == g[50:90, 50:90]).all()
     assert out[45:, :].sum() == g[45:, :].sum(), "the wide gap is not grown"
     col = out[:, 25]
@@ -98,7 +103,7 @@ def test_growth_stays_in_allowed_cells_and_crumbs_are_dropped():
     g[40:42, 40:42] = True            # four cells, thin
     allowed = np.ones_like(g)
     allowed[:, :40] = False
-    out = gaps.grow_gaps(g, allowed, min_width_px=10.0, min_cells=3)
+    out = grow_gaps(g, allowed, min_width_px=10.0, min_cells=3)
     assert not out[5, 5]
     assert out[40:42, 40:42].all() and not out[:, :40].any() and out.sum() > 4
 
@@ -108,33 +113,33 @@ def test_uncovered_excludes_covered_and_excluded():
     region[2:8, 2:8] = True
     covered[2:8, 2:5] = True
     excluded[7, 7] = True
-    out = gaps.uncovered(region, covered, excluded)
+    out = uncovered(region, covered, excluded)
     assert out.sum() == 6 * 3 - 1
 
 
 def test_pose_new_cells_counts_what_a_disc_adds():
     todo = _blank(100)
     todo[:, 50:] = True               # right half still to cover
-    new, total = gaps.pose_new_cells(todo.shape, 0.05, (0.0, 0.0), (2.5, 2.5), 0.5, todo)
+    new, total = pose_new_cells(todo.shape, 0.05, (0.0, 0.0), (2.5, 2.5), 0.5, todo)
     assert abs(total - math.pi * 100) < 20
     assert abs(new - total / 2) < 15
-    assert gaps.pose_new_cells(todo.shape, 0.05, (0, 0), (50.0, 50.0), 0.5, todo) == (0, 0)
+    assert pose_new_cells(todo.shape, 0.05, (0, 0), (50.0, 50.0), 0.5, todo) == (0, 0)
 
 
 def test_sweep_new_cells_counts_the_band_along_a_segment():
     todo = _blank(100)
     todo[:, 50:] = True               # right half still to cover
     # A 3 m segment along y = 2.5 from x = 1 to 4, radius 0.5: a 3 x 1 m band and two half discs.
-    new, total = gaps.sweep_new_cells(todo.shape, 0.05, (0.0, 0.0), (1.0, 2.5), (4.0, 2.5), 0.5, todo)
+    new, total = sweep_new_cells(todo.shape, 0.05, (0.0, 0.0), (1.0, 2.5), (4.0, 2.5), 0.5, todo)
     band = (3.0 * 1.0 + math.pi * 0.25) / 0.0025
     assert abs(total - band) < 30
     assert abs(new - (1.5 * 1.0 + math.pi * 0.25 / 2) / 0.0025) < 30     # x from 2.5 on
     # Between its end discs: the 3 x 1 m band less a half disc at each end; to cover, x from 2.5 on.
-    new, total = gaps.sweep_new_cells(todo.shape, 0.05, (0.0, 0.0), (1.0, 2.5), (4.0, 2.5), 0.5, todo, end_radius=0.5)
+    new, total = sweep_new_cells(todo.shape, 0.05, (0.0, 0.0), (1.0, 2.5), (4.0, 2.5), 0.5, todo, end_radius=0.5)
     assert abs(total - (3.0 - math.pi / 4) / 0.0025) < 30 and abs(new - (1.5 - math.pi / 8) / 0.0025) < 30
     # A segment of no length is the disc.
-    assert gaps.sweep_new_cells(todo.shape, 0.05, (0, 0), (2.5, 2.5), (2.5, 2.5), 0.5, todo) == \
-        gaps.pose_new_cells(todo.shape, 0.05, (0, 0), (2.5, 2.5), 0.5, todo)
+    assert sweep_new_cells(todo.shape, 0.05, (0, 0), (2.5, 2.5), (2.5, 2.5), 0.5, todo) == \
+        pose_new_cells(todo.shape, 0.05, (0, 0), (2.5, 2.5), 0.5, todo)
 
 
 def test_corner_flags_mark_turns_and_ends_only():
@@ -169,7 +174,7 @@ def test_config_yaml_sets_exactly_the_declared_parameters():
 
 def test_config_yaml_give_way_and_tracker_sections_are_the_declared_defaults():
     from dataclasses import asdict
-    from coverage_nav.coordinator.give_way import GiveWayConfig
+    from coverage_nav.coordinator.bt.give_way import GiveWayConfig
     from coverage_nav.perception.tracks import TrackerConfig
     from coverage_nav.ros.moving_obstacles import FEED_DEFAULTS
     with open(os.path.join(ROOT, "config", "coordinator.yaml")) as f:
@@ -189,7 +194,7 @@ def test_config_typo_is_refused_by_name():
 
 
 def test_turn_room_moves_corner_poses_off_the_walls_only():
-    from coverage_nav.coordinator.turn_room import corner_flags, keep_turn_room
+    from coverage_nav.coordinator.stages.turn_room import corner_flags, keep_turn_room
     area = [[0.0, 0.0], [10.0, 0.0], [10.0, 10.0], [0.0, 10.0]]
     # A lane along the bottom wall, a turn at its end near the right wall, the next lane.
     poses = np.array([[0.55, 0.55, 0.0], [3.0, 0.55, 0.0], [9.45, 0.55, np.pi / 2],
@@ -221,17 +226,17 @@ def test_a_pose_at_the_edge_reached_from_afar_is_approached_off_the_edge():
     area = np.array([[0.0, 0.0], [10.0, 0.0], [10.0, 10.0], [0.0, 10.0]])
     m = MissionState(MissionGoal(area, "boustrophedon", "move_base", 5.0), None,
                      MissionConfig(turn_clearance=0.72, approach_distance=1.5))
-    stop = m.approach_pose([4.5, 0.58, 0.0], (0.7, 5.0, 0.0))
+    stop = approach_pose(m, [4.5, 0.58, 0.0], (0.7, 5.0, 0.0))
     assert np.allclose(stop, [4.5, 0.72, 0.0])
-    assert m.approach_pose([4.5, 0.58, 0.0], (3.5, 0.58, 0.0)) is None     # near: along the lane
-    assert np.allclose(m.approach_pose([4.5, 0.58, 0.0], (4.1, 1.5, 0.0)), [4.5, 0.72, 0.0])  # near, steep
-    assert m.approach_pose([4.5, 3.0, 0.0], (0.7, 8.0, 0.0)) is None       # off the edge already
+    assert approach_pose(m, [4.5, 0.58, 0.0], (3.5, 0.58, 0.0)) is None     # near: along the lane
+    assert np.allclose(approach_pose(m, [4.5, 0.58, 0.0], (4.1, 1.5, 0.0)), [4.5, 0.72, 0.0])  # near, steep
+    assert approach_pose(m, [4.5, 3.0, 0.0], (0.7, 8.0, 0.0)) is None       # off the edge already
     # Far, but in the wall's band and along it (a headland run): no stop off the edge
     # (the robot drove the run diagonally to it); from farther off the wall it is one.
-    assert m.approach_pose([4.5, 0.5, 0.0], (1.3, 0.52, 0.0)) is None
-    assert m.approach_pose([4.5, 0.5, 0.0], (1.3, 0.72, 0.0)) is None
-    assert np.allclose(m.approach_pose([4.5, 0.5, 0.0], (1.3, 1.0, 0.0)), [4.5, 0.72, 0.0])
-    assert m.approach_pose([4.5, 0.58, 0.0], None) is None
+    assert approach_pose(m, [4.5, 0.5, 0.0], (1.3, 0.52, 0.0)) is None
+    assert approach_pose(m, [4.5, 0.5, 0.0], (1.3, 0.72, 0.0)) is None
+    assert np.allclose(approach_pose(m, [4.5, 0.5, 0.0], (1.3, 1.0, 0.0)), [4.5, 0.72, 0.0])
+    assert approach_pose(m, [4.5, 0.58, 0.0], None) is None
 
 
 def test_target_parts_split_scattered_leftovers_largest_first():
@@ -239,12 +244,12 @@ def test_target_parts_split_scattered_leftovers_largest_first():
     t[0:10, 0:3] = True        # 30 cells
     t[20:22, 30:40] = True     # 20 cells
     t[35, 35] = True           # 1 cell
-    parts = gaps.target_parts(t, 6)
+    parts = target_parts(t, 6)
     assert [int(p.sum()) for p in parts] == [30, 20, 1]
     assert not (parts[0] & parts[1]).any()
-    capped = gaps.target_parts(t, 2)
+    capped = target_parts(t, 2)
     assert [int(p.sum()) for p in capped] == [30, 21]
-    assert len(gaps.target_parts(t[:10, :5], 6)) == 1
+    assert len(target_parts(t[:10, :5], 6)) == 1
 
 
 def test_edge_distance_and_inward_normal_either_orientation():
@@ -252,9 +257,9 @@ def test_edge_distance_and_inward_normal_either_orientation():
     area = np.array([[0.0, 0.0], [10.0, 0.0], [10.0, 10.0], [0.0, 10.0]])
     for ring in (area, area[::-1]):
         m = MissionState(MissionGoal(ring, "boustrophedon", "move_base", 5.0), None, MissionConfig())
-        d, n = m.edge_distance((4.0, 0.4))
+        d, n = edge_distance(m.goal.area, (4.0, 0.4))
         assert abs(d - 0.4) < 1e-9 and np.allclose(n, [0.0, 1.0])
-        d, n = m.edge_distance((9.7, 5.0))
+        d, n = edge_distance(m.goal.area, (9.7, 5.0))
         assert abs(d - 0.3) < 1e-9 and np.allclose(n, [-1.0, 0.0])
 
 
@@ -264,7 +269,7 @@ def test_turn_room_heads_each_pose_for_the_next():
     m = MissionState(MissionGoal(area, "boustrophedon", "move_base", 5.0), None,
                      MissionConfig(jog_tolerance=0.0))
     poses = np.array([[2.0, 2.0, 0.0], [2.6, 2.0, 0.79], [2.65, 2.0, 0.0], [4.0, 2.0, 1.57], [4.0, 3.0, 1.0]])
-    out = m.turn_room(poses)
+    out = drivable_poses(m, poses)
     assert np.allclose(out[:4, 2], [0.0, 0.0, 0.0, np.pi / 2]) and out[4, 2] == 1.0
 
 
@@ -272,13 +277,13 @@ def test_target_parts_cut_an_l_of_leftovers_into_squares():
     t = np.zeros((100, 100), bool)
     t[0:4, :] = True            # along the bottom wall
     t[:, 0:4] = True            # and the left one: one L-shaped part
-    assert len(gaps.target_parts(t, 20)) == 1
-    parts = gaps.target_parts(t, 20, 50)
+    assert len(target_parts(t, 20)) == 1
+    parts = target_parts(t, 20, 50)
     assert len(parts) == 3 and sum(int(p.sum()) for p in parts) == int(t.sum())
 
 
 def test_simplify_drops_jogs_and_collinear_poses_keeps_turns():
-    from coverage_nav.coordinator.turn_room import simplify
+    from coverage_nav.coordinator.stages.turn_room import simplify
     lane = np.array([[0.0, 0.0, 0], [1.0, 0.0, 0], [1.05, 0.05, 0], [2.0, 0.05, 0], [3.0, 0.0, 0],
                      [3.0, 1.0, 0], [0.0, 1.0, 0]])
     out = simplify(lane, 0.08)
@@ -290,7 +295,7 @@ def test_simplify_drops_jogs_and_collinear_poses_keeps_turns():
 def test_unstick_drives_off_the_edge_the_way_the_robot_faces_then_stops():
     from py_trees.common import Status
 
-    from coverage_nav.coordinator.behaviours import Unstick
+    from coverage_nav.coordinator.bt.unstick import Unstick
     from coverage_nav.coordinator.mission import MissionGoal, MissionState
     area = np.array([[0.0, 0.0], [10.0, 0.0], [10.0, 10.0], [0.0, 10.0]])
     t = [0.0]
@@ -357,16 +362,17 @@ def test_a_robot_off_the_line_of_a_run_joins_it_at_its_first_pose():
     # A wall pass down x = 0.5 after a turn at (0.72, 5.0).
     m.set_plan(np.array([[0.72, 5.0, -1.57], [0.5, 4.2, -1.57], [0.5, 2.0, -1.57], [0.5, 1.3, -1.57],
                          [0.72, 0.72, 0.0]]))
-    assert not m.corners[1] and m.run_end(1, (0.6, 4.5))[1] == 1.3
-    assert m.off_run(1, (0.70, 4.6, -1.57))        # 0.2 m off x = 0.5
-    assert not m.off_run(1, (0.55, 4.6, -1.57))    # 0.05 m off
+    assert not m.corners[1] and runs.run_end(m, 1, (0.6, 4.5))[1] == 1.3
+    assert runs.off_run(m, 1, (0.70, 4.6, -1.57))        # 0.2 m off x = 0.5
+    assert not runs.off_run(m, 1, (0.55, 4.6, -1.57))    # 0.05 m off
     # Joined: near the pose, on the line before it, or past it; not 0.2 m off before it.
-    assert m.joined_run(1, (0.60, 4.3)) and m.joined_run(1, (0.53, 4.6)) and m.joined_run(1, (0.7, 4.1))
-    assert not m.joined_run(1, (0.72, 4.4))
+    assert runs.joined_run(m, 1, (0.60, 4.3)) and runs.joined_run(m, 1, (0.53, 4.6))
+    assert runs.joined_run(m, 1, (0.7, 4.1))
+    assert not runs.joined_run(m, 1, (0.72, 4.4))
     # The run down the wall ends at (0.5, 1.3), where the path bends towards the corner
     # turn: that pose is driven to (joined on the outgoing line), not passed 0.5 m early.
-    assert m.bends_at(3) and not m.bends_at(2)
-    assert not m.joined_run(3, (0.5, 1.8)) and m.joined_run(3, (0.5, 1.38))
+    assert runs.bends_at(m, 3) and not runs.bends_at(m, 2)
+    assert not runs.joined_run(m, 3, (0.5, 1.8)) and runs.joined_run(m, 3, (0.5, 1.38))
 
 
 def test_turn_room_rejoins_the_line_far_enough_for_a_shallow_way_to_a_moved_corner():
@@ -375,7 +381,7 @@ def test_turn_room_rejoins_the_line_far_enough_for_a_shallow_way_to_a_moved_corn
     # leaves the line must be far enough back for the way to the turn to stay within
     # rejoin_angle of the wall (at 0.8 m it was 20 deg: the robot stood there).
     import math
-    from coverage_nav.coordinator.turn_room import rejoin_lanes
+    from coverage_nav.coordinator.stages.turn_room import rejoin_lanes
     planned = np.array([[5.0, 0.53, 0.0], [9.47, 0.53, 1.57], [9.47, 5.0, 1.57]])
     moved = np.array([[5.0, 0.66, 0.0], [9.26, 0.74, 1.57], [9.34, 5.0, 1.57]])
     out = rejoin_lanes(planned, moved, 0.8, 0.15)
@@ -394,7 +400,7 @@ def test_turn_room_rejoins_the_line_far_enough_for_a_shallow_way_to_a_moved_corn
 
 
 def test_best_disc_gain_is_the_most_any_pose_adds():
-    from coverage_nav.coordinator.gaps import best_disc_gain, pose_new_cells
+    from coverage_nav.coordinator.stages.coverage_gain import best_disc_gain, pose_new_cells
     todo = np.zeros((80, 80), bool)
     todo[40:43, 10:70] = True                    # a 3-cell strip
     r = 10.0

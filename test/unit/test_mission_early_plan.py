@@ -1,11 +1,11 @@
 """Time the robot stands still between plans: a sub-area's first plan asked for while its
-headland is driven (planning.EarlyPlan), and covered poses skipped in one tick
+headland is driven (bt.planning.EarlyPlan), and covered poses skipped in one tick
 (PoseCovered). Fake planner, navigation and world (coordinator_fakes), no ROS."""
 import numpy as np
 from py_trees.common import Status
 
 from coordinator_fakes import free_grid
-from coverage_nav.coordinator import behaviours as b
+from coverage_nav.coordinator.bt.pose_loop import PoseCovered
 from test_coordinator_tree import DT, make, run
 
 
@@ -65,7 +65,7 @@ def test_covered_poses_in_a_row_are_skipped_in_one_tick():
     mission.target = mission.subarea_masks[0].copy()
     mission.set_plan(poses)
     mission.poses_skipped_covered = 0
-    leaf = b.PoseCovered("PoseCovered?", mission, world=world)
+    leaf = PoseCovered("PoseCovered?", mission, world=world)
     leaf.tick_once()
     assert leaf.status == Status.SUCCESS
     assert mission.pose_index == 5 and mission.poses_skipped_covered == 6   # NextPose moves on to 6

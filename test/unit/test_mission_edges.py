@@ -1,10 +1,10 @@
-"""coordinator.edges: headland rings, their pieces per sub-area tile, and their order."""
+"""coordinator.stages.headland: headland rings, their pieces per sub-area tile, and their order."""
 import math
 
 import numpy as np
 import pytest
 
-from coverage_nav.coordinator.edges import headland_pieces, headland_rings, open_ring, order_pieces, resample
+from coverage_nav.coordinator.stages.headland import headland_pieces, headland_rings, open_ring, order_pieces, resample
 
 SQUARE = [[0, 0], [10, 0], [10, 10], [0, 10]]
 L_SHAPE = [[0, 0], [8, 0], [8, 3], [3, 3], [3, 8], [0, 8]]
@@ -98,7 +98,7 @@ def _grid_with(blocks, size=12.0, res=0.05):
 
 def test_a_map_obstacle_inside_the_area_gets_a_clockwise_ring_at_the_offset_round_it():
     from shapely.geometry import Point, box
-    from coverage_nav.coordinator.edges import map_free_space
+    from coverage_nav.coordinator.stages.headland import map_free_space
     grid = _grid_with([(4.0, 4.0, 6.0, 6.0)])             # a 2 m block in the middle
     free = map_free_space(grid, SQUARE, 0.25)
     assert math.isclose(free.area, 144.0 - 4.0, abs_tol=0.05)
@@ -116,7 +116,7 @@ def test_a_map_obstacle_inside_the_area_gets_a_clockwise_ring_at_the_offset_roun
 
 
 def test_speckles_get_no_ring_and_walls_the_area_runs_over_are_followed():
-    from coverage_nav.coordinator.edges import map_free_space
+    from coverage_nav.coordinator.stages.headland import map_free_space
     grid = _grid_with([(3.0, 3.0, 3.1, 3.1), (7.0, 7.0, 7.3, 7.3), (8.0, -1.0, 11.0, 11.0)])
     free = map_free_space(grid, SQUARE, 0.25)
     rings = headland_rings(SQUARE, 0.5, free)
@@ -129,7 +129,7 @@ def test_speckles_get_no_ring_and_walls_the_area_runs_over_are_followed():
 
 
 def test_an_area_off_the_map_has_no_free_space():
-    from coverage_nav.coordinator.edges import map_free_space
+    from coverage_nav.coordinator.stages.headland import map_free_space
     grid = _grid_with([])
     assert map_free_space(grid, [[20, 20], [25, 20], [25, 25], [20, 25]], 0.25).is_empty
 

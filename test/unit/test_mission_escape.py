@@ -1,4 +1,4 @@
-"""GiveWay's escape drive keeps in its room (coordinator.escape.Room): the footprint in
+"""GiveWay's escape drive keeps in its room (coordinator.motion.escape.Room): the footprint in
 the area, the centre the inscribed radius (0.42 m) inside it and 0.45 m from obstacles
 that only the costmap has (a box the map lacks); a pose pre-empted too often is skipped."""
 import math
@@ -14,7 +14,7 @@ sys.path.insert(0, os.path.dirname(__file__))
 from coordinator_fakes import AREA, free_grid  # noqa: E402
 from test_mission_give_way import alone, person, tick  # noqa: E402
 
-from coverage_nav.coordinator.escape import ObstacleField, Room  # noqa: E402
+from coverage_nav.coordinator.motion.escape import ObstacleField, Room  # noqa: E402
 
 BOX = (2.1, 2.9, 1.9, 2.5)            # x0, x1, y0, y1 (m): unmapped, in the costmap only
 

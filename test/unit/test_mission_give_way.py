@@ -14,12 +14,13 @@ from py_trees.common import Status
 sys.path.insert(0, os.path.dirname(__file__))
 from coordinator_fakes import Clock, FakePlanner, FakeWorld, free_grid, lanes  # noqa: E402
 
-from coverage_nav.coordinator.behaviours import PlanAnswer  # noqa: E402
-
-from coverage_nav.coordinator.escape import AreaCheck, footprint_corners  # noqa: E402
-from coverage_nav.coordinator.give_way import GiveWay, first_contact, lateral_offset  # noqa: E402
-from coverage_nav.coordinator.mission import MissionConfig, MissionGoal, MissionState  # noqa: E402
-from coverage_nav.coordinator.tree import create_root  # noqa: E402
+from coverage_nav.coordinator.bt.give_way import GiveWay  # noqa: E402
+from coverage_nav.coordinator.bt.tree import create_root  # noqa: E402
+from coverage_nav.coordinator.config import MissionConfig  # noqa: E402
+from coverage_nav.coordinator.interfaces import PlanAnswer  # noqa: E402
+from coverage_nav.coordinator.mission import MissionGoal, MissionState  # noqa: E402
+from coverage_nav.coordinator.motion.escape import AreaCheck, footprint_corners  # noqa: E402
+from coverage_nav.perception.prediction import first_contact, lateral_offset  # noqa: E402
 from coverage_nav.geometry import rasterize_polygon  # noqa: E402
 from coverage_nav.world import Actor  # noqa: E402
 

@@ -136,7 +136,7 @@ def robot_fields(robot: RobotConfig | None = None) -> dict:
 def give_way_config(doc: dict | None, robot: RobotConfig | None = None):
     """GiveWayConfig from the node's ``give_way`` section plus the robot's fields: the centre
     keeps the footprint's half width inside the area (its side stays in, driving along the edge)."""
-    from coverage_nav.coordinator.give_way import GiveWayConfig
+    from coverage_nav.coordinator.bt.give_way import GiveWayConfig
     doc = _refuse_robot_keys(doc, GIVE_WAY_ROBOT_FIELDS, "give_way")
     r = robot_fields(robot)
     derived = {k: r[k] for k in GIVE_WAY_ROBOT_FIELDS if k in r}

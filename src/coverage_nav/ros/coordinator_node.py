@@ -1,5 +1,5 @@
 """coordinator node: the /coverage_mission action server around the behaviour tree of
-coverage_nav.coordinator.tree. Per goal: publish /coverage_area (latched, the virtual
+coverage_nav.coordinator.bt.tree. Per goal: publish /coverage_area (latched, the virtual
 walls), reset the coverage monitor, tick the tree on sim time, send feedback, and at the
 end, whatever happened, stop the robot and write the report (and mission.bag).
 
@@ -22,12 +22,13 @@ from nav_msgs.msg import OccupancyGrid, Path
 from py_trees.common import Status
 from std_srvs.srv import Trigger
 
-from coverage_nav.coordinator.localization import LocalizationWatch, LocalizationWatchConfig
+from coverage_nav.coordinator.bt.tree import create_root
 from coverage_nav.coordinator.config import MissionConfig, give_way_config
-from coverage_nav.coordinator.mission import MissionError, MissionGoal, MissionState, check_goal
+from coverage_nav.coordinator.localization import LocalizationWatch, LocalizationWatchConfig
+from coverage_nav.coordinator.mission import MissionGoal, MissionState
+from coverage_nav.coordinator.stages.area_check import MissionError, check_goal
 from coverage_nav.evaluation.mission_report import (boundary_violation, people_and_safety, physical_limit_min,
                                                     swept_coverage, write_report)
-from coverage_nav.coordinator.tree import create_root
 from coverage_nav.msg import CoverageMissionAction, CoverageMissionFeedback, CoverageMissionResult
 from coverage_nav.planners.base import ALGORITHMS
 from coverage_nav.ros.robot_params import robot_from_params

@@ -1,4 +1,4 @@
-"""The coordinator's ROS collaborators (see coverage_nav.coordinator.behaviours): the
+"""The coordinator's ROS collaborators (see coverage_nav.coordinator.interfaces): the
 MoveBase action client, the /plan_coverage client, and the world as the robot knows it
 (TF pose, /coverage/grid, the costmap's obstacles, moving obstacles tracked in the
 obstacle cloud), plus what simulation offers for the report (ground truth, collisions,
@@ -23,9 +23,8 @@ from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
 from nav_msgs.msg import OccupancyGrid, Odometry, Path
 from std_msgs.msg import Float32, String, UInt32
 
-from coverage_nav.coordinator.gaps import plan_polygon, target_parts
-from coverage_nav.coordinator.behaviours import (NAV_ACTIVE, NAV_FAILED, NAV_LOST,
-                                                 NAV_SUCCEEDED, PlanAnswer)
+from coverage_nav.coordinator.interfaces import NAV_ACTIVE, NAV_FAILED, NAV_LOST, NAV_SUCCEEDED, PlanAnswer
+from coverage_nav.coordinator.stages.plan_requests import PlanPart, ReplanPolicy, planning_grid
 from coverage_nav.evaluation.mission_report import safety_counts
 from coverage_nav.ros.grid_msgs import gridmap_to_msg, msg_to_gridmap, quaternion_to_yaw, yaw_to_quaternion
 from coverage_nav.ros.moving_obstacles import feed_from_dict
@@ -82,81 +81,25 @@ class RosNavigation:
 
 
 class RosPlanner:
-    """/plan_coverage calls on a worker thread (the tree keeps ticking meanwhile)."""
+    """/plan_coverage calls on a worker thread (the tree keeps ticking meanwhile); which
+    calls a target takes is the re-plan policy's (``stages.plan_requests.ReplanPolicy``)."""
 
-    def __init__(self, mission, world, service: str = "/plan_coverage"):
+    def __init__(self, mission, world, service: str = "/plan_coverage", policy: ReplanPolicy | None = None):
         from coverage_nav.srv import PlanCoverage
         self.mission, self.world = mission, world
+        self.policy = policy or ReplanPolicy()
         self.proxy = rospy.ServiceProxy(service, PlanCoverage)
         self.pool = ThreadPoolExecutor(max_workers=1)
 
     def request(self, target, start, obstacles):
         m = self.mission
-        grid = m.grid
-        if obstacles is not None:
-            data = grid.data.copy()
-            data[obstacles] = 100
-            grid = grid.like(data)
-        # Planners that sweep the whole polygon they get (boustrophedon) would sweep the hull
-        # of scattered leftovers, i.e. the whole sub-area again: each part of the target
-        # gets its own request, around its own hull, visited nearest first.
-        # The first plan of a sub-area sweeps it whole; re-plans cut what is left.
-        tile_px = int(round(self.part_size / grid.resolution)) if m.replans_here > 0 else 0
-        parts = target_parts(target, self.max_parts, tile_px)
-        return self.pool.submit(self._call_parts, grid, parts, start)
+        grid = planning_grid(m.grid, obstacles)
+        parts = self.policy.parts(target, grid.resolution, replan=m.replans_here > 0)
+        return self.pool.submit(self.policy.plan, grid, parts, start, m.goal.area,
+                                m.config.robot_radius, self._call)
 
-    max_parts = 8          # requests per re-plan at most (the rest joins the last)
-    part_size = 2.5        # m, leftovers are cut into squares this big, each its own request
-
-    crop_margin = 1.0      # m, a request's map reaches this far past its area polygon
-
-    def _request(self, grid, target, start):
-        from coverage_nav.srv import PlanCoverageRequest
-        m = self.mission
-        req = PlanCoverageRequest()
-        area = plan_polygon(target, grid, m.goal.area, m.config.robot_radius)
-        if area is not None:
-            # The map cut to the request's polygon: a 2.5 m leftover's request carried the
-            # whole 600 x 600 map twice (map and target), and the planner prepared all of it;
-            # cut, it plans ~9x faster, and the robot stands still for less of a re-plan.
-            grid, target = self._cropped(grid, target, area)
-        req.map = gridmap_to_msg(grid, rospy.Time.now())
-        req.area = polygon_msg(m.goal.area if area is None else area, grid.frame_id)
-        req.target = gridmap_to_msg(grid.like(np.where(target, 100, 0).astype(np.int8)), rospy.Time.now())
-        req.start = Pose2D(x=float(start[0]), y=float(start[1]), theta=float(start[2]))
-        req.algorithm = m.goal.algorithm
-        req.robot_radius, req.coverage_radius = m.config.robot_radius, m.config.coverage_radius
-        return req
-
-    def _cropped(self, grid, target, area) -> tuple:
-        lo = np.min(area, axis=0) - self.crop_margin
-        hi = np.max(area, axis=0) + self.crop_margin
-        (ix0, ix1), (iy0, iy1) = grid.world_to_cell(np.array([lo[0], hi[0]]), np.array([lo[1], hi[1]]))
-        ix0, iy0 = max(0, ix0), max(0, iy0)
-        ix1, iy1 = min(grid.width, ix1 + 1), min(grid.height, iy1 + 1)
-        return grid.crop(ix0, iy0, ix1, iy1), target[iy0:iy1, ix0:ix1]
-
-    def _call_parts(self, grid, parts, start) -> PlanAnswer:
-        answers, left = [], list(parts)
-        pos = np.asarray(start, float)
-        while left:
-            # The part whose nearest cell is nearest to where the robot will be.
-            k = int(np.argmin([np.min(np.hypot(*(grid.cell_to_world(c, r) - pos[:2, None]))) for r, c in
-                               (np.nonzero(p) for p in left)]))
-            part = left.pop(k)
-            a = self._call(self._request(grid, part, pos))
-            if a.success and len(a.poses):
-                answers.append(a)
-                pos = np.asarray(a.poses[-1], float)
-        if not answers:
-            return self._call(self._request(grid, np.logical_or.reduce(parts), start)) if parts else \
-                PlanAnswer(False, np.zeros((0, 3)), "nothing to plan")
-        return PlanAnswer(True, np.vstack([a.poses for a in answers]),
-                          "; ".join(a.message for a in answers),
-                          sum(a.planning_time for a in answers),
-                          float(np.mean([a.expected_coverage for a in answers])))
-
-    def _call(self, req) -> PlanAnswer:
+    def _call(self, part: PlanPart) -> PlanAnswer:
+        req = self._request_msg(part)
         try:
             self.proxy.wait_for_service(timeout=10.0)
             res = self.proxy(req)
@@ -165,6 +108,18 @@ class RosPlanner:
         poses = np.array([(p.pose.position.x, p.pose.position.y, quaternion_to_yaw(p.pose.orientation))
                           for p in res.path.poses], float).reshape(-1, 3)
         return PlanAnswer(bool(res.success), poses, res.message, res.planning_time, res.expected_coverage)
+
+    def _request_msg(self, part: PlanPart):
+        from coverage_nav.srv import PlanCoverageRequest
+        m, grid = self.mission, part.grid
+        req = PlanCoverageRequest()
+        req.map = gridmap_to_msg(grid, rospy.Time.now())
+        req.area = polygon_msg(part.area, grid.frame_id)
+        req.target = gridmap_to_msg(grid.like(np.where(part.target, 100, 0).astype(np.int8)), rospy.Time.now())
+        req.start = Pose2D(x=float(part.start[0]), y=float(part.start[1]), theta=float(part.start[2]))
+        req.algorithm = m.goal.algorithm
+        req.robot_radius, req.coverage_radius = m.config.robot_radius, m.config.coverage_radius
+        return req
 
 
 def polygon_msg(points, frame: str) -> PolygonStamped:

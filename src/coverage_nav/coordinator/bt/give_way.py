@@ -3,7 +3,7 @@
 move_base sees a person as a static obstacle: it plans around where the person is, and
 the person (who avoids nothing) walks into the robot. Each tick GiveWay predicts every
 moving track (``world.moving_obstacles()``: objects with ``id``, ``position``,
-``velocity``, ``radius``, see ``coordinator.tracks``) over ``give_way_horizon`` s at
+``velocity``, ``radius``, see ``perception.tracks``; their prediction: ``perception.prediction``) over ``give_way_horizon`` s at
 constant velocity, against the robot standing still and the robot going on along its
 heading at its current speed. When some track comes within the robot's circumradius +
 its radius + ``give_way_margin`` it RUNS:
@@ -16,7 +16,7 @@ its radius + ``give_way_margin`` it RUNS:
     room when it is on the line), ``give_way_clearance`` past the contact distance, never
     with the footprint more than ``give_way_edge_limit`` outside the area, its centre nearer
     the area's edge than ``give_way_edge_clearance`` or nearer a map or costmap obstacle
-    than ``give_way_obstacle_clearance`` (``escape.Room``); else it stops (stopping is
+    than ``give_way_obstacle_clearance`` (``motion.escape.Room``); else it stops (stopping is
     out of the way: the threat was the robot going on);
   * waits until the track has passed (moving away from the robot) and nothing threatens.
 
@@ -39,8 +39,9 @@ import numpy as np
 from py_trees.common import Status
 
 from coverage_nav.config_fields import dataclass_from_dict
-from coverage_nav.coordinator.behaviours import MissionBehaviour
-from coverage_nav.coordinator.escape import ESCAPE_ANGLES, Limits, ObstacleField, Room, best_heading, command
+from coverage_nav.coordinator.bt.leaf import MissionBehaviour
+from coverage_nav.coordinator.motion.escape import ESCAPE_ANGLES, Limits, ObstacleField, Room, best_heading, command
+from coverage_nav.perception.prediction import first_contact, going_contact, lateral_offset, walk_direction
 
 
 @dataclass
@@ -75,42 +76,6 @@ class GiveWayConfig:
     def from_dict(cls, doc: dict | None) -> "GiveWayConfig":
         """Unknown keys are refused by name (a typo must not fall back to a default)."""
         return dataclass_from_dict(cls, doc, "give_way")
-
-
-# --- geometry (pure functions) ---------------------------------------------------------
-def first_contact(rel_p, rel_v, distance: float, horizon: float) -> float | None:
-    """Earliest t in [0, horizon] with |rel_p + rel_v t| <= distance, else None. Already
-    that near but moving apart is no contact: the threat is over."""
-    rel_p, rel_v = np.asarray(rel_p, float), np.asarray(rel_v, float)
-    c = float(rel_p @ rel_p) - distance * distance
-    a, b = float(rel_v @ rel_v), 2.0 * float(rel_p @ rel_v)
-    if c <= 0.0:
-        return 0.0 if b < 0.0 or a < 1e-12 else None
-    disc = b * b - 4.0 * a * c
-    if a < 1e-12 or b >= 0.0 or disc < 0.0:
-        return None                                      # never nearer, or moving apart
-    t = (-b - math.sqrt(disc)) / (2.0 * a)
-    return t if t <= horizon else None
-
-
-def going_contact(rel_p, track_v, robot_v, t_go: float, distance: float, horizon: float) -> float | None:
-    """First contact with a robot that goes on at ``robot_v`` for ``t_go`` s, then stands."""
-    rel_p, track_v, robot_v = (np.asarray(a, float) for a in (rel_p, track_v, robot_v))
-    t_go = min(t_go, horizon)
-    t = first_contact(rel_p, track_v - robot_v, distance, t_go)
-    if t is not None or t_go >= horizon:
-        return t
-    t = first_contact(rel_p + (track_v - robot_v) * t_go, track_v, distance, horizon - t_go)
-    return None if t is None else t_go + t
-
-
-def lateral_offset(robot_xy, track_pos, track_vel) -> tuple:
-    """(signed distance of the robot from the track's path line, left positive; the
-    line's unit left normal)."""
-    v = np.asarray(track_vel, float)
-    u = v / max(float(np.hypot(*v)), 1e-9)
-    n = np.array([-u[1], u[0]])
-    return float((np.asarray(robot_xy, float) - track_pos) @ n), n
 
 
 # --- the behaviour ---------------------------------------------------------------------
@@ -192,7 +157,7 @@ class GiveWay(MissionBehaviour):
             # is, to the robot behind it, an obstacle ahead, which move_base keeps off.
             t_going = going_contact(rel, v, going, t_go, d, h) if float(rel @ v) < 0.0 else None
             near = (float(np.hypot(*rel)) < self._turn_distance(tr)
-                    and abs(lateral_offset(xy, tr.position, _direction(tr))[0]) < d)
+                    and abs(lateral_offset(xy, tr.position, walk_direction(tr))[0]) < d)
             if t_still is not None or t_going is not None or near:
                 out.append(Threat(tr, t_still, t_going, near, h))
         return sorted(out, key=lambda th: th.t)
@@ -291,7 +256,7 @@ class GiveWay(MissionBehaviour):
     def _escape(self, track, pose) -> None:
         """One command towards the robot's side of the track's path line."""
         p = self.p
-        s, n = lateral_offset(pose[:2], track.position, _direction(track))
+        s, n = lateral_offset(pose[:2], track.position, walk_direction(track))
         want = self._distance(track) + p.give_way_clearance
         # The side sticks (no dithering on the line), but never across the line: a robot
         # already clear on the other side (the line's estimate moved) stays there. (Not
@@ -304,11 +269,11 @@ class GiveWay(MissionBehaviour):
             self.side = self._pick_side(pose, s, n, want, track)
         self._line_normal = n
         if (self.side * s >= want - 0.5 * p.give_way_clearance
-                or self._reach(pose, self.side * n, _unit(_direction(track)), 0.1) < 0.05):
+                or self._reach(pose, self.side * n, _unit(walk_direction(track)), 0.1) < 0.05):
             self._stop()                     # far enough off the line, or no room: wait there
             return
         # Straight across, or running ahead of the track while veering off: whichever
-        # keeps the robot farthest from it (coordinator.escape).
+        # keeps the robot farthest from it (motion.escape).
         allowed = self._bounds(pose[:2], pose[2])
         lim = Limits(v=p.give_way_speed, w=p.give_way_turn_speed, duration=p.give_way_horizon + 1.0)
         line_p, side, goal = np.asarray(track.position, float), self.side, want - 0.5 * p.give_way_clearance
@@ -330,7 +295,7 @@ class GiveWay(MissionBehaviour):
         estimate is good to a few tenths at 5 m), the side the robot faces and has room
         on: turning round to the other side, a robot on the line is hit (dynamic_part,
         twice); else the side where it gets farther off."""
-        u = _unit(_direction(track))
+        u = _unit(walk_direction(track))
         reach = {side: self._reach(pose, side * n, u, max(0.0, want - side * s)) for side in (1.0, -1.0)}
         # The lidar sees a person's near half: the track's line lies ~2r/pi towards the
         # robot (dynamic_part: 0.96 m off the estimate was 0.72 m off the walk, a hit).
@@ -455,15 +420,6 @@ class GiveWay(MissionBehaviour):
         self.driving = False
 
 
-def _direction(track) -> np.ndarray:
-    """The way the track walks: (tracker tracks) the direction of its last settled
-    velocity, which holds while it turns round; else its velocity."""
-    last = getattr(track, "direction", None)
-    if last is not None and np.hypot(*last) > 0.5:
-        return np.asarray(last, float)
-    return np.asarray(track.velocity, float)
-
-
 def _pose_key(pose) -> tuple:
     return round(float(pose[0]), 2), round(float(pose[1]), 2)
 
@@ -471,7 +427,3 @@ def _pose_key(pose) -> tuple:
 def _unit(v) -> np.ndarray:
     v = np.asarray(v, float)
     return v / max(float(np.hypot(*v)), 1e-9)
-
-
-def _wrap(a: float) -> float:
-    return math.remainder(a, 2.0 * math.pi)

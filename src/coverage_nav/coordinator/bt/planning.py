@@ -1,20 +1,21 @@
-"""Planning leaves of the coverage-mission tree: per sub-area, what is still to cover
-(``ComputeTarget``), the headland (``PlanHeadland``), the planner's answer (``PlanCoverage``),
-whether re-plans are left, and the move to the next sub-area. The driving leaves are in
-``coordinator.behaviours``; the tree in ``coordinator.tree``.
-"""
+"""Planning leaves of the coverage-mission tree, per sub-area: whether re-plans are left
+(``ReplansLeft``), what is still to cover (``ComputeTarget``, ``stages.replan_targets``) and
+the planner's answer for it (``PlanCoverage``), which may be the plan asked for while the
+headland was driven (``EarlyPlan``)."""
 from __future__ import annotations
 
 import math
 import time
 from dataclasses import dataclass
 
-import cv2
 import numpy as np
 from py_trees.common import Status
 
-from coverage_nav.coordinator import edges, gaps
-from coverage_nav.coordinator.behaviours import MissionBehaviour, PlanAnswer
+from coverage_nav.coordinator.bt.leaf import MissionBehaviour
+from coverage_nav.coordinator.interfaces import PlanAnswer
+from coverage_nav.coordinator.stages.replan_targets import best_pose_gain, coverage_target
+from coverage_nav.coordinator.stages.turn_room import drivable_poses
+from coverage_nav.coordinator.stages.u_turns import arc_turns
 
 
 class ReplansLeft(MissionBehaviour):
@@ -30,47 +31,20 @@ class ReplansLeft(MissionBehaviour):
             return Status.FAILURE
         return Status.SUCCESS if m.replans_here <= m.config.max_replans else Status.FAILURE
 
-
-def coverage_target(m, covered, solid) -> tuple:
-    """(target, todo, excluded) of the current sub-area: what is uncovered (``covered``:
-    None = nothing yet), less the cells ``excluded`` (under unmapped obstacles, ``solid``,
-    or failed too often), thin gaps grown to a plannable size."""
-    c = m.config
-    region = m.subarea_masks[m.subarea_index]
-    covered = np.zeros_like(region) if covered is None else covered
-    # Cells under obstacles the map lacks (filled: a box's inside too) leave the target;
-    # the planner gets them in its map and leaves out what it cannot reach beside them.
-    excluded = m.failures >= c.exclude_after_failures
-    if solid is not None and solid.shape == excluded.shape:
-        excluded = excluded | solid
-    todo = gaps.uncovered(region, covered, excluded)
-    if m.replans_here == 0 and todo.any():
-        # The first plan of a sub-area covers all of it: the headland's ragged inner
-        # border (its discs' scallops) as the target's edge tilted the lanes and cut
-        # rows of jogs into them. Poses the headland covered are skipped as driven.
-        todo = region & ~excluded
-    rc_px = c.coverage_radius / m.grid.resolution
-    return gaps.grow_gaps(todo, m.area_mask & ~excluded, 2.0 * rc_px, c.min_gap_cells), todo, excluded
-
-
 class ComputeTarget(MissionBehaviour):
     """What of this sub-area is still uncovered, thin gaps grown; FAILURE: nothing left."""
 
     def update(self) -> Status:
         m, c = self.mission, self.mission.config
         covered = self.world.covered()
-        target, todo, excluded = coverage_target(m, covered, m.planning_obstacles(self.world.obstacles()))
+        target, todo, excluded = coverage_target(m, covered, m.unmapped.planning(self.world.obstacles()))
         if int((target & todo).sum()) < c.min_gap_cells:
             m.target = None
             return Status.FAILURE
         if m.replans_here > 0:
             # Every pose of a plan for this would be skipped as adding too little (PoseCovered):
-            # asking the planner cost the robot ~10 s standing at the end of simple. Poses'
-            # centres keep robot_radius inside the area and off what is excluded.
-            centres = cv2.erode((m.area_mask & ~excluded).astype(np.uint8),
-                                gaps.disc(c.robot_radius / m.grid.resolution)).astype(bool)
-            covered = np.zeros_like(target) if covered is None else covered
-            gain = gaps.best_disc_gain(target & ~covered, c.coverage_radius / m.grid.resolution, centres)
+            # asking the planner cost the robot ~10 s standing at the end of simple.
+            gain = best_pose_gain(m, target, covered, excluded)
             if gain < 0.9 * c.skip_new_fraction:
                 m.log(f"sub-area {m.subarea_index}: no pose would add more than {100 * gain:.1f} % of its "
                       f"disc: no re-plan")
@@ -78,50 +52,6 @@ class ComputeTarget(MissionBehaviour):
                 return Status.FAILURE
         m.target = target
         return Status.SUCCESS
-
-
-class PlanHeadland(MissionBehaviour):
-    """The sub-area's piece of the area's outline, ``headland_offset`` inside it, as the
-    plan (``coordinator.edges``); FAILURE (the planner's turn) when headlands are off,
-    this sub-area had its headland, or no piece of it runs here."""
-
-    def update(self) -> Status:
-        m, c = self.mission, self.mission.config
-        if not c.headland or m.subarea_index in m.headland_done:
-            return Status.FAILURE
-        m.headland_done.add(m.subarea_index)
-        pose = self.world.robot_pose() or (0.0, 0.0, 0.0)
-        pieces = edges.headland_pieces(m.goal.area, m.subareas[m.subarea_index].polygon,
-                                       c.headland_offset, c.headland_step, free=m.headland_free())
-        poses = edges.order_pieces(pieces, pose)
-        poses = poses[m.clear_of_map_obstacles(poses[:, :2], c.headland_offset - 0.05)] if len(poses) else poses
-        if len(poses) == 0:
-            return Status.FAILURE
-        poses = m.turn_room(poses)
-        self._ask_early(poses[-1])
-        m.plans.append({"subarea": m.subarea_index, "replan": 0, "kind": "headland", "success": True,
-                        "message": f"{len(pieces)} headland piece(s)", "poses": poses.tolist(),
-                        "planning_time": 0.0, "expected_coverage": 0.0})
-        m.target = m.subarea_masks[m.subarea_index].copy()
-        m.set_plan(poses)
-        m.state = "headland"
-        return Status.SUCCESS
-
-    def _ask_early(self, end) -> None:
-        """The sub-area's first plan does not depend on what the headland covers (it sweeps
-        all of the sub-area): asked for now, from where the headland ends, it is computed
-        while the robot drives the headland (on simple the robot stood 4 s for it)."""
-        m = self.mission
-        m.early_request = None
-        if not m.config.early_plan or self.planner is None:
-            return
-        solid = m.planning_obstacles(self.world.obstacles())
-        target, todo, _ = coverage_target(m, None, solid)
-        if int((target & todo).sum()) < m.config.min_gap_cells:
-            return
-        start = tuple(float(v) for v in end)
-        m.early_request = EarlyPlan(m.subarea_index, target, solid, start,
-                                 self.planner.request(target, start, solid))
 
 
 @dataclass
@@ -177,7 +107,7 @@ class PlanCoverage(MissionBehaviour):
         m = self.mission
         m.state = "planning"
         pose = self.world.robot_pose() or (0.0, 0.0, 0.0)
-        solid = m.planning_obstacles(self.world.obstacles())
+        solid = m.unmapped.planning(self.world.obstacles())
         early, m.early_request = m.early_request, None
         self.sent_at, self.sent_wall = m.now(), time.monotonic()
         self.early = False
@@ -210,9 +140,9 @@ class PlanCoverage(MissionBehaviour):
             # often in a wall's band at a headland's end, where it stalled 8 s (6 of 11 runs).
             poses = poses[1:]
         # Where the robot turns in place it needs its circumscribed circle inside the walls.
-        poses = m.turn_room(poses) if answer.success else poses
+        poses = drivable_poses(m, poses) if answer.success else poses
         # Its U-turns become arcs where they fit (the lane ends moved back for room).
-        poses, arcs = m.arc_turns(poses) if answer.success else (poses, {})
+        poses, arcs = arc_turns(m, poses) if answer.success else (poses, {})
         m.plans.append({"subarea": m.subarea_index, "replan": m.replans_here,
                         "success": bool(answer.success), "message": answer.message,
                         "poses": np.asarray(poses).reshape(-1, 3).tolist(),
@@ -238,14 +168,3 @@ class PlanCoverage(MissionBehaviour):
         future = getattr(self, "future", None)
         if new_status == Status.INVALID and future is not None:
             future.cancel()
-
-
-class NextSubArea(MissionBehaviour):
-    def update(self) -> Status:
-        m = self.mission
-        m.log(f"sub-area {m.subarea_index} done after {m.replans_here} plan(s)")
-        m.subarea_index += 1
-        m.replans_here = 0
-        m.target = None
-        m.set_plan(np.zeros((0, 3)))
-        return Status.SUCCESS

@@ -1,4 +1,5 @@
-"""DriveArc: the behaviour that drives a U-turn as a half circle (coordinator.arcs).
+"""DriveArc: the leaf that drives a U-turn as a half circle (``motion.arc``; which U-turns:
+``stages.u_turns``).
 
 DrivePose hands a lane's end over at ``arc_entry`` with the robot still moving
 (``mission.arc_pending``); this leaf cancels the navigation goal and commands the base
@@ -16,9 +17,9 @@ import numpy as np
 import py_trees
 from py_trees.common import Status
 
-from coverage_nav.coordinator import clearance
-from coverage_nav.coordinator.arcs import ArcTracker
 from coverage_nav.coordinator.mission import MissionState
+from coverage_nav.coordinator.motion.arc import ArcTracker
+from coverage_nav.coordinator.stages.clearance import is_clear
 
 
 class DriveArc(py_trees.behaviour.Behaviour):
@@ -51,9 +52,9 @@ class DriveArc(py_trees.behaviour.Behaviour):
         obstacles = getattr(self.world, "obstacles", None)
         grid = obstacles() if obstacles is not None else None
         if grid is None:
-            return not m.clear_of_map_obstacles(ahead[:, :2], need).all()
-        blocked = m.blocked_cells(grid) & m.inner_area()     # not the virtual walls' cells
-        return any(not clearance.is_clear(p, blocked, m.grid, need) for p in ahead[:, :2])
+            return not m.maps.clear_of_map_obstacles(ahead[:, :2], need).all()
+        blocked = m.unmapped.blocked_cells(grid) & m.maps.inner_area()     # not the virtual walls' cells
+        return any(not is_clear(p, blocked, m.grid, need) for p in ahead[:, :2])
 
     def _hand_back(self, why: str) -> Status:
         m = self.mission

@@ -13,7 +13,7 @@ import numpy as np
 from shapely.geometry import Point, Polygon, box
 from shapely.ops import unary_union
 
-from coverage_nav.geometry import validate_polygon
+from coverage_nav.geometry import rasterize_polygon, validate_polygon
 
 
 @dataclass
@@ -125,3 +125,27 @@ def split_area(points, size: float, sliver_fraction: float = 0.3, start=None) ->
         p = Point(start[0], start[1])
         orders.sort(key=lambda o: o[0][2].distance(p) + 1e-3 * o[0][2].centroid.distance(p))
     return [SubArea(np.asarray(t[2].exterior.coords)[:-1], t[0], t[1]) for t in orders[0]]
+
+
+def split_goal(goal, grid, area_mask: np.ndarray, config, start=None) -> tuple:
+    """(sub-areas of the mission ``goal``'s area in visiting order, each one's cells of
+    ``area_mask``): tiles of the goal's sub-area size (else the config's), the snake
+    starting near ``start``."""
+    size = goal.subarea_size if goal.subarea_size > 0 else config.subarea_size
+    tiles = split_area(goal.area, size, config.sliver_fraction, start)
+    return tiles, tile_masks(grid, area_mask, tiles)
+
+
+def tile_masks(grid, area_mask: np.ndarray, tiles: list) -> list:
+    """Each tile's cells of ``area_mask``. Cells on a tile border may belong to two
+    rasterised tiles or to none: every area cell goes to exactly one tile (the first that
+    claims it, else the last)."""
+    masks = [rasterize_polygon(grid, s.polygon) & area_mask for s in tiles]
+    claimed = np.zeros_like(area_mask)
+    for m in masks:
+        m &= ~claimed
+        claimed |= m
+    left = area_mask & ~claimed
+    if left.any() and masks:
+        masks[-1] |= left
+    return masks

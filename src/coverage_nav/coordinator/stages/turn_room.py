@@ -2,13 +2,17 @@
 poses it must stop at (``corner_flags``), each heading for the next (``heading_to_next``),
 a planner's cell-sized jogs dropped (``simplify``), turn poses moved off the edges
 (``keep_turn_room``) and the lanes rejoined where they were planned (``rejoin_lanes``).
-Pure functions on (N, 3) arrays of x, y, yaw; ``MissionState.turn_room`` chains them.
+Pure functions on (N, 3) arrays of x, y, yaw; ``drivable_poses`` chains them for a
+mission's plan, ``approach_pose`` gives the stop before a pose near the edge.
 """
 from __future__ import annotations
 
 import math
 
 import numpy as np
+
+from coverage_nav.coordinator.stages.area_maps import edge_distance
+from coverage_nav.coordinator.stages.clearance import clear_pose
 
 
 def corner_flags(poses: np.ndarray, corner_angle: float) -> np.ndarray:
@@ -171,3 +175,71 @@ def _in_area_corner(p, a, u, normal, length, clearance: float) -> bool:
             if j < k and float(np.dot(normal[j], normal[k])) < math.cos(math.radians(30)):
                 return True
     return False
+
+
+# --- a mission's plan (``MissionState`` ``m``) -------------------------------------------
+def drivable_poses(m, poses) -> np.ndarray:
+    """``poses`` as the robot can drive them: each heading for the next pose (a planner's
+    in-between headings, e.g. diagonal ones at wall steps, would make the robot turn in
+    place where it has no room), then turn room from the area's edges
+    (``keep_turn_room``) and the map's obstacles. Unchanged when ``turn_clearance`` is 0."""
+    c = m.config
+    poses = np.asarray(poses, float).reshape(-1, 3)
+    if c.turn_clearance <= 0 or len(poses) == 0:
+        return poses
+    poses = heading_to_next(simplify(poses, c.jog_tolerance))
+    corners = corner_flags(poses, c.corner_angle)
+    moved = keep_turn_room(poses, corners, m.goal.area, c.turn_clearance, c.corner_turn_clearance)
+    moved = _map_turn_room(m, moved, corners)
+    return rejoin_lanes(poses, moved, c.rejoin_distance, c.rejoin_angle)
+
+
+def _map_turn_room(m, poses, corners) -> np.ndarray:
+    """Corner poses moved ``corner_turn_clearance`` off the map's obstacles too (a wall
+    the area runs over, a block in its corner: the headland round them turns there),
+    where that takes at most ``clear_shift`` and keeps them as far inside the area
+    (``keep_turn_room`` moved them off the area's edges). At 0.56 m from circuit's block
+    and 0.53 m from the edge the robot stood 30 s at such a corner."""
+    c = m.config
+    need = max(c.corner_turn_clearance, c.turn_clearance)
+    out = np.asarray(poses, float).copy()
+    if m.grid is None or len(out) == 0:
+        return out
+    tight = np.nonzero(np.asarray(corners, bool) & ~m.maps.clear_of_map_obstacles(out[:, :2], need))[0]
+    walls = ~m.grid.free_mask() if len(tight) else None
+    for i in tight:
+        moved = clear_pose(out[i], walls, m.grid, need, c.clear_shift)
+        if moved is None:
+            continue
+        before, after = edge_distance(m.goal.area, out[i, :2])[0], edge_distance(m.goal.area, moved[:2])[0]
+        if after >= min(before, c.turn_clearance) - 0.5 * m.grid.resolution:
+            out[i] = moved
+    return out
+
+
+def approach_pose(m, pose, robot) -> np.ndarray | None:
+    """The stop before ``pose`` when the robot (x, y, yaw) is farther than
+    ``approach_distance`` (and not in the wall's band, driving along it) and the pose
+    nearer the area's edge than ``turn_clearance``: the pose moved off the edge
+    (``keep_turn_room``); else None."""
+    c = m.config
+    if robot is None or c.turn_clearance <= 0 or c.approach_distance <= 0:
+        return None
+    pose = np.asarray(pose, float).reshape(3)
+    way = pose[:2] - np.asarray(robot[:2], float)
+    far = math.hypot(*way)
+    moved = keep_turn_room(pose.reshape(1, 3), np.ones(1, bool), m.goal.area, c.turn_clearance,
+                           c.corner_turn_clearance)[0]
+    if np.allclose(moved[:2], pose[:2]) or far < 0.3:
+        return None
+    # Nearer: only a way in that heads into the edge (steeper than approach_angle);
+    # along a lane the way is parallel to the wall. Farther too when the robot is in
+    # the wall's band already (no farther off it than a turn pose) and the way runs
+    # along the wall (a headland run): a stop off the edge first made it drive the
+    # whole run diagonally, 0.5 -> 0.66 m off the wall, leaving the edge's strip.
+    _, inward = edge_distance(m.goal.area, pose[:2])
+    into = -float(np.dot(way, inward)) / far
+    in_band = edge_distance(m.goal.area, robot[:2])[0] <= c.turn_clearance + c.line_tolerance
+    if into < math.sin(c.approach_angle) and (far <= c.approach_distance or in_band):
+        return None
+    return moved

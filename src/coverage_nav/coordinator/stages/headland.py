@@ -6,7 +6,7 @@ wall-following poses were driven wherever the navigation's cost valleys led. As 
 field (Fields2Cover's headlands), each sub-area first drives the piece of the area's
 outline that runs through it, ``offset`` inside the polygon and parallel to it (the robot
 fits there, heading along the wall; it only needs turn room at the corners, which the
-coordinator's ``turn_room`` gives them), so the planner is left only the inside.
+``stages.turn_room`` gives them), so the planner is left only the inside.
 
     map_free_space(grid, area, min_area)      -> the map's free space over the area (shapely)
     headland_rings(area, offset, free)        -> [(N, 2) closed rings], ccw (round obstacles: cw)
@@ -25,7 +25,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from shapely.geometry import LineString, Point, Polygon
+from shapely.geometry import LineString, Polygon
 from shapely.geometry.polygon import orient
 
 

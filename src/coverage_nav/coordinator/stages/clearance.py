@@ -10,13 +10,16 @@ drives on) is pushed straight away from the nearest blocked cell, like ``keep_tu
 pushes turn poses off the area's edges; a pose that cannot be pushed clear within
 ``max_shift`` (it is inside the obstacle) is reported blocked and is not sent.
 
-ROS-free: a bool grid of blocked cells (``GridMap`` geometry) in, poses out.
+ROS-free: a bool grid of blocked cells (``GridMap`` geometry) in, poses out; the functions
+of a mission ``m`` read its plan and what it saw last (``MissionState``).
 """
 from __future__ import annotations
 
 import math
 
 import numpy as np
+
+from coverage_nav.coordinator.stages.area_maps import edge_distance
 
 
 def nearest_blocked(xy, blocked: np.ndarray, grid, radius: float):
@@ -154,3 +157,84 @@ class StaticMemory:
             return solid
         kept = (self.until >= now) & ~solid
         return solid | kept if kept.any() else solid
+
+
+class UnmappedObstacles:
+    """The costmap's obstacles the map lacks, as the planner and the pose checks get them:
+    the cells inside ``obstacle_area()`` (``AreaMaps.obstacle_area``) with compact objects
+    filled (``solid``), the static ones kept after the costmap forgot them (``planning``),
+    and with the map's obstacles (``blocked_cells``). ``clock() -> s`` stamps what the
+    memory sees."""
+
+    def __init__(self, grid, obstacle_area, config, clock):
+        self.grid, self.obstacle_area, self.config, self.clock = grid, obstacle_area, config, clock
+        self.memory = StaticMemory(config.static_obstacle_dwell, config.static_obstacle_memory)
+        self._last = None                          # (obstacles, solid(obstacles)): the last one
+
+    def solid(self, obstacles):
+        """The unmapped obstacles inside the area with compact objects filled
+        (``solid_obstacles``). The cells at the area's edge and outside it are the virtual
+        walls, whose scan hits the costmap smears a few cm inwards while the robot turns
+        (with amcl a corner pose 0.74 m off both edges read "blocked": 5 s of blocked_wait
+        at a mission's start); the edges are kept by the poses' edge clearances instead.
+        Computed once per grid."""
+        if obstacles is None:
+            return None
+        if self._last is not None and self._last[0] is obstacles:
+            return self._last[1]
+        inside = obstacles & self.obstacle_area() if obstacles.shape == self.grid.data.shape else obstacles
+        solid = solid_obstacles(inside, self.grid, self.config.solid_extent)
+        self._last = (obstacles, solid)
+        self.memory.observe(solid, self.clock())   # each new grid, as the leaves ask (~1 Hz)
+        return solid
+
+    def planning(self, obstacles):
+        """``solid`` and the static ones seen before (``StaticMemory``): what the targets and
+        the planner get. move_base's costmap reset forgets obstacles farther than its reset
+        distance, and they come back only within obstacle_range (5 m): a re-plan put 14
+        poses inside obstacle's box, each waited for and skipped (25 s)."""
+        return self.memory.with_memory(self.solid(obstacles), self.clock())
+
+    def blocked_cells(self, obstacles) -> np.ndarray:
+        """Cells the robot's body must keep off now: the map's and the unmapped obstacles
+        (``obstacles``, may be None), compact ones filled."""
+        return blocked_cells(self.grid, self.solid(obstacles))
+
+
+def clearance_needed(m, index: int) -> float:
+    """m the robot needs between pose ``index`` of mission ``m``'s plan and any obstacle:
+    room to turn in place at a corner, room to drive by elsewhere."""
+    c = m.config
+    if m.corners[index] and c.turn_clearance > 0:
+        return max(c.turn_clearance, c.obstacle_clearance)
+    return c.obstacle_clearance
+
+
+def blocked_for_long(m, xy, radius: float) -> bool:
+    """The nearest cell of ``m.blocked`` within ``radius`` of ``xy`` has been blocked for
+    ``blocked_wait`` or longer (waiting for it to move is pointless)."""
+    if m.blocked is None or m.blocked_since is None:
+        return False
+    _, cell = nearest_blocked(xy, m.blocked, m.grid, radius)
+    if cell is None:
+        return False
+    ix, iy = m.grid.world_to_cell(*cell)
+    if not m.grid.in_bounds(ix, iy):
+        return True                                 # off the map: never moves
+    return m.now() - float(m.blocked_since[iy, ix]) >= m.config.blocked_wait
+
+
+def cleared_pose(m, index: int, pose=None):
+    """Pose ``index`` of mission ``m``'s plan (or ``pose`` in its place) moved clear of
+    ``m.blocked``, not into the virtual walls instead; None when it cannot be."""
+    c = m.config
+    pose = m.poses[index] if pose is None else np.asarray(pose, float)
+    need = clearance_needed(m, index)
+    moved = clear_pose(pose, m.blocked, m.grid, need, c.clear_shift)
+    if moved is not None and not np.allclose(moved[:2], pose[:2]):
+        # Half a cell of slack: a move straight off an obstacle's cell a few mm towards the
+        # wall is no move into it (circuit: a corner by a block, 1 mm nearer, stood 10 s x 3).
+        edge_now, _ = edge_distance(m.goal.area, moved[:2])
+        if edge_now < min(need, edge_distance(m.goal.area, pose[:2])[0]) - 0.5 * m.grid.resolution:
+            return None
+    return moved
