@@ -1,5 +1,6 @@
-"""U-turns as arcs (coordinator/arcs.py): which lane changes are U-turns, how far their
-lane ends move back for room, and the tracker driving a simulated base round one."""
+"""U-turns as arcs (coordinator/stages/u_turns.py, coordinator/motion/arc.py): which lane
+changes are U-turns, how far their lane ends move back for room, and the tracker driving a
+simulated base round one."""
 import math
 
 import numpy as np

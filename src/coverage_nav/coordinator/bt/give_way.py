@@ -3,10 +3,10 @@
 move_base sees a person as a static obstacle: it plans around where the person is, and
 the person (who avoids nothing) walks into the robot. Each tick GiveWay predicts every
 moving track (``world.moving_obstacles()``: objects with ``id``, ``position``,
-``velocity``, ``radius``, see ``perception.tracks``; their prediction: ``perception.prediction``) over ``give_way_horizon`` s at
-constant velocity, against the robot standing still and the robot going on along its
-heading at its current speed. When some track comes within the robot's circumradius +
-its radius + ``give_way_margin`` it RUNS:
+``velocity``, ``radius``, see ``perception.tracks``) over ``give_way_horizon`` s at
+constant velocity (``perception.prediction``), against the robot standing still and the
+robot going on along its heading at its current speed. When some track comes within the
+robot's circumradius + its radius + ``give_way_margin`` it RUNS:
 
   * cancels the navigation goal;
   * when the track would hit the robot even standing still, or the robot stands on the
@@ -40,7 +40,8 @@ from py_trees.common import Status
 
 from coverage_nav.config_fields import dataclass_from_dict
 from coverage_nav.coordinator.bt.leaf import MissionBehaviour
-from coverage_nav.coordinator.motion.escape import ESCAPE_ANGLES, Limits, ObstacleField, Room, best_heading, command
+from coverage_nav.coordinator.motion.escape import (ESCAPE_ANGLES, Limits, ObstacleField, Room, best_heading,
+                                                     command, stopping_speed)
 from coverage_nav.perception.prediction import first_contact, going_contact, lateral_offset, walk_direction
 
 
@@ -343,7 +344,7 @@ class GiveWay(MissionBehaviour):
         for turn in {0.0, w * lat}:                  # one look when it does not turn
             yaw = pose[2] + turn + (0.0 if v > 0 else math.pi)
             free = min(free, self._straight_reach(pose, (math.cos(yaw), math.sin(yaw)), 1.5))
-        cap = -a * lat + math.sqrt((a * lat) ** 2 + 2.0 * a * free)
+        cap = stopping_speed(free, a, lat)
         return math.copysign(min(abs(v), cap), v)
 
     def latency(self) -> float:

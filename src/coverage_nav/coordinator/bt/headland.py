@@ -23,9 +23,10 @@ class PlanHeadland(MissionBehaviour):
         m.headland_done.add(m.subarea_index)
         pose = self.world.robot_pose() or (0.0, 0.0, 0.0)
         pieces = headland_pieces(m.goal.area, m.subareas[m.subarea_index].polygon,
-                                       c.headland_offset, c.headland_step, free=m.maps.headland_free())
+                                 c.headland_offset, c.headland_step, free=m.maps.headland_free())
         poses = order_pieces(pieces, pose)
-        poses = poses[m.maps.clear_of_map_obstacles(poses[:, :2], c.headland_offset - 0.05)] if len(poses) else poses
+        if len(poses):
+            poses = poses[m.maps.clear_of_map_obstacles(poses[:, :2], c.headland_offset - 0.05)]
         if len(poses) == 0:
             return Status.FAILURE
         poses = drivable_poses(m, poses)

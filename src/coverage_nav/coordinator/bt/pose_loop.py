@@ -52,7 +52,7 @@ class PoseCovered(MissionBehaviour):
             return False
         pose = m.poses[index]
         new, total = pose_new_cells(todo.shape, m.grid.resolution, m.grid.origin,
-                                         pose, c.coverage_radius, todo)
+                                    pose, c.coverage_radius, todo)
         fraction = c.skip_new_fraction
         if c.transit_new_fraction > fraction:        # off by default: no TF lookup every tick
             robot = self.world.robot_pose()
@@ -70,7 +70,7 @@ class PoseCovered(MissionBehaviour):
         for a, b in ((before, pose), (pose, after)):
             if a is not None and b is not None:
                 seg, _ = sweep_new_cells(todo.shape, m.grid.resolution, m.grid.origin, a, b, band, todo,
-                                              end_radius=c.coverage_radius)
+                                         end_radius=c.coverage_radius)
                 if seg >= fraction * total:
                     return False
         return True

@@ -61,7 +61,7 @@ class Unstick(MissionBehaviour):
         blocked = m.unmapped.blocked_cells(obstacles()) & m.maps.inner_area()
         d = math.copysign(c.unstick_look, v)
         return square_blocked(pose[0] + d * math.cos(pose[2]), pose[1] + d * math.sin(pose[2]),
-                                        pose[2], c.unstick_half, blocked, m.grid)
+                              pose[2], c.unstick_half, blocked, m.grid)
 
     def _stop(self) -> None:
         if self.driving and getattr(self.nav, "nudge", None) is not None:

@@ -5,7 +5,9 @@ must first turn a quarter turn (1.6 s at 1 rad/s) before it moves sideways at al
 a person 2 m away that is too slow. Running ahead of the person (along its velocity)
 while veering off buys the time. ``best_heading`` rolls out a unicycle with the
 robot's limits towards a few headings between "straight across" and "straight ahead of
-the person" and keeps the one that stays farthest from the track's predicted path.
+the person" and keeps the one that stays farthest from the track's predicted path;
+``stopping_speed`` caps the drive to what still stops in the room ahead, and ``Room`` says
+where the robot may drive.
 """
 from __future__ import annotations
 
@@ -30,6 +32,12 @@ ESCAPE_ANGLES = (0.0, 0.35, 0.7, 1.05)   # rad, headings tried: straight across,
 
 def _wrap(a: float) -> float:
     return math.remainder(a, 2.0 * math.pi)
+
+
+def stopping_speed(free: float, brake: float, latency: float) -> float:
+    """m/s, the largest speed that, held for ``latency`` s and then braked at ``brake`` m/s²,
+    stops the robot within ``free`` m: v L + v^2 / 2a <= free."""
+    return -brake * latency + math.sqrt((brake * latency) ** 2 + 2.0 * brake * free)
 
 
 def command(yaw: float, heading: float, reverse: bool, lim: Limits) -> tuple:
