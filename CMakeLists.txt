@@ -49,6 +49,24 @@ function(cn_add_gtests component)
   endforeach()
 endfunction()
 
+# Installs a component's executables and shared libraries (static ones are linked into
+# them); names a component may leave unbuilt (move_base without its ROS sources) are skipped.
+function(cn_install_targets)
+  foreach(target IN LISTS ARGN)
+    if(NOT TARGET ${target})
+      continue()
+    endif()
+    get_target_property(type ${target} TYPE)
+    if(type STREQUAL "STATIC_LIBRARY")
+      continue()
+    endif()
+    install(TARGETS ${target}
+      ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+      LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+      RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+  endforeach()
+endfunction()
+
 # C++ components: each folder src/<component>/ brings its own targets in component.cmake.
 # CONFIGURE_DEPENDS re-runs CMake when a component appears or goes.
 file(GLOB CN_COMPONENTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*/component.cmake)
@@ -56,3 +74,12 @@ list(SORT CN_COMPONENTS)
 foreach(component_file IN LISTS CN_COMPONENTS)
   include(${component_file})
 endforeach()
+
+# Install space: the Python nodes and tools (all of scripts/, Python 3), what they and the
+# launch files load (launch/, config/, maps/ with the world files, models/ with the shipped
+# policy) and the public headers. msg/srv/action and the generated code are installed by
+# generate_messages(), the Python package by catkin_python_setup(), package.xml by catkin.
+file(GLOB CN_SCRIPTS LIST_DIRECTORIES false CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scripts/*)
+catkin_install_python(PROGRAMS ${CN_SCRIPTS} DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY launch config maps models DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})

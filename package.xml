@@ -14,6 +14,7 @@
   <build_depend>message_generation</build_depend>
   <exec_depend>message_runtime</exec_depend>
 
+  <!-- ROS: the nodes (C++ and Python), their messages and TF. -->
   <depend>roscpp</depend>
   <depend>rospy</depend>
   <depend>std_msgs</depend>
@@ -33,6 +34,16 @@
   <depend>tf2_msgs</depend>
   <exec_depend>rosbag</exec_depend>
   <exec_depend>roslaunch</exec_depend>
+  <exec_depend>roslib</exec_depend>
+  <exec_depend>rospkg</exec_depend>
+  <exec_depend>rosbash</exec_depend>
+
+  <!-- C++ libraries of the components (src/*/component.cmake). -->
+  <build_depend>eigen</build_depend>
+  <depend>libpcl-all-dev</depend>
+  <build_depend>boost</build_depend>
+
+  <!-- Python, from Debian (rosdep keys; config/apt-packages.txt installs them). -->
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-opencv</exec_depend>
@@ -40,6 +51,21 @@
   <exec_depend>python3-shapely</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>python3-psutil</exec_depend>
+  <exec_depend>python3-distributed</exec_depend>
+
+  <!-- Python, pip only (no Debian 12 package; requirements.txt pins them and `make setup`
+       installs them into .venv, made with system site-packages):
+         py_trees (coordinator), rosbags (evaluation.rescore), torch and gymnasium (rl),
+         pytest-timeout (tests). rosdep cannot install these: run `pip install -r requirements.txt`. -->
 
   <test_depend>rostest</test_depend>
+  <test_depend>gtest</test_depend>
+  <test_depend>python3-pytest</test_depend>
+  <test_depend>python3-pil</test_depend>
+
+  <export>
+    <!-- The pip-only dependencies above, machine-readable for tools that read the export. -->
+    <pip_requirements>requirements.txt</pip_requirements>
+  </export>
 </package>

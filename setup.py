@@ -1,9 +1,10 @@
-"""catkin_python_setup() entry: the coverage_nav Python package lives in src/."""
-from setuptools import setup
+"""catkin_python_setup() entry: every Python package under src/ (coverage_nav and its
+sub-packages), found rather than listed, so a new sub-package is installed without an edit
+here. Non-Python folders of src/ (the C++ components) hold no __init__.py and are skipped."""
 from catkin_pkg.python_setup import generate_distutils_setup
+from setuptools import find_packages, setup
 
 setup(**generate_distutils_setup(
-    packages=["coverage_nav", "coverage_nav.planners", "coverage_nav.sim",
-              "coverage_nav.ros", "coverage_nav.evaluation"],
+    packages=find_packages(where="src"),
     package_dir={"": "src"},
 ))

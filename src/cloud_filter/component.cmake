@@ -23,4 +23,5 @@ add_executable(cloud_filter src/cloud_filter/cloud_filter_node.cpp)
 target_link_libraries(cloud_filter coverage_nav_cloud_filter ${catkin_LIBRARIES})
 add_dependencies(cloud_filter ${catkin_EXPORTED_TARGETS})
 
+cn_install_targets(cloud_filter coverage_nav_cloud_filter coverage_nav_scan coverage_nav_synthetic_lidar)
 cn_add_gtests(cloud_filter coverage_nav_cloud_filter coverage_nav_synthetic_lidar)

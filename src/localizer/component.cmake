@@ -29,4 +29,5 @@ if(DEFINED CATKIN_DEVEL_PREFIX)
   add_dependencies(localizer ${catkin_EXPORTED_TARGETS})
 endif()
 
+cn_install_targets(localizer localizer_bench)
 cn_add_gtests(localizer cn_localizer_testing)

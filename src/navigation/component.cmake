@@ -36,4 +36,5 @@ if(NOT CN_NAV_CORE_ONLY AND EXISTS ${CN_NAV_DIR}/ros/move_base_node.cpp)
   endif()
 endif()
 
+cn_install_targets(move_base navigation_bench)
 cn_add_gtests(navigation cn_navigation_core)

@@ -15,4 +15,5 @@ add_dependencies(safety_limiter ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXP
 add_executable(safety_limiter_bench src/safety_limiter/bench_safety_limiter.cpp)
 target_link_libraries(safety_limiter_bench coverage_nav_safety_limiter)
 
+cn_install_targets(safety_limiter safety_limiter_bench coverage_nav_safety_limiter)
 cn_add_gtests(safety_limiter coverage_nav_safety_limiter)

@@ -14,4 +14,5 @@ add_dependencies(virtual_boundary ${catkin_EXPORTED_TARGETS})
 add_executable(cloud_filter_bench src/cloud_filter/bench_cloud_filter.cpp)
 target_link_libraries(cloud_filter_bench coverage_nav_virtual_boundary coverage_nav_cloud_filter coverage_nav_synthetic_lidar)
 
+cn_install_targets(virtual_boundary cloud_filter_bench coverage_nav_virtual_boundary)
 cn_add_gtests(virtual_boundary coverage_nav_virtual_boundary)
