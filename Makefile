@@ -1,4 +1,4 @@
-# coverage_nav: `make setup` installs and builds, `make test` tests, `make run` runs a mission.
+# coverage_nav: `make setup` installs and builds, `make test` tests (all tiers), `make run` runs a mission.
 SHELL := /bin/bash
 .SHELLFLAGS := -eo pipefail -c
 # ROS 1 from Debian needs Debian's Python: /usr/bin first, whatever else is on PATH.
@@ -10,7 +10,10 @@ APT_PACKAGES := $(shell grep -v '^\s*\#' config/apt-packages.txt | grep -v '^\s*
 JOBS ?= 2
 PYTEST_ARGS ?=
 
-.PHONY: setup apt venv build test test-python test-cpp run demo bags clean
+.PHONY: setup apt venv build test test-python test-cpp test-fast test-ros test-mission run demo bags clean
+# The tiers run one after the other even under `make -j`: the ROS and mission tests time
+# nodes against wall clock and share the cores with nothing else of ours.
+.NOTPARALLEL:
 
 setup: apt venv build
 
@@ -42,8 +45,23 @@ build:
 
 test: setup test-cpp test-python
 
-test-python:
-	source env.sh && python -m pytest -q -p no:cacheprovider --timeout=600 test/ $(PYTEST_ARGS)
+# The Python tests by cost (pytest.ini): test/unit, test/ros, test/mission. `make test-fast`,
+# test-ros and test-mission expect a workspace that `make setup` built (they only bring the venv up to date).
+PYTEST := source env.sh && python -m pytest -q -p no:cacheprovider --timeout=600
+# The unit tier is pure Python with no tight wall-clock bound, so it runs on all the machine's
+# cores (pytest-xdist, whole modules per worker for their module fixtures).
+UNIT_WORKERS ?= $(JOBS)
+test-python: test-fast test-ros test-mission
+
+test-fast: venv
+	$(PYTEST) -n $(UNIT_WORKERS) --dist loadfile test/unit $(PYTEST_ARGS)
+
+# One test at a time: nodes, the simulator and their timing bounds.
+test-ros: venv
+	$(PYTEST) --durations=10 test/ros $(PYTEST_ARGS)
+
+test-mission: venv
+	$(PYTEST) --durations=10 test/mission $(PYTEST_ARGS)
 
 # gtest targets registered by the C++ components (none yet is fine).
 test-cpp:
