@@ -23,21 +23,43 @@ BEAMS = 512
 RANGE_MIN, RANGE_MAX = 0.3, 35.0
 
 
+MARCH = 96         # samples per step of the ray march (1.6 m at 0.05 m / 3)
+
+
 def raycast(occupied: np.ndarray, res: float, origin, pose, beams=BEAMS) -> np.ndarray:
-    """Ranges (m) of `beams` rays over 360 deg from pose; RANGE_MAX + 1 where nothing is hit."""
+    """Ranges (m) of `beams` rays over 360 deg from pose; RANGE_MAX + 1 where nothing is hit.
+
+    The rays march in steps of MARCH samples and a ray stops at its first hit: the same
+    samples and the same first hit as testing every sample of every ray at once, but most
+    rays end within a few metres, so a bag is written in a fraction of the time."""
     h, w = occupied.shape
     reach = min(RANGE_MAX, math.hypot(w, h) * res)
     r = np.arange(RANGE_MIN, reach, res / 3.0)
     a = pose[2] - math.pi + np.arange(beams) * (2 * math.pi / beams)
-    xs = pose[0] + np.outer(np.cos(a), r)
-    ys = pose[1] + np.outer(np.sin(a), r)
+    cos, sin = np.cos(a), np.sin(a)
+    ranges = np.full(beams, RANGE_MAX + 1.0)
+    live = np.arange(beams)
+    for first in range(0, len(r), MARCH):
+        step = r[first:first + MARCH]
+        hit = _hits(occupied, res, origin, pose[0] + np.outer(cos[live], step),
+                    pose[1] + np.outer(sin[live], step))
+        ended = hit.any(axis=1)
+        ranges[live[ended]] = step[np.argmax(hit[ended], axis=1)]
+        live = live[~ended]
+        if not len(live):
+            break
+    return ranges
+
+
+def _hits(occupied: np.ndarray, res: float, origin, xs: np.ndarray, ys: np.ndarray) -> np.ndarray:
+    """Whether each sample (x, y) lies in an occupied cell; False off the map."""
+    h, w = occupied.shape
     ix = np.floor((xs - origin[0]) / res).astype(int)
     iy = np.floor((ys - origin[1]) / res).astype(int)
     inside = (ix >= 0) & (iy >= 0) & (ix < w) & (iy < h)
     hit = np.zeros_like(inside)
     hit[inside] = occupied[iy[inside], ix[inside]]
-    first = np.argmax(hit, axis=1)
-    return np.where(hit.any(axis=1), r[first], RANGE_MAX + 1.0)
+    return hit
 
 
 class DriftingOdometry:
