@@ -19,10 +19,11 @@ from matplotlib.path import Path as MplPath  # noqa: E402
 from coverage_nav.coverage import CoverageFootprint, CoverageGrid  # noqa: E402
 from coverage_nav.evaluation.metrics import path_length, rotation  # noqa: E402
 from coverage_nav.geometry import rasterize_polygon  # noqa: E402
+from coverage_nav.paths import package_root  # noqa: E402
 from coverage_nav.planners import PlanningError, common  # noqa: E402
 from coverage_nav.planners.base import CoverageProblem  # noqa: E402
 
-ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
+ROOT = package_root()   # git asks here for the commit a report names
 
 
 def swept_coverage(grid, area, trajectory, coverage_radius: float) -> CoverageGrid:
