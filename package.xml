@@ -57,7 +57,7 @@
   <!-- Python, pip only (no Debian 12 package; requirements.txt pins them and `make setup`
        installs them into .venv, made with system site-packages):
          py_trees (coordinator), rosbags (evaluation.rescore), torch and gymnasium (rl),
-         pytest-timeout (tests). rosdep cannot install these: run `pip install -r requirements.txt`. -->
+         pytest-timeout and pytest-xdist (tests). rosdep cannot install these: run `pip install -r requirements.txt`. -->
 
   <test_depend>rostest</test_depend>
   <test_depend>gtest</test_depend>
