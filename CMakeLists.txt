@@ -80,6 +80,10 @@ endforeach()
 # policy) and the public headers. msg/srv/action and the generated code are installed by
 # generate_messages(), the Python package by catkin_python_setup(), package.xml by catkin.
 file(GLOB CN_SCRIPTS LIST_DIRECTORIES false CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scripts/*)
-catkin_install_python(PROGRAMS ${CN_SCRIPTS} DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+# install(PROGRAMS), not catkin_install_python: that one also writes devel-space relays with
+# a #!/usr/bin/python3 shebang, which roslaunch finds before scripts/ and which run without the
+# venv's packages (torch, py_trees: the coordinator and rl_controller died on import). The
+# scripts' own `#!/usr/bin/env python3` takes the python of the sourced environment.
+install(PROGRAMS ${CN_SCRIPTS} DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY launch config maps models DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
