@@ -62,9 +62,23 @@ def test_package_xml_names_the_debian_and_pip_dependencies():
 
 def test_install_rules_cover_the_nodes_and_what_they_load():
     cmake = read("CMakeLists.txt")
-    assert "catkin_install_python(PROGRAMS ${CN_SCRIPTS}" in cmake
+    # Plain install(PROGRAMS): catkin_install_python's devel relays (#!/usr/bin/python3) would
+    # shadow scripts/ for roslaunch and run the nodes without the venv (torch, py_trees).
+    assert "install(PROGRAMS ${CN_SCRIPTS} DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})" in cmake
+    assert "catkin_install_python(" not in cmake
+    devel = os.path.join(ROOT, ".catkin_ws", "devel", "lib", "coverage_nav")
+    relays = [f for f in os.listdir(devel) if _is_catkin_relay(os.path.join(devel, f))] if os.path.isdir(devel) else []
+    assert not relays, f"devel-space relays shadow scripts/: {relays}"
     assert "install(DIRECTORY launch config maps models DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})" in cmake
     components = [d for d in os.listdir(SRC) if os.path.isfile(os.path.join(SRC, d, "component.cmake"))]
     assert len(components) >= 5
     for component in components:
         assert "cn_install_targets(" in read("src", component, "component.cmake"), component
+
+
+def _is_catkin_relay(path: str) -> bool:
+    try:
+        with open(path, "rb") as fh:
+            return b"generated from catkin/cmake/template/script.py.in" in fh.read(400)
+    except OSError:
+        return False
