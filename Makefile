@@ -51,7 +51,11 @@ PYTEST := source env.sh && python -m pytest -q -p no:cacheprovider --timeout=600
 # The unit tier is pure Python with no tight wall-clock bound, so it runs on all the machine's
 # cores (pytest-xdist, whole modules per worker for their module fixtures).
 UNIT_WORKERS ?= $(JOBS)
-test-python: test-fast test-ros test-mission
+# Every tier runs even when an earlier one failed (a unit failure must not hide the ROS and
+# mission results of a 20-minute run); the target fails if any tier did.
+test-python:
+	@status=0; for tier in test-fast test-ros test-mission; do \
+	  $(MAKE) --no-print-directory $$tier || status=1; done; exit $$status
 
 test-fast: venv
 	$(PYTEST) -n $(UNIT_WORKERS) --dist loadfile test/unit $(PYTEST_ARGS)
