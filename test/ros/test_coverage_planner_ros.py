@@ -87,25 +87,29 @@ def test_live_service_plans_over_the_served_map(ros, tmp_path):
 
 
 def test_a_re_plan_request_carries_the_map_cut_round_its_polygon():
+    """The policy cuts the part (test_replan_policy); the adapter's message carries that cut."""
     import numpy as np
     from types import SimpleNamespace
+    from coverage_nav.coordinator.stages.plan_requests import ReplanPolicy
     from coverage_nav.gridmap import GridMap
     from coverage_nav.ros.mission_io import RosPlanner
     g = GridMap(np.zeros((600, 600), np.int8), 0.05, (-10.0, -10.0, 0.0), "map")
     target = np.zeros((600, 600), bool)
     target[320:340, 330:360] = True                      # ~(6.5-8, 6-7) m
-    mission = SimpleNamespace(goal=SimpleNamespace(area=np.array([[0, 0], [10, 0], [10, 10], [0, 10]], float),
-                                                   algorithm="boustrophedon"),
+    area = np.array([[0, 0], [10, 0], [10, 10], [0, 10]], float)
+    mission = SimpleNamespace(goal=SimpleNamespace(area=area, algorithm="boustrophedon"),
                               config=SimpleNamespace(robot_radius=0.53, coverage_radius=0.58))
     import rospy
     rospy.rostime.set_rostime_initialized(True)      # Time.now() without a node: wall time
     planner = RosPlanner.__new__(RosPlanner)
     planner.mission = mission
-    req = planner._request(g, target, (1.0, 1.0, 0.0))
+    req = planner._request_msg(ReplanPolicy().request(g, target, area, 0.53, (1.0, 1.0, 0.0)))
     info = req.map.info
     assert info.width < 150 and info.height < 150                     # not 600 x 600
     assert (req.target.info.width, req.target.info.height) == (info.width, info.height)
     assert int(np.sum(np.asarray(req.target.data) == 100)) == int(target.sum())
+    assert (req.start.x, req.start.y, req.algorithm) == (1.0, 1.0, "boustrophedon")
+    assert (req.robot_radius, req.coverage_radius) == (0.53, 0.58)
     # The request's polygon lies inside its map.
     xs = [p.x for p in req.area.polygon.points]
     ys = [p.y for p in req.area.polygon.points]
