@@ -69,7 +69,12 @@ def run_mission(tmp_path, world: str, wall_s: float, subarea_size: float = 0.0, 
                                           "true_coverage_reachable_percent", "coverage_percent",
                                           "execution_time_min", "ratio_to_physical_limit", "collisions",
                                           "boundary_violation_max_m", "poses_reached", "poses_skipped",
-                                          "replans", "wall_time_total_s", "localization")}
+                                          "replans", "wall_time_total_s", "localization", "contacts_moving",
+                                          "contacts_total", "min_distance_to_people_m")}
+    sim_summary = os.path.join(out, "sim", "summary.json")
+    if os.path.isfile(sim_summary):                     # where and what a contact touched
+        with open(sim_summary) as f:
+            summary["collision_log"] = json.load(f).get("collision_log")
     assert report.get("true_coverage_percent") is not None, summary
     assert report.get("localization") == localization, summary
     assert report.get("navigation") == navigation, summary

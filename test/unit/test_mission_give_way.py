@@ -197,6 +197,21 @@ def test_on_the_line_the_robot_leaves_it_on_the_side_it_faces(yaw, up):
     assert (off if up else -off) >= 0.58 + 0.3 + 0.05
 
 
+def test_on_the_line_facing_off_it_the_robot_drives_off_at_once_without_turning_round():
+    # On the line of a person 6 m off, facing 126 deg (off the line, a little back towards
+    # the person): straight on is the way off. Rollouts cut before the person came near
+    # scored running ahead of it best, which needs a half turn first; the choice flipped as
+    # the robot turned, and it turned in place on the line for 2.5 s (dynamic_part).
+    yaw0 = math.radians(126.0)
+    gw, mission, world, clock = alone([person([-4.0, 2.0], [9.0, 2.0])], start=(2.0, 2.0, yaw0))
+    tick(gw, world, clock, 1.5)
+    assert gw.status == Status.RUNNING
+    assert world.pose[1] - 2.0 >= 0.4, world.pose                   # moving off from the start
+    assert abs(math.remainder(world.pose[2] - yaw0, 2 * math.pi)) < math.radians(60), world.pose
+    tick(gw, world, clock, 8.0)
+    assert world.collisions == 0 and world.min_clearance > 0.4
+
+
 def test_a_person_turning_round_does_not_send_the_robot_across_its_line():
     # 0.3 m below the line of a person just past it, who turns round after 1 s: the line's
     # normal flips with its walking direction, the robot's side must not (kept as a sign

@@ -45,6 +45,9 @@ from coverage_nav.coordinator.motion.escape import (ESCAPE_ANGLES, Limits, Obsta
 from coverage_nav.perception.prediction import first_contact, going_contact, lateral_offset, walk_direction
 
 
+MAX_ENCOUNTER_S = 12.0   # s, the longest escape rollout (a slow track takes long to pass)
+
+
 @dataclass
 class GiveWayConfig:
     """GiveWay's parameters (units in the comments); config/coordinator.yaml's give_way."""
@@ -276,7 +279,7 @@ class GiveWay(MissionBehaviour):
         # Straight across, or running ahead of the track while veering off: whichever
         # keeps the robot farthest from it (motion.escape).
         allowed = self._bounds(pose[:2], pose[2])
-        lim = Limits(v=p.give_way_speed, w=p.give_way_turn_speed, duration=p.give_way_horizon + 1.0)
+        lim = Limits(v=p.give_way_speed, w=p.give_way_turn_speed, duration=self._encounter_time(track, pose))
         line_p, side, goal = np.asarray(track.position, float), self.side, want - 0.5 * p.give_way_clearance
         heading, reverse = best_heading(pose, self.speed, self.side * n, track.position, track.velocity, lim,
                                         lambda xy, yaw: self._fits(xy, yaw, allowed),
@@ -287,6 +290,22 @@ class GiveWay(MissionBehaviour):
         if not self._room(pose, v, w):
             v, w = (0.0, w) if self._room(pose, 0.0, w) else (0.0, 0.0)
         self._cmd(v, w)
+
+    def _encounter_time(self, track, pose) -> float:
+        """s the escape's rollouts run: until the track has walked past the robot by its
+        contact distance, plus a second; at least the horizon + 1 s, at most
+        ``MAX_ENCOUNTER_S``. (Cut at horizon + 1 s, a person 5 m off never came near in
+        the rollout: running ahead of it, which needs a half turn first, scored best, the
+        choice flipped as the robot turned, and it turned in place on the line for 2.5 s
+        with the person walking at it: 0.28 m of body clearance left, dynamic_part.)"""
+        least = self.p.give_way_horizon + 1.0
+        v = np.asarray(track.velocity, float)
+        speed = float(np.hypot(*v))
+        if speed < 0.1:
+            return least
+        along = float((np.asarray(pose[:2], float) - np.asarray(track.position, float)) @ (v / speed))
+        passed = (max(along, 0.0) + self._distance(track)) / speed + 1.0
+        return float(np.clip(passed, least, MAX_ENCOUNTER_S))
 
     def _pick_side(self, pose, s: float, n, want: float, track) -> float:
         """The robot's side of the line, where it gets at least clear of the track's
