@@ -257,6 +257,21 @@ def test_a_track_that_never_passes_is_ignored_after_the_timeout():
     assert any("ignored" in text for _, text in mission.events)
 
 
+def test_an_ignored_track_that_walks_at_the_standing_robot_is_given_way_to_again():
+    # Ignored after the 30 s wait, the person of dynamic_part walked into a robot 0.44 m off
+    # its line. Ignoring spares the mission's progress, never the robot standing in the way.
+    walker = SimpleNamespace(id=7, position=np.array([3.5, 2.0]), velocity=np.array([-1.0, 0.0]), radius=0.3)
+    gw, mission, world, clock = alone([], start=(1.5, 2.0, 0.0), tracks=[walker])
+    statuses = tick(gw, world, clock, 32.0)
+    assert Status.FAILURE in statuses and 7 in gw.ignored          # timed out and ignored
+    before = np.array(world.pose[:2], float)
+    # Now it comes straight at the robot where it stands, 3 m off.
+    walker.position = np.array([world.pose[0] + 3.0, world.pose[1]])
+    statuses = tick(gw, world, clock, 1.0)
+    assert Status.RUNNING in statuses, mission.events[-3:]
+    assert np.hypot(*(np.array(world.pose[:2]) - before)) > 0.2    # it drives off the line again
+
+
 class SlowFuture(Future):
     """A planner answer that comes after ``polls`` looks (the planner working meanwhile)."""
 

@@ -71,7 +71,8 @@ class GiveWayConfig:
     give_way_field_period: float = 1.0   # s (sim), the costmap's obstacles are re-read this often while giving way
     give_way_max_preempts: int = 3       # times one pose may be pre-empted; then it is skipped
     give_way_timeout: float = 30.0       # s (sim), a track waited for longer is ignored as long again
-    #   (one that never passes, e.g. walking round the robot, must not stop the mission)
+    #   (one that never passes, e.g. walking round the robot, must not stop the mission), except
+    #   while it would walk into the robot standing still
     robot_circumradius: float = 0.58     # m, config/robot.yaml's footprint, circumscribed
     robot_half_length: float = 0.40      # m, footprint half size along x (config/robot.yaml)
     robot_half_width: float = 0.42       # m, ... along y
@@ -152,11 +153,19 @@ class GiveWay(MissionBehaviour):
         going = speed * np.array([math.cos(pose[2]), math.sin(pose[2])])
         t_go = self._going_for(pose, speed)
         out = []
-        for tr in self._tracks():
+        now = self.mission.now()
+        for tr in self._tracks(with_ignored=True):
             rel = np.asarray(tr.position, float) - xy
             v = np.asarray(tr.velocity, float)
             d, h = self._distance(tr), self.p.give_way_horizon
             t_still = first_contact(rel, v, d, h)
+            if self.ignored.get(tr.id, -math.inf) >= now:
+                # Ignoring is for the mission's progress (near, going on), never for a track
+                # that walks into the robot standing still: ignored after a 30 s wait, the
+                # person of dynamic_part walked into a robot 0.44 m off its line.
+                if t_still is not None:
+                    out.append(Threat(tr, t_still, None, False, h))
+                continue
             # Going on matters only towards a track that comes nearer: one walking away
             # is, to the robot behind it, an obstacle ahead, which move_base keeps off.
             t_going = going_contact(rel, v, going, t_go, d, h) if float(rel @ v) < 0.0 else None
@@ -166,11 +175,11 @@ class GiveWay(MissionBehaviour):
                 out.append(Threat(tr, t_still, t_going, near, h))
         return sorted(out, key=lambda th: th.t)
 
-    def _tracks(self) -> list:
+    def _tracks(self, with_ignored: bool = False) -> list:
         get = getattr(self.world, "moving_obstacles", None)
         tracks = (get() or []) if get is not None else []
         now = self.mission.now()
-        return [t for t in tracks if self.ignored.get(t.id, -math.inf) < now]
+        return [t for t in tracks if with_ignored or self.ignored.get(t.id, -math.inf) < now]
 
     # the tick ------------------------------------------------------------------------
     def update(self) -> Status:
