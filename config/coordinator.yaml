@@ -99,7 +99,7 @@ give_way:                    # coordinator.give_way.GiveWayConfig; the robot's f
   give_way_obstacle_clearance: 0.45  # the centre keeps this far from obstacles
   give_way_field_period: 1.0   # s, the costmap's obstacles are re-read this often
   give_way_max_preempts: 3   # pre-emptions of one pose; then it is skipped once the track passed
-  give_way_timeout: 30.0     # s, a track waited for longer is ignored as long, but not one heading at it
+  give_way_timeout: 30.0     # s, a track waited for longer is ignored as long (unless coming at it)
 
 moving_obstacles:            # ros.moving_obstacles' feed and perception.tracks.TrackerConfig
   topic: /points_2d          # flat obstacle points in base_link (cloud_filter)
