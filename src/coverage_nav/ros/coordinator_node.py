@@ -27,6 +27,7 @@ from coverage_nav.coordinator.config import MissionConfig, give_way_config
 from coverage_nav.coordinator.localization import LocalizationWatch, LocalizationWatchConfig
 from coverage_nav.coordinator.mission import MissionGoal, MissionState
 from coverage_nav.coordinator.stages.area_check import MissionError, check_goal
+from coverage_nav.coordinator.tick_timing import TickTiming
 from coverage_nav.evaluation.mission_report import (boundary_violation, people_and_safety, physical_limit_min,
                                                     swept_coverage, write_report)
 from coverage_nav.msg import CoverageMissionAction, CoverageMissionFeedback, CoverageMissionResult
@@ -44,6 +45,7 @@ class Coordinator:
         self.robot = robot_from_params()
         self.config = MissionConfig.from_dict(rospy.get_param("~mission", {}), self.robot)
         self.tick_rate = float(rospy.get_param("~tick_rate", 10.0))
+        self.timing = TickTiming(1.0 / self.tick_rate)   # the running mission's tick intervals
         self.report_root = rospy.get_param("~report_root", "results")
         self.report_dir = rospy.get_param("~report_dir", "")
         self.record = bool(rospy.get_param("~record", True))
@@ -129,6 +131,7 @@ class Coordinator:
         rospy.loginfo("coordinator: mission %s / %s\n%s", mgoal.algorithm, mgoal.navigation,
                       py_trees.display.ascii_tree(root))
         rate = rospy.Rate(self.tick_rate)
+        self.timing = TickTiming(1.0 / self.tick_rate)
         plans_seen = 0
         while not rospy.is_shutdown():
             if self.server.is_preempt_requested():
@@ -140,6 +143,10 @@ class Coordinator:
             if lost and mission.abort_reason is None:
                 rospy.logerr("coordinator: %s: stopping the mission", lost)
                 mission.abort(lost)
+            late = self.timing.tick(rospy.get_time())
+            if late is not None:
+                rospy.logwarn_throttle(5.0, "coordinator: a tick %.2f s after the last (sim; nominal %.2f s): "
+                                       "the machine is too slow for this real-time factor", late, 1.0 / self.tick_rate)
             root.tick_once()
             if len(mission.plans) > plans_seen:
                 plans_seen = len(mission.plans)
@@ -225,6 +232,7 @@ class Coordinator:
             "poses_skipped_give_way": m.poses_skipped_give_way,
             "replans": m.replans, "arcs_driven": m.arcs_driven, "arcs_planned": m.arcs_planned,
             **people_and_safety(self.world.people, self.world.safety.counts, self.safety_start),
+            **self.timing.figures(),
             "events": m.events,
             "plans": [{k: v for k, v in p.items() if k != "poses"} | {"n_poses": len(p["poses"])} for p in m.plans],
         })
