@@ -32,7 +32,9 @@ class CoverageProblem:
         robot_radius: m, radius used to keep poses collision-free (configuration space).
         coverage_radius: m, r_c of the coverage disc (docs/architecture.md §7).
         footprint: optional polygon (base_link) for footprint-mode coverage.
-        params: algorithm-specific parameters (documented in each module).
+        params: algorithm-specific parameters (documented in each module), and the
+            limits every planner obeys, ``memory_budget_mb`` and ``work_budget``
+            (planners/sizing.py: a request that exceeds them is refused before it runs).
         seed: for any randomness.
     """
 

@@ -58,6 +58,7 @@ from skimage.graph import MCP_Geometric
 from coverage_nav.coverage import CoverageFootprint, stamp
 from coverage_nav.gridmap import GridMap
 from coverage_nav.geometry import PolygonError, rasterize_polygon, validate_polygon
+from coverage_nav.planners import sizing
 from coverage_nav.planners.base import CoverageProblem, PlanningError
 
 # --- parameter defaults (problem.params keys) --------------------------------------
@@ -214,10 +215,7 @@ def coverable_from(reachable: np.ndarray, target: np.ndarray, rc_px: float) -> n
 def prepare(problem: CoverageProblem) -> PreparedArea:
     """Validate a problem and build its masks; raises PlanningError with a clear message."""
     grid = problem.grid
-    for name in ("robot_radius", "coverage_radius"):
-        value = getattr(problem, name)
-        if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
-            raise PlanningError(f"{name} must be a positive number of metres, got {value!r}")
+    sizing.check_problem(problem)   # before any mask: a too-big request is refused, not run
     region = _area_region(problem)
     free = grid.free_mask()
     target = region & free
@@ -416,9 +414,13 @@ class WorkingGrid:
 
     def __init__(self, prep: PreparedArea, cell_px: int | None = None):
         self.prep = prep
-        self.cell_px = int(cell_px or max(1, math.floor(math.sqrt(2.0) * (prep.rc_px - 1.0))))
+        self.cell_px = int(cell_px or self.default_cell_px(prep))
         self.cells, self.poses = self._place()
         self._dist = None
+
+    @staticmethod
+    def default_cell_px(prep: PreparedArea) -> int:
+        return max(1, math.floor(math.sqrt(2.0) * (prep.rc_px - 1.0)))
 
     @property
     def dist(self) -> np.ndarray:
@@ -429,10 +431,7 @@ class WorkingGrid:
 
     def _place(self):
         s, h, w = self.cell_px, *self.prep.target.shape
-        ny, nx = -(-h // s), -(-w // s)
-        pad = np.zeros((ny * s, nx * s), bool)
-        pad[:h, :w] = self.prep.coverable
-        has = pad.reshape(ny, s, nx, s).any(axis=(1, 3))
+        pad, has = used_blocks(self.prep.coverable, s)
         # nearest reachable pixel to every pixel, once for the whole map
         dmap, idx = ndimage.distance_transform_edt(~self.prep.reachable, return_indices=True)
         cells, poses = [], []
@@ -453,6 +452,15 @@ class WorkingGrid:
         return int(idx[0][r, c]), int(idx[1][r, c])
 
 
+def used_blocks(mask: np.ndarray, s: int) -> tuple:
+    """(``mask`` zero-padded to whole s x s blocks, bool grid of the blocks holding a cell)."""
+    h, w = mask.shape
+    ny, nx = -(-h // s), -(-w // s)
+    pad = np.zeros((ny * s, nx * s), bool)
+    pad[:h, :w] = mask
+    return pad, pad.reshape(ny, s, nx, s).any(axis=(1, 3))
+
+
 def pairwise_geodesic(prep: PreparedArea, pts, neighbour_px: float) -> np.ndarray:
     """(N, N) geodesic distances (pixels) between reachable points: a graph whose edges
     join points closer than ``neighbour_px`` that see each other, shortest paths by
@@ -461,6 +469,7 @@ def pairwise_geodesic(prep: PreparedArea, pts, neighbour_px: float) -> np.ndarra
     n = len(pts)
     if n == 0:
         return np.zeros((0, 0))
+    sizing.check_matrix(prep.problem, n, "poses")
     d = np.hypot(*(pts[:, None, :] - pts[None, :, :]).transpose(2, 0, 1))
     ii, jj = np.nonzero(np.triu(d <= neighbour_px, 1))
     ok = [k for k in range(len(ii)) if segment_free(prep, pts[ii[k]], pts[jj[k]])]

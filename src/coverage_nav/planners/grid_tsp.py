@@ -25,7 +25,7 @@ import time
 
 import numpy as np
 
-from coverage_nav.planners import common, finish, tsp
+from coverage_nav.planners import common, finish, sizing, tsp
 from coverage_nav.planners.base import CoveragePlan, CoverageProblem
 
 NAME = "grid_tsp"
@@ -35,7 +35,12 @@ WALL_SPACING = 0.5      # × r_c, pose spacing of the wall passes
 def grid_poses(prep: common.PreparedArea) -> tuple:
     """Cell poses plus wall-pass poses (duplicates removed), and the cell side in px."""
     size = prep.param("cell_size", None)
-    grid = common.WorkingGrid(prep, None if size is None else max(1, int(size / prep.resolution)))
+    cell_px = (common.WorkingGrid.default_cell_px(prep) if size is None
+               else max(1, int(size / prep.resolution)))
+    # size the tour's distance matrix (one node per used cell) before placing the cells
+    _, used = common.used_blocks(prep.coverable, cell_px)
+    sizing.check_matrix(prep.problem, int(used.sum()) + 1, "grid cells")
+    grid = common.WorkingGrid(prep, cell_px)
     walls = finish.boundary_poses(prep, prep.param("wall_spacing", WALL_SPACING) * prep.rc_px)
     pts = np.vstack([grid.poses] + walls)
     return np.unique(pts, axis=0), grid.cell_px
