@@ -18,6 +18,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -112,6 +113,12 @@ class CloudFilter {
   /// "too close" (markTooClose): read as empty (+inf), the costmap cleared the ray
   /// through them, and move_base drove the robot's corner into obstacle's box.
   const Cloud& nearBand() const { return near_band_; }
+  /// Why `sensor_cloud`, the last call's input, blinds the sensor: "" when a return of it
+  /// passed the validity stages (finite, in the range band, not isolated). A cloud with no
+  /// such return (empty, all NaN or zero, all too near: a covered lidar) says nothing of
+  /// the scene, yet binned it is a /scan of +inf in every bin, and with inf_is_valid the
+  /// costmap clears every ray through real obstacles. Nothing must be published for it.
+  std::string blindness(const Cloud& sensor_cloud) const;
 
  private:
   void transformAndCrop(const Cloud& in, const Eigen::Isometry3f& sensor_to_target, const std::vector<uint8_t>& mask,

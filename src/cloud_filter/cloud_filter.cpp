@@ -1,6 +1,8 @@
 #include "coverage_nav/cloud_filter.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace coverage_nav {
 
@@ -93,6 +95,14 @@ void voxelNearest(const Cloud& in, float size, bool flat, VoxelHash& hash, Cloud
   out.width = static_cast<uint32_t>(out.size());
   out.height = 1;
   out.is_dense = true;
+}
+
+// Points with a finite, non-zero position: returns at any range (zero is ouster's "none").
+std::size_t countReturns(const Cloud& cloud) {
+  std::size_t n = 0;
+  for (const auto& q : cloud.points)
+    n += std::isfinite(q.x) && std::isfinite(q.y) && std::isfinite(q.z) && (q.x != 0.f || q.y != 0.f || q.z != 0.f);
+  return n;
 }
 
 }  // namespace
@@ -226,6 +236,25 @@ void CloudFilter::filter(const Cloud& sensor_cloud, const Eigen::Isometry3f& sen
     stages->cropped = cropped_;
     stages->obstacles = band;
   }
+}
+
+std::string CloudFilter::blindness(const Cloud& sensor_cloud) const {
+  if (counts_.valid > 0) return "";
+  char why[160];
+  // Only a blind cloud pays for these counts: they name what is wrong in the log.
+  const std::size_t returns = countReturns(sensor_cloud);
+  const std::vector<uint8_t> in_band = validMask(sensor_cloud, params_.min_range, params_.max_range);
+  const std::size_t n_band = std::count(in_band.begin(), in_band.end(), uint8_t(1));
+  if (sensor_cloud.empty())
+    std::snprintf(why, sizeof(why), "empty cloud (%u x %u points)", sensor_cloud.width, sensor_cloud.height);
+  else if (returns == 0)
+    std::snprintf(why, sizeof(why), "no finite return in %zu points (all NaN, infinite or zero)", sensor_cloud.size());
+  else if (n_band == 0)
+    std::snprintf(why, sizeof(why), "none of %zu finite returns within the range band [%.2f, %.2f] m", returns,
+                  params_.min_range, params_.max_range);
+  else
+    std::snprintf(why, sizeof(why), "all %zu returns in the range band are isolated (outlier removal)", n_band);
+  return why;
 }
 
 }  // namespace coverage_nav

@@ -1,7 +1,8 @@
 // cloud_filter node: /ouster/points -> /scan, /points_2d, /points_obstacles (in base_link).
 // A thin adapter: it reads parameters, looks up TF and converts messages; the filtering is
-// coverage_nav::CloudFilter. Bad input (NaN, empty, missing fields, unknown frame, old
-// clouds) is dropped with a throttled warning; the node never stops on it.
+// coverage_nav::CloudFilter. Bad input (missing fields, unknown frame, old clouds) is
+// dropped with a throttled warning; a cloud without a valid return (empty, all NaN: a
+// blind sensor) gives no output and an error each second. The node never stops on it.
 //
 // `cloud_filter --print-defaults` prints the compiled-in defaults as YAML (the test compares
 // them with config/cloud_filter.yaml, so the two cannot drift apart). The body box's x/y, the
@@ -28,6 +29,9 @@ namespace coverage_nav {
 namespace {
 
 constexpr double kWarnPeriod = 5.0;  // s, between repeated warnings of one kind
+// A blind sensor is an error state the robot stops on (no output: the scan goes stale), not
+// a bad message among good ones: it is logged every second while it lasts.
+constexpr double kBlindPeriod = 1.0;  // s
 
 struct NodeParams {
   std::string target_frame = "base_link";  // frame of every output
@@ -167,6 +171,14 @@ class CloudFilterNode {
     if (!sensorPose(msg->header, pose)) return;
     FilterStages* stages = np_.debug ? &stages_ : nullptr;
     filter_->filter(cloud_, pose, obstacles_, flat_, stages);
+    const std::string blind = filter_->blindness(cloud_);
+    if (!blind.empty()) {
+      // Published, such a cloud is a scan of +inf that clears every costmap ray; silent,
+      // the costmap and the safety limiter see the scan go stale and stop the robot.
+      ROS_ERROR_THROTTLE(kBlindPeriod, "cloud_filter: blind sensor on %s: %s; nothing published",
+                         sub_.getTopic().c_str(), blind.c_str());
+      return;
+    }
     publish(msg->header, stages);
   }
 

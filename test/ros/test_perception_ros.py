@@ -283,6 +283,51 @@ def test_cloud_filter_survives_bad_input(ros):
         pub.unregister()
 
 
+def test_cloud_filter_publishes_nothing_for_a_blind_cloud(ros):
+    """All-NaN, all-too-near and empty clouds (0x0, 1x0, 0xW points): binned, each was a /scan
+    of +inf that cleared every costmap ray. Nothing comes out for them (the scan goes
+    stale and the robot stops), and the error names the topic and the cause, once a second."""
+    set_static_tf(make_transform(rospy.Time(0), "base_link", "os_sensor", 0.0, 0.0, 0.0, MOUNT_Z))
+    outputs = {t: Inbox(t, c) for t, c in (("/scan", LaserScan), ("/scan_cells", LaserScan),
+                                           ("/points_2d", PointCloud2), ("/points_obstacles", PointCloud2))}
+    pub = rospy.Publisher("/ouster/points", PointCloud2, queue_size=10)
+    proc = launch_perception(ros, "perception_blind", virtual_boundary="false")
+    try:
+        records, _ = sim_clouds()[0]
+        assert records.ndim == 2, "an organized cloud"
+        good = lambda: array_to_pointcloud2(records, rospy.Time.now(), "os_sensor")  # noqa: E731
+        assert publish_until(pub, good(), outputs["/scan"]), ros.log(proc.cn_name)
+        nan, near = records.copy(), records.copy()
+        for f in ("x", "y", "z"):
+            nan[f] = np.nan
+        near["x"], near["y"], near["z"], near["range"] = 0.05, 0.0, 0.0, 50   # a covered lidar (range in mm)
+        n = records.size
+        # (cloud, cause logged); each kind five times in 0.5 s, the kinds 1.2 s apart: the
+        # error is throttled to one a second, so each kind is logged exactly once.
+        kinds = [(nan, f"no finite return in {n} points"), (near, f"none of {n} finite returns within"),
+                 (records[:0, :0], "empty cloud (0 x 0 points)"), (records[:1, :0], "empty cloud (0 x 1 points)"),
+                 (records[:0], f"empty cloud ({records.shape[1]} x 0 points)")]
+        stamps = []
+        for rec, _ in kinds:
+            for _ in range(5):
+                msg = array_to_pointcloud2(rec, rospy.Time.now(), "os_sensor")
+                stamps.append(msg.header.stamp)
+                pub.publish(msg)
+                time.sleep(0.1)
+            time.sleep(0.7)
+        assert proc.poll() is None, ros.log(proc.cn_name)
+        for topic, box in outputs.items():
+            assert not [t for t in stamps if box.get(t) is not None], f"{topic} answered a blind cloud"
+        log = ros.log(proc.cn_name)
+        for _, cause in kinds:
+            assert log.count(f"blind sensor on /ouster/points: {cause}") == 1, (cause, log)
+        assert publish_until(pub, good(), outputs["/scan"]), ros.log(proc.cn_name)   # sees again
+    finally:
+        for box in outputs.values():
+            box.close()
+        pub.unregister()
+
+
 def spawn_boundary(ros, name):
     # Line-buffered stdout: the test reads the node's ROS_INFO lines while it runs.
     return ros.spawn(["rosrun", "coverage_nav", "virtual_boundary", "__name:=virtual_boundary"], name,
