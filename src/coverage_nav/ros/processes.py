@@ -2,6 +2,8 @@
 
 Every process started here is killed (process group) when its owner closes, so a failing
 test leaves nothing running. ROS_HOME points into a temporary folder (no log pile-up).
+The roscore and its nodes run on loopback (ROS_IP = ROS_HOSTNAME = 127.0.0.1, see
+``network_env``): a simulation or a test is not reachable from the network.
 """
 from __future__ import annotations
 
@@ -17,6 +19,8 @@ import psutil
 from coverage_nav.paths import package_root
 
 ROOT = package_root()   # nodes run from here (scripts/..., .venv): the package's folder
+LOOPBACK = "127.0.0.1"
+HOST_VARS = ("ROS_IP", "ROS_HOSTNAME")
 
 
 def _node_path() -> str:
@@ -33,32 +37,73 @@ def free_port() -> int:
         return s.getsockname()[1]
 
 
-def _master_up(port: int) -> bool:
-    with socket.socket() as s:
-        s.settimeout(0.2)
-        return s.connect_ex(("127.0.0.1", port)) == 0
+def network_env(environ, keep_user_choice: bool = False) -> dict:
+    """ROS_IP and ROS_HOSTNAME for a roscore and nodes of our own: both 127.0.0.1, unless
+    ``keep_user_choice`` and ``environ`` sets either (then what it sets, as it sets it: a
+    tool's user may want the simulation seen from another machine; tests never keep it).
+
+    Both, because the two client libraries read them differently: rospy, rosmaster and
+    roslaunch bind 127.0.0.1 when the first set of ROS_HOSTNAME, ROS_IP is 127.* or
+    localhost, else 0.0.0.0 (rosgraph.network.get_bind_address); roscpp's TCPROS server
+    listens on loopback only when ROS_IP is 127.* or either is "localhost" (ros::Transport),
+    so ROS_HOSTNAME=127.0.0.1 alone would leave the C++ nodes on 0.0.0.0."""
+    if keep_user_choice and any(environ.get(v) for v in HOST_VARS):
+        return {v: environ[v] for v in HOST_VARS if environ.get(v)}
+    return {v: LOOPBACK for v in HOST_VARS}
+
+
+def is_loopback_host(host: str | None) -> bool:
+    return bool(host) and (host == "localhost" or host.startswith("127.") or host == "::1")
+
+
+def default_to_loopback(environ) -> None:
+    """A client of a master on this machine's loopback (ROS_MASTER_URI 127.*, localhost or
+    unset) that the user gave no ROS_IP / ROS_HOSTNAME listens on loopback too; a client of
+    a remote master (a robot) keeps rospy's default, which the robot can reach."""
+    from urllib.parse import urlparse
+    if any(environ.get(v) for v in HOST_VARS):
+        return
+    if is_loopback_host(urlparse(environ.get("ROS_MASTER_URI", "http://localhost:11311")).hostname):
+        environ.update(network_env({}))
+
+
+def _master_up(host: str, port: int) -> bool:
+    try:
+        socket.create_connection((host, port), timeout=0.2).close()
+        return True
+    except OSError:
+        return False
 
 
 class RosProcesses:
-    """A roscore on a free port and the processes started against it."""
+    """A roscore on a free port and the processes started against it, on loopback
+    (``keep_user_network``: the ROS_IP / ROS_HOSTNAME the user set, if any; see network_env)."""
 
-    def __init__(self, home: str | None = None):
+    def __init__(self, home: str | None = None, keep_user_network: bool = False):
         self.home = home or tempfile.mkdtemp(prefix="cn_roshome_")
         self.port = free_port()
-        self.env = dict(os.environ)
-        self.env.update(ROS_MASTER_URI=f"http://127.0.0.1:{self.port}", ROS_HOME=self.home,
-                        ROS_IP="127.0.0.1", PYTHONUNBUFFERED="1",
-                        PATH=_node_path())
-        self.env.pop("ROS_HOSTNAME", None)
+        net = network_env(os.environ, keep_user_network)
+        host = net.get("ROS_HOSTNAME") or net["ROS_IP"]
+        self.env = {k: v for k, v in os.environ.items() if k not in HOST_VARS}
+        self.env.update(net, ROS_MASTER_URI=f"http://{host}:{self.port}", ROS_HOME=self.home,
+                        PYTHONUNBUFFERED="1", PATH=_node_path())
         self.procs = []
         self.core = self.spawn(["roscore", "-p", str(self.port)], "roscore")
         deadline = time.time() + 30
-        while not _master_up(self.port):
+        while not _master_up(host, self.port):
             if time.time() > deadline or self.core.poll() is not None:
                 self.close()
                 raise RuntimeError("roscore did not start: " + self.log("roscore"))
             time.sleep(0.1)
         time.sleep(0.5)
+
+    def export_to(self, environ) -> None:
+        """Makes ``environ`` (os.environ of a tool that is itself a node of this master) the
+        master's and the network's of the nodes, before rospy.init_node."""
+        for var in HOST_VARS:
+            environ.pop(var, None)
+        environ.update({k: self.env[k] for k in ("ROS_MASTER_URI", "ROS_HOME", *HOST_VARS)
+                        if k in self.env})
 
     def spawn(self, cmd, name: str, extra_env: dict | None = None):
         env = dict(self.env, **(extra_env or {}))
