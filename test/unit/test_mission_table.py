@@ -1,4 +1,5 @@
-"""scripts/mission_table's child handling, with a stand-in for run_sim_mission: Ctrl-C is
+"""The mission tools' child handling (coverage_nav.evaluation.missions, used by
+scripts/mission_table and scripts/evaluate), with a stand-in for run_sim_mission: Ctrl-C is
 passed on as SIGINT and waited for (the child writes its report), not a SIGKILL."""
 import importlib.machinery
 import importlib.util
@@ -9,6 +10,8 @@ import threading
 import time
 
 import pytest
+
+from coverage_nav.evaluation.missions import run_child
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 
@@ -32,7 +35,6 @@ def load_mission_table():
 
 
 def test_ctrl_c_is_passed_on_to_the_mission_which_still_writes_its_report(tmp_path):
-    mt = load_mission_table()
     report = tmp_path / "report.json"
     main_thread = threading.main_thread().ident
     # Python's own handler, also where this runs with SIGINT ignored (a background job).
@@ -42,7 +44,7 @@ def test_ctrl_c_is_passed_on_to_the_mission_which_still_writes_its_report(tmp_pa
     t0 = time.time()
     try:
         with open(tmp_path / "runs.log", "w") as log, pytest.raises(KeyboardInterrupt):
-            mt.run_child([sys.executable, "-c", CHILD, str(report)], log, timeout=30)
+            run_child([sys.executable, "-c", CHILD, str(report)], log, timeout=30)
     finally:
         signal.signal(signal.SIGINT, previous)
     assert report.read_text() == "report"
@@ -50,10 +52,9 @@ def test_ctrl_c_is_passed_on_to_the_mission_which_still_writes_its_report(tmp_pa
 
 
 def test_a_mission_past_its_timeout_is_stopped_with_sigint_too(tmp_path):
-    mt = load_mission_table()
     report = tmp_path / "report.json"
     with open(tmp_path / "runs.log", "w") as log:
-        mt.run_child([sys.executable, "-c", CHILD, str(report)], log, timeout=1.0)
+        run_child([sys.executable, "-c", CHILD, str(report)], log, timeout=1.0)
     assert report.read_text() == "report"
 
 
