@@ -12,6 +12,7 @@ add_library(cn_localizer_core STATIC
   ${CN_LOC_DIR}/map/likelihood_field.cpp
   ${CN_LOC_DIR}/sensors/odom_motion_model.cpp
   ${CN_LOC_DIR}/sensors/laser_model.cpp
+  ${CN_LOC_DIR}/initial_pose.cpp
   ${CN_LOC_DIR}/localizer.cpp)
 target_include_directories(cn_localizer_core PUBLIC ${CN_LOC_DIR}/../../include ${EIGEN3_INCLUDE_DIR})
 

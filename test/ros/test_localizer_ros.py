@@ -155,3 +155,96 @@ def test_refuses_bad_initial_poses_without_a_map(ros):
     assert not poses  # no map yet: nothing is published
     sub.unregister()
     pub.unregister()
+
+
+def _initial_pose(x, y, yaw, cov):
+    """/initialpose at (x, y, yaw) with the 36 covariance numbers `cov` (dict index: value)."""
+    from geometry_msgs.msg import PoseWithCovarianceStamped
+    msg = PoseWithCovarianceStamped()
+    msg.header.frame_id = "map"
+    msg.pose.pose.position.x, msg.pose.pose.position.y = x, y
+    msg.pose.pose.orientation.z, msg.pose.pose.orientation.w = math.sin(yaw / 2), math.cos(yaw / 2)
+    covariance = [0.0] * 36
+    for i, v in cov.items():
+        covariance[i] = v
+    msg.pose.covariance = covariance
+    return msg
+
+
+def _empty_scan():
+    """A scan without a return in base_link: the belief moves by odometry only."""
+    import rospy
+    from sensor_msgs.msg import LaserScan
+    scan = LaserScan()
+    scan.header.stamp, scan.header.frame_id = rospy.Time.now(), "base_link"
+    scan.angle_min, scan.angle_increment = -math.pi, 2 * math.pi / 360
+    scan.angle_max = scan.angle_min + 359 * scan.angle_increment
+    scan.range_min, scan.range_max = 0.3, 35.0
+    scan.ranges = [math.inf] * 360
+    return scan
+
+
+def test_refuses_bad_initial_poses_with_a_map_and_keeps_the_estimate(ros):
+    """A covariance of 1e300 sent /amcl_pose to -1.7e148 m. Refused (ROS_ERROR naming the field
+    and value): NaN, a negative variance, a non-unit or zero quaternion, a pose off the map; the
+    next scans bring no new estimate (an accepted pose forces one). A huge variance is clamped to
+    25 m² (InitialPoseLimits) and the estimate stays finite, within a standard deviation (5 m)."""
+    import rospy
+    import tf2_ros
+    from geometry_msgs.msg import PoseWithCovarianceStamped
+    from sensor_msgs.msg import LaserScan
+    from coverage_nav.ros.conversions import make_transform
+    tf2_ros.StaticTransformBroadcaster().sendTransform(
+        make_transform(rospy.Time(0), "odom", "base_link", 0.0, 0.0, 0.0, 0.0))
+    poses = []
+    sub = rospy.Subscriber("/amcl_pose", PoseWithCovarianceStamped, poses.append)
+    scans = rospy.Publisher("/scan", LaserScan, queue_size=5)
+    initial = rospy.Publisher("/initialpose", PoseWithCovarianceStamped, queue_size=5)
+    name = "loc_badpose"
+    loc = ros.spawn(["roslaunch", "launch/localization.launch", f"map:={ROOT}/maps/simple.yaml", "scan:=scan",
+                     "initial_pose_x:=1.0", "initial_pose_y:=1.0"], name,
+                    extra_env={"ROSCONSOLE_STDOUT_LINE_BUFFERED": "1"})   # the test reads its ROS_INFO lines
+
+    def scans_give_estimates():
+        before = len(poses)
+        for _ in range(5):
+            scans.publish(_empty_scan())
+            time.sleep(0.1)
+        time.sleep(0.5)
+        return len(poses) - before
+
+    try:
+        assert wait_for(lambda: "free cells" in ros.log(name), 30), ros.log(name)
+        assert wait_for(lambda: initial.get_num_connections() > 0 and scans.get_num_connections() > 0, 30)
+        assert wait_for(lambda: scans_give_estimates() > 0 or bool(poses), 20), ros.log(name)
+        first = poses[-1].pose.pose.position
+        assert math.hypot(first.x - 1.0, first.y - 1.0) < 0.3
+        var = {0: 0.25, 7: 0.25, 35: 0.0685}
+        bad = [(_initial_pose(2.0, 2.0, 0.0, {**var, 7: -1.0}), "pose.covariance[7] (y variance) = -1: a variance"),
+               (_initial_pose(2.0, 2.0, 0.0, {**var, 0: float("nan")}), "pose.covariance[0] (x variance) = nan"),
+               (_initial_pose(2.0, 2.0, 0.0, {**var, 1: 1e300}), "pose.covariance[1] (x-y) = 1e+300 exceeds"),
+               (_initial_pose(500.0, 2.0, 0.0, var), "pose.position (500, 2) is off the map [-10, 20] x [-10, 20] m"),
+               (_initial_pose(-1.7e148, 2.0, 0.0, var), "pose.position (-1.7e+148, 2) is off the map")]
+        zero, long_q = _initial_pose(2.0, 2.0, 0.0, var), _initial_pose(2.0, 2.0, 0.0, var)
+        zero.pose.pose.orientation.w = 0.0
+        long_q.pose.pose.orientation.w = 2.0
+        bad += [(zero, "pose.orientation is a zero quaternion"),
+                (long_q, "pose.orientation is not a unit quaternion (norm 2)")]
+        for msg, words in bad:
+            initial.publish(msg)
+            assert wait_for(lambda: f"initial pose refused, the estimate stays: {words}" in ros.log(name), 10), \
+                (words, ros.log(name))
+            assert scans_give_estimates() == 0, (words, "taken: the scans brought a new estimate")
+        huge = _initial_pose(2.0, 3.0, 0.5, {0: 1e300, 7: 1e300, 35: 1e300})
+        initial.publish(huge)
+        assert wait_for(lambda: "(x variance) = 1e+300 clamped to 25" in ros.log(name), 10), ros.log(name)
+        assert wait_for(lambda: scans_give_estimates() > 0, 10), ros.log(name)
+        last = poses[-1].pose
+        assert np.isfinite(list(last.covariance)).all()
+        assert math.hypot(last.pose.position.x - 2.0, last.pose.position.y - 3.0) < 5.0, last.pose.position
+        assert max(last.covariance[0], last.covariance[7]) < 40.0, last.covariance
+        assert loc.poll() is None
+    finally:
+        sub.unregister()
+        scans.unregister()
+        initial.unregister()

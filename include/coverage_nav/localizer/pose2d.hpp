@@ -16,6 +16,11 @@ inline double normalizeAngle(double a) {
 /// Smallest signed difference a - b, in (-pi, pi].
 inline double angleDiff(double a, double b) { return normalizeAngle(a - b); }
 
+/// Heading (rad) of a quaternion (x, y, z, w) about z; any norm but zero.
+inline double yawOfQuaternion(double qx, double qy, double qz, double qw) {
+  return std::atan2(2.0 * (qw * qz + qx * qy), 1.0 - 2.0 * (qy * qy + qz * qz));
+}
+
 /// A pose in the plane: position (m) and heading (rad).
 struct Pose2D {
   double x = 0.0;

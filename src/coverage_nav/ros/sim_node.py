@@ -9,6 +9,9 @@ ground truth. Serves /sim/teleport (coverage_nav/Teleport) and /sim/save_report
 and limits. The robot is the description on /robot (launch/robot.launch). Private
 parameters: ~world (required), ~sim_config, ~rtf, ~lidar (profile), ~fake_localization,
 ~seed, ~report_dir (also written at shutdown).
+
+SIGINT / SIGTERM end the loop, write the report and shut rospy down; a second one ends
+the process at once (see StopRequest).
 """
 from __future__ import annotations
 
@@ -30,6 +33,7 @@ from std_srvs.srv import Trigger, TriggerResponse
 from coverage_nav.robot_config import RobotConfigError
 from coverage_nav.ros.robot_params import robot_from_params
 from coverage_nav.ros.conversions import array_to_pointcloud2, make_odometry, make_transform
+from coverage_nav.ros.stop_request import StopRequest
 from coverage_nav.sim.report import save_report
 from coverage_nav.sim.settings import SimConfigError, load_sim_config
 from coverage_nav.sim.simulator import Simulator
@@ -126,9 +130,9 @@ class SimNode:
                 print(f"sim: cannot write report: {exc}")
 
     # --- the loop --------------------------------------------------------------------
-    def spin(self) -> None:
+    def spin(self, stop: StopRequest) -> None:
         wall0, sim0 = time.monotonic(), self.sim.time
-        while not rospy.is_shutdown():
+        while not (stop.requested or rospy.is_shutdown()):
             with self.lock:
                 out = self.sim.step()
             self._publish(out)
@@ -173,19 +177,27 @@ class SimNode:
         self.pubs["people"].publish(String(json.dumps(self.sim.people.figures())))
 
 
-def main() -> int:
-    rospy.init_node("sim")
+def main(stop: StopRequest | None = None) -> int:
+    """``stop``: installed by scripts/sim before its imports (see StopRequest)."""
+    if stop is None:
+        stop = StopRequest()
+        stop.install()                 # before init_node: a signal during start-up counts too
+    if stop.requested:                 # during the imports: not a node yet, nothing to report
+        return 0
+    rospy.init_node("sim", disable_signals=True)
     try:
         node = SimNode()
     except (WorldFormatError, RobotConfigError, SimConfigError, KeyError, ValueError) as exc:
         rospy.logfatal("sim: cannot start: %s", exc)
+        rospy.signal_shutdown("cannot start")
         return 1
     rospy.loginfo("sim: world %s, lidar %s, rtf %s, fake_localization %s", node.sim.world.name,
                   node.sim.robot.lidar.profile, node.rtf or "max", node.fake_localization)
     try:
-        node.spin()
-    except (rospy.ROSInterruptException, KeyboardInterrupt):
+        node.spin(stop)
+    except rospy.ROSInterruptException:   # a shutdown the master asked for
         pass
     finally:
         node.finish()
+        rospy.signal_shutdown(f"signal {stop.signum}" if stop.requested else "sim ended")
     return 0

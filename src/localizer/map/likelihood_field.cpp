@@ -71,7 +71,8 @@ LikelihoodField::LikelihoodField(const GridGeometry& geometry,
   const size_t n = static_cast<size_t>(geometry.width) * geometry.height;
   if (occupancy.size() != n) throw std::invalid_argument("occupancy size != width*height");
   if (!(geometry.resolution > 0.0)) throw std::invalid_argument("resolution must be > 0");
-  std::vector<uint8_t> occupied(n);
+  std::vector<uint8_t>& occupied = occupied_;
+  occupied.resize(n);
   free_.resize(n);
   for (size_t i = 0; i < n; ++i) {
     const int v = occupancy[i];
@@ -98,6 +99,11 @@ double LikelihoodField::distance(double x, double y) const {
 bool LikelihoodField::isFree(double x, double y) const {
   const int ix = geometry_.cellX(x), iy = geometry_.cellY(y);
   return geometry_.contains(ix, iy) && free_[geometry_.index(ix, iy)];
+}
+
+bool LikelihoodField::isOccupied(double x, double y) const {
+  const int ix = geometry_.cellX(x), iy = geometry_.cellY(y);
+  return geometry_.contains(ix, iy) && occupied_[geometry_.index(ix, iy)];
 }
 
 }  // namespace localizer

@@ -1,18 +1,10 @@
 #include "coverage_nav/localizer/ros/conversions.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace coverage_nav {
 namespace localizer {
-
-namespace {
-// The covariance rows/columns of x, y and yaw in a 6x6 (x y z roll pitch yaw) matrix.
-constexpr int kAxes[3] = {0, 1, 5};
-
-double yawOf(double qx, double qy, double qz, double qw) {
-  return std::atan2(2.0 * (qw * qz + qx * qy), 1.0 - 2.0 * (qy * qy + qz * qz));
-}
-}  // namespace
 
 bool fromMessage(const nav_msgs::OccupancyGrid& msg, GridGeometry& g, std::vector<int8_t>& cells,
                  std::string& error) {
@@ -27,7 +19,7 @@ bool fromMessage(const nav_msgs::OccupancyGrid& msg, GridGeometry& g, std::vecto
     error = "map resolution or origin is not a usable number";
     return false;
   }
-  if (std::fabs(yawOf(q.x, q.y, q.z, q.w)) > 1e-3) {
+  if (std::fabs(yawOfQuaternion(q.x, q.y, q.z, q.w)) > 1e-3) {
     error = "rotated map origins are not supported";
     return false;
   }
@@ -53,19 +45,22 @@ RangeScan fromMessage(const sensor_msgs::LaserScan& msg, const Pose2D& sensor_in
 
 Pose2D fromMessage(const geometry_msgs::Pose& m) {
   const auto& q = m.orientation;
-  return {m.position.x, m.position.y, yawOf(q.x, q.y, q.z, q.w)};
+  return {m.position.x, m.position.y, yawOfQuaternion(q.x, q.y, q.z, q.w)};
 }
 
 Pose2D fromMessage(const geometry_msgs::Transform& m) {
   const auto& q = m.rotation;
-  return {m.translation.x, m.translation.y, yawOf(q.x, q.y, q.z, q.w)};
+  return {m.translation.x, m.translation.y, yawOfQuaternion(q.x, q.y, q.z, q.w)};
 }
 
-Eigen::Matrix3d planarCovariance(const boost::array<double, 36>& cov) {
-  Eigen::Matrix3d c;
-  for (int r = 0; r < 3; ++r)
-    for (int k = 0; k < 3; ++k) c(r, k) = cov[kAxes[r] * 6 + kAxes[k]];
-  return c;
+PoseWithCovarianceInput fromMessage(const geometry_msgs::PoseWithCovariance& m) {
+  const auto& p = m.pose.position;
+  const auto& q = m.pose.orientation;
+  PoseWithCovarianceInput in;
+  in.position = {p.x, p.y, p.z};
+  in.orientation = {q.x, q.y, q.z, q.w};
+  std::copy(m.covariance.begin(), m.covariance.end(), in.covariance.begin());
+  return in;
 }
 
 geometry_msgs::Pose toPoseMessage(const Pose2D& p) {
@@ -90,7 +85,7 @@ geometry_msgs::PoseWithCovariance toMessage(const PoseEstimate& e) {
   geometry_msgs::PoseWithCovariance m;
   m.pose = toPoseMessage(e.mean);
   for (int r = 0; r < 3; ++r)
-    for (int k = 0; k < 3; ++k) m.covariance[kAxes[r] * 6 + kAxes[k]] = e.covariance(r, k);
+    for (int k = 0; k < 3; ++k) m.covariance[kPlanarAxes[r] * 6 + kPlanarAxes[k]] = e.covariance(r, k);
   return m;
 }
 

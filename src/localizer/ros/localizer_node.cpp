@@ -57,14 +57,14 @@ class LocalizerNode {
                msg->header.frame_id.c_str(), params_.global_frame_id.c_str());
       return;
     }
-    const Pose2D pose = fromMessage(msg->pose.pose);
-    const Eigen::Matrix3d cov = planarCovariance(msg->pose.covariance);
-    if (!pose.isFinite() || !cov.allFinite() || !isFinite(msg->pose)) {
-      ROS_WARN("localizer: initial pose refused: it holds NaN or infinite values");
+    const InitialPoseCheck c = checkInitialPose(fromMessage(msg->pose), core_.map());
+    if (!c.ok()) {
+      ROS_ERROR("localizer: initial pose refused, the estimate stays: %s", c.error.c_str());
       return;
     }
-    ROS_INFO("localizer: initial pose (%.3f, %.3f, %.3f)", pose.x, pose.y, pose.yaw);
-    core_.setPose(pose, cov);
+    if (!c.clamped.empty()) ROS_WARN("localizer: initial pose: %s", c.clamped.c_str());
+    ROS_INFO("localizer: initial pose (%.3f, %.3f, %.3f)", c.pose.x, c.pose.y, c.pose.yaw);
+    core_.setPose(c.pose, c.covariance);
     global_pending_ = false;
   }
 

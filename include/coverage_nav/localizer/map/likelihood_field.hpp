@@ -53,6 +53,8 @@ class LikelihoodField {
   double distance(double x, double y) const;
   /// True when (x, y) lies in a known-free cell.
   bool isFree(double x, double y) const;
+  /// True when (x, y) lies in an occupied cell (false off the map).
+  bool isOccupied(double x, double y) const;
 
   /// Flat indices of the free cells (where global localization may put particles).
   const std::vector<int>& freeCells() const { return free_cells_; }
@@ -63,7 +65,7 @@ class LikelihoodField {
   GridGeometry geometry_;
   double max_dist_ = 0.0;
   std::vector<float> distance_;
-  std::vector<uint8_t> free_;
+  std::vector<uint8_t> free_, occupied_;
   std::vector<int> free_cells_;
 };
 

@@ -9,6 +9,7 @@
 
 #include <string>
 
+#include "coverage_nav/localizer/initial_pose.hpp"
 #include "coverage_nav/localizer/localizer.hpp"
 
 namespace coverage_nav {
@@ -23,8 +24,8 @@ RangeScan fromMessage(const sensor_msgs::LaserScan& msg, const Pose2D& sensor_in
 
 Pose2D fromMessage(const geometry_msgs::Pose& msg);
 Pose2D fromMessage(const geometry_msgs::Transform& msg);
-/// x, y, yaw block of a 6x6 row-major covariance (x y z roll pitch yaw).
-Eigen::Matrix3d planarCovariance(const boost::array<double, 36>& cov);
+/// The numbers of a pose with covariance, for checkInitialPose.
+PoseWithCovarianceInput fromMessage(const geometry_msgs::PoseWithCovariance& msg);
 
 geometry_msgs::Pose toPoseMessage(const Pose2D& pose);
 geometry_msgs::Transform toTransformMessage(const Pose2D& pose);
