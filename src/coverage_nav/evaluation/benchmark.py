@@ -253,10 +253,17 @@ class RowAppender:
         self._f.close()
 
 
+RUN_FILES = ("run.json", "results.csv")     # a folder with either holds a run to resume
+
+
 def _check_resume(out_dir: str, dataset, settings: Settings, resume: bool):
     """Write run.json; on resume, refuse a run whose dataset or problem settings differ."""
     path = os.path.join(out_dir, "run.json")
     now = {"dataset": getattr(dataset, "spec", None), **settings.problem_key()}
+    if resume and not any(os.path.exists(os.path.join(out_dir, n)) for n in RUN_FILES):
+        # a typo in --out must not silently start a fresh run of hours
+        why = "holds no run (no run.json, results.csv)" if os.path.isdir(out_dir) else "does not exist"
+        raise ValueError(f"--resume: {out_dir} {why}; give the folder of the run to continue")
     if resume and os.path.exists(path):
         with open(path, encoding="utf-8") as f:
             before = json.load(f)
@@ -293,7 +300,8 @@ def run_benchmark(dataset, algorithms, out_dir: str, settings: Settings | None =
     map_ids = dataset.ids()
     if not settings.preview_ids:
         settings.preview_ids = map_ids[:PREVIEW_MAPS]
-    os.makedirs(out_dir, exist_ok=True)
+    if not resume:
+        os.makedirs(out_dir, exist_ok=True)
     _check_resume(out_dir, dataset, settings, resume)
     csv_path = os.path.join(out_dir, "results.csv")
     done = read_rows(csv_path) if resume else []

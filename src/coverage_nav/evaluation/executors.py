@@ -148,6 +148,9 @@ class ProcessPool:
         return None
 
 
+LOOPBACK = "127.0.0.1"
+
+
 class DaskExecutor:
     """Jobs on dask.distributed: ``scheduler`` an address ("tcp://host:8786"), a Client,
     or None for a LocalCluster of ``workers`` processes with one thread each."""
@@ -163,12 +166,15 @@ class DaskExecutor:
             return self.scheduler, None
         if self.scheduler:
             return Client(self.scheduler), None
-        # worker processes (Nanny) get the environment; ":0" picks a free dashboard port
-        env = ({"env": {"OMP_NUM_THREADS": "1", "PYTHONPATH": os.environ.get("PYTHONPATH", "")}}
-               if self.processes else {})
+        # worker processes (Nanny) get the environment; the scheduler (tcp with processes,
+        # in-process without) and its dashboard listen on loopback only (":0" alone binds
+        # every interface: anyone on the network could see and submit jobs); port 0: a free one
+        extra = ({"host": LOOPBACK, "env": {"OMP_NUM_THREADS": "1",
+                                            "PYTHONPATH": os.environ.get("PYTHONPATH", "")}}
+                 if self.processes else {})
         cluster = LocalCluster(n_workers=self.workers, threads_per_worker=1,
-                               processes=self.processes, dashboard_address=":0",
-                               silence_logs=logging.WARNING, **env)
+                               processes=self.processes, dashboard_address=f"{LOOPBACK}:0",
+                               silence_logs=logging.WARNING, **extra)
         return Client(cluster), cluster
 
     def run(self, dataset, jobs, settings, on_result):
