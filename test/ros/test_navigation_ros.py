@@ -12,6 +12,7 @@ import pytest
 
 sys.path.insert(0, os.path.dirname(__file__))
 import nav_stack  # noqa: E402
+from rosutil import wait_for  # noqa: E402
 
 SUCCEEDED, ABORTED, PREEMPTED = 3, 4, 2
 
@@ -50,6 +51,18 @@ def _wait_log(ros, name, text, timeout=10.0):
     return False
 
 
+def _bad_goal(part, axis, value):
+    """A goal 1 m off the start, facing +x, with one number of its pose replaced."""
+    goal = nav_stack.make_goal(1.0, 1.0, 0.0)
+    setattr(getattr(goal.target_pose.pose, part), axis, value)
+    return goal
+
+
+def _moving_commands(watch, since):
+    """The non-zero /cmd_vel messages sent since sim time ``since``."""
+    return [(t, v, w) for t, v, w in list(watch.cmds) if t >= since and (v != 0.0 or w != 0.0)]
+
+
 def _drive_then(client, watch, goal, after_s):
     import rospy
     client.send_goal(nav_stack.make_goal(*goal))
@@ -77,18 +90,51 @@ class TestCircuit:
 
 
     def test_bad_goals_are_aborted_with_a_reason_and_no_drive(self, circuit):
+        """Unreachable goals, and goals whose numbers are unusable: a NaN quaternion was
+        taken (the unit-norm test is false for NaN) and the robot spun at -1 rad/s for ~70 s.
+        Each is aborted at once with the field named, and not one non-zero command is sent."""
         import rospy
-        from move_base_msgs.msg import MoveBaseGoal  # noqa: F401
         ros, client, watch = circuit
+        assert wait_for(lambda: watch.truth is not None, 30.0), "no ground truth"
         for goal, words in [(nav_stack.make_goal(50.0, 50.0, 0.0), "outside"),
                             (nav_stack.make_goal(0.1, 0.1, 0.0), "obstacle"),
-                            (nav_stack.make_goal(1.0, 1.0, 0.0, frame="nowhere"), "transform")]:
-            start = watch.truth
+                            (nav_stack.make_goal(1.0, 1.0, 0.0, frame="nowhere"), "transform"),
+                            (_bad_goal("orientation", "z", float("nan")), "pose.orientation.z is nan"),
+                            (_bad_goal("orientation", "w", float("inf")), "pose.orientation.w is inf"),
+                            (_bad_goal("position", "x", float("nan")), "pose.position.x is nan"),
+                            (_bad_goal("position", "y", -float("inf")), "pose.position.y is -inf"),
+                            (_bad_goal("orientation", "w", 0.0), "zero quaternion"),
+                            (_bad_goal("orientation", "w", 0.5), "not a unit quaternion (norm 0.5)")]:
+            start, t_sent = watch.truth, watch.clock
+            t0 = time.time()
             client.send_goal(goal)
-            assert client.wait_for_result(rospy.Duration(10))
+            assert client.wait_for_result(rospy.Duration(10)), words
             assert client.get_state() == ABORTED
             assert words in client.get_goal_status_text(), client.get_goal_status_text()
+            assert time.time() - t0 < 5.0, (words, "refused at once")
+            time.sleep(0.5)
             assert math.hypot(watch.truth[0] - start[0], watch.truth[1] - start[1]) < 0.05
+            assert abs(watch.truth[4]) < 0.01, (words, "turning")
+            assert not _moving_commands(watch, t_sent), (words, _moving_commands(watch, t_sent))
+
+    def test_bad_simple_goals_are_refused_and_the_robot_stays(self, circuit):
+        import rospy
+        from geometry_msgs.msg import PoseStamped
+        ros, client, watch = circuit
+        pub = rospy.Publisher("/move_base_simple/goal", PoseStamped, queue_size=1)
+        try:
+            assert wait_for(lambda: pub.get_num_connections() > 0 and watch.truth is not None, 30.0)
+            for field, axis, value, words in [("orientation", "z", float("nan"), "pose.orientation.z is nan"),
+                                              ("position", "x", float("inf"), "pose.position.x is inf")]:
+                start, t_sent = watch.truth, watch.clock
+                pub.publish(_bad_goal(field, axis, value).target_pose)
+                assert _wait_log(ros, "circuit_nav", f"move_base: goal refused: {words}"), words
+                time.sleep(1.0)
+                assert math.hypot(watch.truth[0] - start[0], watch.truth[1] - start[1]) < 0.05
+                assert abs(watch.truth[4]) < 0.01, (words, "turning")
+                assert not _moving_commands(watch, t_sent), words
+        finally:
+            pub.unregister()
 
 
     def test_cancel_stops_within_one_cycle(self, circuit):

@@ -13,6 +13,7 @@
 #include <tf2_ros/transform_listener.h>
 
 #include "coverage_nav/navigation/footprint.hpp"
+#include "coverage_nav/navigation/goal_check.hpp"
 #include "params.hpp"
 #include "ros_backend.hpp"
 
@@ -82,13 +83,15 @@ class MoveBaseNode {
     cmd_pub_.publish(t);
   }
 
-  /** Goal pose in the global frame; false with a reason when TF cannot do it. */
-  bool toGlobal(const geometry_msgs::PoseStamped& in, Pose2D& out, std::string& why) {
+  /** The `what` ("goal", "start") pose in the global frame; false with a reason when its
+   * numbers are unusable (goalPoseError) or TF cannot do it. */
+  bool toGlobal(const geometry_msgs::PoseStamped& in, Pose2D& out, std::string& why, const char* what = "goal") {
     const std::string& frame = backend_.global().globalFrame();
-    const double q = in.pose.orientation.x * in.pose.orientation.x + in.pose.orientation.y * in.pose.orientation.y +
-                     in.pose.orientation.z * in.pose.orientation.z + in.pose.orientation.w * in.pose.orientation.w;
-    if (std::abs(q - 1.0) > 0.01) {
-      why = "goal orientation is not a unit quaternion";
+    const auto& p = in.pose.position;
+    const auto& o = in.pose.orientation;
+    const std::string bad = goalPoseError(RawPose{{p.x, p.y, p.z}, {o.x, o.y, o.z, o.w}});
+    if (!bad.empty()) {
+      why = std::string(what) + " refused: " + bad;
       return false;
     }
     try {
@@ -99,7 +102,8 @@ class MoveBaseNode {
       out = {p.pose.position.x, p.pose.position.y, tf2::getYaw(p.pose.orientation)};
       return true;
     } catch (const tf2::TransformException& e) {
-      why = "cannot transform the goal from frame '" + in.header.frame_id + "' to '" + frame + "': " + e.what();
+      why = std::string("cannot transform the ") + what + " from frame '" + in.header.frame_id + "' to '" + frame +
+            "': " + e.what();
       return false;
     }
   }
@@ -108,6 +112,7 @@ class MoveBaseNode {
     Pose2D g;
     std::string why;
     if (!toGlobal(goal, g, why)) {
+      // The goal before ends too (its sender meant to replace it): the robot stops.
       ROS_WARN("move_base: %s", why.c_str());
       finish(core_.abort(why), from_action);
       return;
@@ -175,7 +180,7 @@ class MoveBaseNode {
   bool onMakePlan(nav_msgs::GetPlan::Request& req, nav_msgs::GetPlan::Response& res) {
     Pose2D start, goal;
     std::string why;
-    bool ok = req.start.header.frame_id.empty() ? backend_.global().robotPose(start, &why) : toGlobal(req.start, start, why);
+    bool ok = req.start.header.frame_id.empty() ? backend_.global().robotPose(start, &why) : toGlobal(req.start, start, why, "start");
     ok = ok && toGlobal(req.goal, goal, why);
     Path2D plan;
     if (ok) {
