@@ -47,15 +47,24 @@ def _field(doc: dict, path: str, name: str, kind, default=None, required=True):
         raise MapFormatError(f"{path}: field '{name}' must be {kind.__name__}, got {value!r}") from None
 
 
+def read_yaml(path: str):
+    """The YAML document in ``path``; MapFormatError, in one line, for a file that is not
+    YAML text (the map's image given for its YAML, say). OSError passes through."""
+    try:
+        with open(path, encoding="utf-8") as f:
+            return yaml.safe_load(f)
+    except UnicodeDecodeError:
+        raise MapFormatError(f"{path}: not a text file; expected a map YAML "
+                             f"(give the .yaml, not its image)") from None
+    except yaml.YAMLError as exc:
+        raise MapFormatError(f"{path}: not valid YAML ({' '.join(str(exc).split())})") from None
+
+
 def read_map_yaml(path: str) -> dict:
     """Parse and validate a map YAML; returns the fields with the image path made absolute."""
     if not os.path.isfile(path):
         raise MapFormatError(f"{path}: file not found")
-    try:
-        with open(path, encoding="utf-8") as f:
-            doc = yaml.safe_load(f)
-    except yaml.YAMLError as exc:
-        raise MapFormatError(f"{path}: not valid YAML ({exc})") from None
+    doc = read_yaml(path)
     if not isinstance(doc, dict):
         raise MapFormatError(f"{path}: expected a mapping of map_server fields")
     spec = {

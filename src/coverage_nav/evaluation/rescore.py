@@ -6,7 +6,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from rosbags.rosbag1 import Reader
+from rosbags.rosbag1 import Reader, ReaderError
 from rosbags.typesys import Stores, get_typestore
 
 from coverage_nav.evaluation.mission_report import boundary_violation, swept_coverage
@@ -29,8 +29,25 @@ def read_mission(path: str) -> dict:
     store = get_typestore(Stores.ROS1_NOETIC)
     out = {"map": None, "area": None, "truth": [], "collisions": None, "believed": None,
            "true_percent": None, "plans": 0}
+    try:
+        _read_into(out, path, store)
+    except ReaderError as exc:      # empty, truncated or not a bag: the caller names the bag
+        raise ValueError(f"{path}: not a readable ROS 1 bag ({exc})") from None
+    out["truth"] = np.asarray(sorted(out["truth"]), float).reshape(-1, 4)
+    return out
+
+
+TOPICS = ("/map", "/coverage_area", "/ground_truth/odom", "/sim/collisions", "/coverage/percent",
+          "/ground_truth/coverage_percent", "/coverage_mission/plan")
+
+
+def _read_into(out: dict, path: str, store) -> None:
     with Reader(path) as reader:
-        for conn, _t, raw in reader.messages():
+        # only the topics scored: others (/tf, ...) may have types the store lacks
+        wanted = [c for c in reader.connections if c.topic in TOPICS]
+        if not wanted:      # rosbags reads every connection when given none
+            return
+        for conn, _t, raw in reader.messages(connections=wanted):
             msg = store.deserialize_ros1(raw, conn.msgtype)
             topic = conn.topic
             if topic == "/map" and out["map"] is None:
@@ -49,8 +66,6 @@ def read_mission(path: str) -> dict:
                 out["true_percent"] = float(msg.data)
             elif topic == "/coverage_mission/plan":
                 out["plans"] += 1
-    out["truth"] = np.asarray(sorted(out["truth"]), float).reshape(-1, 4)
-    return out
 
 
 def rescore(path: str, footprint, coverage_radius: float) -> dict:
@@ -61,6 +76,8 @@ def rescore(path: str, footprint, coverage_radius: float) -> dict:
     if rec["map"] is None or rec["area"] is None:
         raise ValueError(f"{path}: no /map or /coverage_area recorded")
     truth = rec["truth"]
+    if len(truth) == 0:
+        raise ValueError(f"{path}: no /ground_truth/odom recorded")
     traj = truth[:, 1:]
     cov = swept_coverage(rec["map"], rec["area"], traj, coverage_radius)
     return {
