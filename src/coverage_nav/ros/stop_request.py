@@ -4,11 +4,12 @@ simulator node's; no ROS import here, so that a script installs it before its im
 rospy's handlers run the node's whole shutdown (unregistering at the master, closing every
 connection) inside the handler, that is in the main thread at whatever line the signal
 interrupted. When that line held one of rospy's non-reentrant locks (the master proxy's
-during a get_param or a registration at start-up; a connection's queue lock during a
-publish), the handler waited for itself for ever, and every later SIGINT or SIGTERM only
-re-entered the shutdown already under way: the node ignored them until a SIGKILL and wrote
-no report. A SIGINT during the imports fared no better: a bare ``except:`` in an imported
-module can swallow the KeyboardInterrupt, and the node then started as if nothing happened.
+during a get_param or a registration at start-up, as test_sim_shutdown_ros reproduces;
+likewise a connection's queue lock during a publish), the handler waited for itself for
+ever, and every later SIGINT or SIGTERM only re-entered the shutdown already under way: the
+node ignored them until a SIGKILL and wrote no report. Installed first thing in scripts/sim,
+the flag also catches a signal during the imports (one such SIGINT was seen lost: the node
+started as if nothing had happened); the node then ends before it starts.
 """
 from __future__ import annotations
 
