@@ -29,7 +29,8 @@ def problem(grid, **kw):
 def test_a_radius_larger_than_the_map_is_refused_naming_it_and_the_diagonal():
     # 3 m x 3 m room: a 10 m disc covers it from anywhere, a unit slip; the old code planned it
     for name in ("coverage_radius", "robot_radius"):
-        with pytest.raises(PlanningError, match=rf"{name} 10 m is larger than the map's diagonal \(4.24 m\)"):
+        words = rf"{name} 10 m is larger than the map's diagonal \(4.24 m\)"
+        with pytest.raises(PlanningError, match=words):
             prepare(problem(room(60, 60), **{name: 10.0}))
 
 
@@ -52,9 +53,9 @@ def test_a_disc_that_would_hang_the_planner_is_refused_at_once():
     # 100 m x 100 m at 0.05 m and a 50 m disc: 1.26e13 operations, minutes of OpenCV that
     # Ctrl-C cannot stop
     t0 = time.perf_counter()
-    with pytest.raises(PlanningError, match=r"coverage_radius 50 m: dilating the map's 4000000 "
-                                            r"cells by a disc of 3.14e\+06 cells is 1.26e\+13 cell "
-                                            r"operations, over the limit of 1e\+12 \(params work_budget\)"):
+    words = (r"coverage_radius 50 m: dilating the map's 4000000 cells by a disc of 3.14e\+06 "
+             r"cells is 1.26e\+13 cell operations, over the limit of 1e\+12 \(params work_budget\)")
+    with pytest.raises(PlanningError, match=words):
         prepare(problem(room(2000, 2000), coverage_radius=50.0))
     assert time.perf_counter() - t0 < 1.0
 
@@ -72,7 +73,8 @@ def test_grid_tsp_on_a_large_map_is_refused_before_it_allocates():
     # 1000 x 1000 cells: 20450 grid cells, a 15.6 GiB matrix (the old code asked numpy for
     # 6.2 GB at once; on the user's 4000 x 4000 cells for 1.5 TiB)
     t0 = time.perf_counter()
-    with pytest.raises(PlanningError, match=r"20450 grid cells .* about 15.6 GiB, over the memory budget of 2 GiB"):
+    words = r"20450 grid cells .* about 15.6 GiB, over the memory budget of 2 GiB"
+    with pytest.raises(PlanningError, match=words):
         plan(problem(room(1000, 1000)), "grid_tsp")
     assert time.perf_counter() - t0 < 20.0
 
