@@ -69,9 +69,17 @@ def disc_cells(radius_px: float) -> tuple:
     return math.pi * radius_px ** 2, 2 * canvas ** 2 + side ** 2
 
 
+def _finite_numbers(values) -> bool:
+    """All finite numbers (numpy scalars of any width included)."""
+    try:
+        return all(math.isfinite(float(v)) for v in values)
+    except (TypeError, ValueError):
+        return False
+
+
 def check_problem(problem: CoverageProblem) -> None:
     """Refuse a problem whose start or radii are not sensible or that cannot fit the limits."""
-    if not all(isinstance(v, (int, float)) and math.isfinite(v) for v in problem.start):
+    if not _finite_numbers(problem.start):
         raise PlanningError(f"start must be finite numbers (x, y[, yaw]), got {tuple(problem.start)}")
     for name in ("robot_radius", "coverage_radius"):
         check_radius(problem, name)
