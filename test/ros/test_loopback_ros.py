@@ -117,21 +117,20 @@ def test_every_node_advertises_loopback(stack):
 def test_tests_are_on_loopback_whatever_the_user_set(monkeypatch):
     monkeypatch.setenv("ROS_HOSTNAME", "robot.example")
     monkeypatch.setenv("ROS_IP", "10.1.2.3")
-    assert processes.network_env(os.environ) == {"ROS_IP": "127.0.0.1", "ROS_HOSTNAME": "127.0.0.1"}
+    assert processes.network_env(os.environ) == {"ROS_IP": "127.0.0.1"}
 
 
 def test_a_tool_keeps_what_the_user_set_and_else_is_on_loopback():
     assert processes.network_env({"ROS_IP": "10.1.2.3"}, keep_user_choice=True) == {"ROS_IP": "10.1.2.3"}
     assert processes.network_env({"ROS_HOSTNAME": "robot.example"}, keep_user_choice=True) == \
         {"ROS_HOSTNAME": "robot.example"}
-    assert processes.network_env({}, keep_user_choice=True) == \
-        {"ROS_IP": "127.0.0.1", "ROS_HOSTNAME": "127.0.0.1"}
+    assert processes.network_env({}, keep_user_choice=True) == {"ROS_IP": "127.0.0.1"}
 
 
 def test_a_client_of_a_local_master_goes_on_loopback_and_of_a_remote_one_not():
     local = {"ROS_MASTER_URI": "http://localhost:11311"}
     processes.default_to_loopback(local)
-    assert (local["ROS_IP"], local["ROS_HOSTNAME"]) == ("127.0.0.1", "127.0.0.1")
+    assert local["ROS_IP"] == "127.0.0.1" and "ROS_HOSTNAME" not in local
     remote = {"ROS_MASTER_URI": "http://robot.example:11311"}
     processes.default_to_loopback(remote)
     assert "ROS_IP" not in remote and "ROS_HOSTNAME" not in remote
@@ -142,8 +141,7 @@ def test_a_client_of_a_local_master_goes_on_loopback_and_of_a_remote_one_not():
 
 def test_export_to_replaces_the_users_network_variables():
     ros = RosProcesses.__new__(RosProcesses)      # only the env: no roscore needed
-    ros.env = {"ROS_MASTER_URI": "http://127.0.0.1:1234", "ROS_HOME": "/tmp/x", "ROS_IP": "127.0.0.1",
-               "ROS_HOSTNAME": "127.0.0.1"}
+    ros.env = {"ROS_MASTER_URI": "http://127.0.0.1:1234", "ROS_HOME": "/tmp/x", "ROS_IP": "127.0.0.1"}
     environ = {"ROS_HOSTNAME": "robot.example", "ROS_IP": "10.1.2.3", "OTHER": "1"}
     ros.export_to(environ)
     assert environ == dict(ros.env, OTHER="1")

@@ -2,7 +2,7 @@
 
 Every process started here is killed (process group) when its owner closes, so a failing
 test leaves nothing running. ROS_HOME points into a temporary folder (no log pile-up).
-The roscore and its nodes run on loopback (ROS_IP = ROS_HOSTNAME = 127.0.0.1, see
+The roscore and its nodes run on loopback (ROS_IP = 127.0.0.1, no ROS_HOSTNAME, see
 ``network_env``): a simulation or a test is not reachable from the network.
 """
 from __future__ import annotations
@@ -38,18 +38,20 @@ def free_port() -> int:
 
 
 def network_env(environ, keep_user_choice: bool = False) -> dict:
-    """ROS_IP and ROS_HOSTNAME for a roscore and nodes of our own: both 127.0.0.1, unless
-    ``keep_user_choice`` and ``environ`` sets either (then what it sets, as it sets it: a
-    tool's user may want the simulation seen from another machine; tests never keep it).
+    """The network variables for a roscore and nodes of our own: ROS_IP 127.0.0.1 (and no
+    ROS_HOSTNAME), unless ``keep_user_choice`` and ``environ`` sets either (then what it sets,
+    as it sets it: a tool's user may want the simulation seen from another machine; tests
+    never keep it).
 
-    Both, because the two client libraries read them differently: rospy, rosmaster and
+    ROS_IP=127.* alone puts both client libraries on loopback: rospy, rosmaster and
     roslaunch bind 127.0.0.1 when the first set of ROS_HOSTNAME, ROS_IP is 127.* or
-    localhost, else 0.0.0.0 (rosgraph.network.get_bind_address); roscpp's TCPROS server
-    listens on loopback only when ROS_IP is 127.* or either is "localhost" (ros::Transport),
-    so ROS_HOSTNAME=127.0.0.1 alone would leave the C++ nodes on 0.0.0.0."""
+    localhost (rosgraph.network.get_bind_address), and roscpp's TCPROS server listens on
+    loopback only when ROS_IP is 127.* (ros::Transport). ROS_HOSTNAME=127.0.0.1 as well was
+    tried: the C++ move_base then got no TF from the Python simulator ("transform odom ->
+    base_link is too old") and 8 navigation ROS tests failed."""
     if keep_user_choice and any(environ.get(v) for v in HOST_VARS):
         return {v: environ[v] for v in HOST_VARS if environ.get(v)}
-    return {v: LOOPBACK for v in HOST_VARS}
+    return {"ROS_IP": LOOPBACK}
 
 
 def is_loopback_host(host: str | None) -> bool:
