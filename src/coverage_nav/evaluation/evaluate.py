@@ -17,6 +17,7 @@ import csv
 import os
 from dataclasses import dataclass
 
+from coverage_nav.evaluation.missions import world_label
 from coverage_nav.evaluation.statistics import compare, summarize
 
 KEY = ("world", "algorithm", "navigation", "localization", "seed")
@@ -49,8 +50,7 @@ class Job:
     @property
     def folder(self) -> str:
         """The job's report folder, under the evaluation's runs/."""
-        label = os.path.basename(self.world).replace(".world.yaml", "")
-        return f"{label}-{self.algorithm}-{self.navigation}-{self.localization}-s{self.seed}"
+        return f"{world_label(self.world)}-{self.algorithm}-{self.navigation}-{self.localization}-s{self.seed}"
 
 
 def grid(worlds, algorithms, navigations, localizations, seeds: int, first_seed: int = 0) -> list:
@@ -155,7 +155,7 @@ def summary_table(agg: dict) -> tuple:
     body = []
     for c, figs in agg.items():
         runs = max(s.n for s in figs.values())
-        body.append([os.path.basename(c[0]).replace(".world.yaml", ""), *c[1:], str(runs)]
+        body.append([world_label(c[0]), *c[1:], str(runs)]
                     + [summary_cell(figs[k], fmt) for k, _, fmt in FIGURES])
     return header, body
 
@@ -171,7 +171,7 @@ def comparison_table(comp: dict) -> tuple:
             if cmp.n_a == 0 and cmp.n_b == 0:
                 continue
             interval = "–" if cmp.ci95 is None else f"[{fmt.format(cmp.ci95[0])}, {fmt.format(cmp.ci95[1])}]"
-            body.append([os.path.basename(c[0]).replace(".world.yaml", ""), *c[1:], name,
+            body.append([world_label(c[0]), *c[1:], name,
                          f"{cmp.n_a} / {cmp.n_b}", "–" if cmp.difference is None else fmt.format(cmp.difference),
                          interval, "–" if cmp.p_value is None else f"{cmp.p_value:.3f}", cmp.verdict()])
     return header, body
