@@ -38,6 +38,18 @@ def loop(area, margin: float, laps: int = 1) -> np.ndarray:
     return np.vstack([ring] * laps + [ring[:1]])
 
 
+ROUTES = ("lawnmower", "loop")
+
+
+def route(kind: str, area, spacing: float = 2.0, margin: float = 1.0, laps: int = 1) -> np.ndarray:
+    """The waypoints of the route named ``kind`` (one of ROUTES) over ``area``."""
+    if kind == "loop":
+        return loop(area, margin, laps)
+    if kind == "lawnmower":
+        return lawnmower(area, spacing, margin)
+    raise ValueError(f"route: unknown route {kind!r}; choose from {', '.join(ROUTES)}")
+
+
 class PurePursuit:
     """Follow waypoints with (v, w) commands.
 

@@ -132,14 +132,15 @@ def route_length(waypoints) -> float:
 
 
 def start_sim(ros, world_path: str, rtf: float, lidar: str, perception: bool,
-              fake_localization: bool = False) -> None:
+              fake_localization: bool = False, map_server: bool = True) -> None:
     """Start the simulator and optionally the cloud filter on ``ros`` (a RosProcesses);
     sets /use_sim_time first so every node starts on the sim clock. Recordings leave
-    fake_localization off: a map->odom in the bag would fight the localizer's on replay."""
+    fake_localization off: a map->odom in the bag would fight the localizer's on replay.
+    ``map_server`` False: no world map on /map (a SLAM node publishes its own)."""
     rospy.set_param("/use_sim_time", True)
     ros.spawn(["roslaunch", "coverage_nav", "sim.launch", f"world:={world_path}",
                f"rtf:={rtf}", f"fake_localization:={str(fake_localization).lower()}",
-               f"lidar:={lidar}"], "sim")
+               f"lidar:={lidar}", f"map_server:={str(map_server).lower()}"], "sim")
     if perception:
         ros.spawn(["roslaunch", "coverage_nav", "perception.launch"], "perception")
 
