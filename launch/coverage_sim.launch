@@ -18,6 +18,7 @@
   <arg name="report_dir" default=""/>
   <arg name="seed" default=""/>
   <arg name="give_way" default=""/>                 <!-- true | false; "" = config/coordinator.yaml -->
+  <arg name="map" default=""/>                      <!-- map_server YAML the stack plans and localizes on (e.g. a SLAM map); "" = the world's map. The sim keeps the true world. -->
 
   <include file="$(find coverage_nav)/launch/sim.launch">
     <arg name="world" value="$(arg world)"/>
@@ -25,10 +26,11 @@
     <arg name="seed" value="$(arg seed)"/>
     <arg name="fake_localization" value="$(eval localization == 'fake')"/>
     <arg name="report_dir" value="$(eval report_dir + '/sim' if report_dir else '')"/>
+    <arg name="map_server" value="$(eval map == '')"/>
   </include>
 
   <include file="$(find coverage_nav)/launch/coverage.launch">
-    <arg name="map" value=""/>                      <!-- sim.launch serves the world's map -->
+    <arg name="map" value="$(arg map)"/>            <!-- "": sim.launch serves the world's map -->
     <arg name="algorithm" value="$(arg algorithm)"/>
     <arg name="navigation" value="$(arg navigation)"/>
     <arg name="start_navigation" value="$(arg start_navigation)"/>
