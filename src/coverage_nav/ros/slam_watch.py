@@ -146,6 +146,25 @@ def first_truth_pose(bag_path: str, topic: str = "/ground_truth/odom"):
     return None
 
 
+RESULT_COLUMNS = (("occupied_f1", "occupied F1", "{:.3f}"), ("free_iou", "free IoU", "{:.3f}"),
+                  ("max_wall_offset_m", "max wall offset m", "{:.3f}"),
+                  ("trajectory_rmse_m", "trajectory RMSE m", "{:.3f}"),
+                  ("loop_closures", "loop closures", "{}"), ("scans_processed", "scans", "{}"),
+                  ("update_ms_median", "update ms (median)", "{:.1f}"),
+                  ("update_ms_p95", "update ms (p95)", "{:.1f}"), ("wall_s", "wall s", "{:.0f}"))
+
+
+def write_results(path: str, tool: str, label: str, figures: dict, settings: dict) -> None:
+    """A docs/results table of one mapping run (results_file's header: commit, machine)."""
+    from coverage_nav.evaluation import results_file
+    row = [label] + [results_file.cell(figures.get(k), fmt) for k, _, fmt in RESULT_COLUMNS]
+    body = results_file.table(["map of"] + [h for _, h, _ in RESULT_COLUMNS], [row])
+    results_file.write(path, tool, f"Mapping: {label}", settings, body, notes=[
+        "Map figures against the world's true walls and free space "
+        "(coverage_nav.evaluation.map_quality); update ms is the slam node's wall time per "
+        "processed scan."])
+
+
 def print_figures(tool: str, figures: dict) -> None:
     keys = ("occupied_f1", "free_iou", "max_wall_offset_m", "trajectory_rmse_m", "loop_closures",
             "update_ms_median", "update_ms_p95", "wall_s")
