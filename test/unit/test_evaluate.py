@@ -102,7 +102,10 @@ def test_comparison_table_calls_a_clear_shift_and_not_noise():
 @pytest.mark.parametrize("args, says", [
     (["--seeds", "0"], "--seeds"), (["--algorithms", "zigzag"], "--algorithms"),
     (["--navigation", "teb"], "--navigation"), (["--worlds", "atlantis"], "atlantis"),
-    (["--rtf", "nan"], "--rtf"), (["--compare", "/nowhere"], "--compare")])
+    (["--rtf", "nan"], "--rtf"), (["--compare", "/nowhere"], "--compare"),
+    (["--scheduler", "tcp://127.0.0.1:8786"], "--scheduler needs --executor dask"),
+    (["--executor", "dask", "--scheduler", "tcp://127.0.0.1:8786", "--dashboard-address", ":8787"],
+     "--dashboard-address"), (["--executor", "ray"], "--executor")])
 def test_evaluate_refuses_bad_arguments_before_running_anything(tmp_path, args, says):
     proc = subprocess.run([sys.executable, os.path.join(ROOT, "scripts", "evaluate"), "--out",
                            str(tmp_path / "out"), *args], capture_output=True, text=True, timeout=60)
@@ -125,4 +128,10 @@ def test_reports_of_an_existing_results_csv(tmp_path):
     doc = json.loads((out / "report.json").read_text())
     assert doc["cells"][0]["true_coverage_percent"]["mean"] == pytest.approx(97.5)
     assert doc["comparison"][0]["true_coverage_percent"]["verdict"] == "within the spread"
-    assert "97.5 ± " in (out / "report.md").read_text()
+    md = (out / "report.md").read_text()
+    assert "97.5 ± " in md
+    # the paper's row (tab:cuadrado-simu, DWA) under the cell, and the box plots beside report.md
+    assert "|  |  |  |  | paper | 84.9 |" in md and "tab:cuadrado-simu" in md
+    assert doc["cells"][0]["paper"]["execution_time_min"] == pytest.approx(10.15)
+    for png in ("box_c_r.png", "box_t_exec.png", "box_ratio_to_limit.png"):
+        assert f"]({png})" in md and (out / png).stat().st_size > 1000

@@ -8,17 +8,25 @@ figure moved by more than the run-to-run spread (``statistics.compare``).
   1. ``grid``               the jobs, in a fixed order
   2. ``ResultsCsv``         what is done (the key columns), and appending a finished job
   3. ``row_from_report``    a mission report's figures as one CSV row
-  4. ``aggregate``          per cell, a Summary per figure
-  5. ``compare_cells``      per cell, a Comparison per figure (B: these runs, A: the reference)
+  4. ``run_grid``           the jobs not done yet on an executor (mission_jobs: processes here,
+                            or dask), each row appended as its mission ends, in this process
+  5. ``aggregate``          per cell, a Summary per figure
+  6. ``compare_cells``      per cell, a Comparison per figure (B: these runs, A: the reference)
+  7. ``box_plots``          one PNG per figure of BOX_FIGURES, one box per cell
+
+``summary_table`` puts the paper's figures (paper_missions) under each cell that is the
+same experiment as one of the paper's.
 """
 from __future__ import annotations
 
 import csv
 import os
+import time
 from dataclasses import dataclass
 
 from coverage_nav.evaluation.missions import world_label
-from coverage_nav.evaluation.statistics import compare, summarize
+from coverage_nav.evaluation.paper_missions import paper_cell
+from coverage_nav.evaluation.statistics import compare, finite, summarize
 
 KEY = ("world", "algorithm", "navigation", "localization", "seed")
 CELL = KEY[:-1]
@@ -33,6 +41,9 @@ FIGURES = (("true_coverage_percent", "C_R %", "{:.1f}"),
            ("min_distance_to_people_m", "min to people (m)", "{:.2f}"),
            ("wall_time_total_s", "wall (s)", "{:.0f}"))
 COLUMNS = KEY + ("mission_state", "git_commit") + tuple(k for k, _, _ in FIGURES)
+# (report key, file): the box plots, written beside report.md.
+BOX_FIGURES = (("true_coverage_percent", "box_c_r.png"), ("execution_time_min", "box_t_exec.png"),
+               ("ratio_to_physical_limit", "box_ratio_to_limit.png"))
 
 
 @dataclass(frozen=True)
@@ -111,6 +122,35 @@ def row_from_report(job: Job, report: dict | None) -> dict:
         | {k: report.get(k) for k, _, _ in FIGURES}
 
 
+def run_grid(jobs, csv: ResultsCsv, executor, settings, out: str, progress=print) -> dict:
+    """4: the jobs of ``jobs`` that ``csv`` does not hold yet, on ``executor`` (its
+    ``run(jobs, settings, out, on_result, on_error)``); each finished one is appended to
+    ``csv`` at once, in this process, and only once. {"jobs", "done_before", "ran", "errors"}."""
+    done = csv.done()
+    todo = [j for j in jobs if j.key not in done]
+    counts = {"jobs": len(jobs), "done_before": len(jobs) - len(todo), "ran": 0, "errors": 0}
+    t0 = time.time()
+
+    def on_result(job, report):
+        if job.key in done:                       # a job the executor gave back twice
+            return
+        row = row_from_report(job, report)
+        csv.append(row)
+        done.add(job.key)
+        counts["ran"] += 1
+        progress(f"[{counts['ran']}/{len(todo)}] {job.folder}: {row.get('mission_state')}, "
+                 f"C_R {row.get('true_coverage_percent')}, T_exec {row.get('execution_time_min')} min "
+                 f"({time.time() - t0:.0f} s so far)")
+
+    def on_error(job, message):
+        counts["errors"] += 1
+        progress(f"{job.folder}: not run ({message}); the same command runs it again")
+
+    if todo:
+        executor.run(todo, settings, out, on_result, on_error)
+    return counts
+
+
 def _number(text):
     try:
         return float(text)
@@ -127,13 +167,13 @@ def cells(rows) -> dict:
 
 
 def aggregate(rows) -> dict:
-    """4: {cell: {figure: Summary}} over the cell's runs."""
+    """5: {cell: {figure: Summary}} over the cell's runs."""
     return {c: {k: summarize(_number(r.get(k)) for r in rs) for k, _, _ in FIGURES}
             for c, rs in cells(rows).items()}
 
 
 def compare_cells(reference_rows, rows) -> dict:
-    """5: {cell: {figure: Comparison}} for the cells both sets ran (B: ``rows``)."""
+    """6: {cell: {figure: Comparison}} for the cells both sets ran (B: ``rows``)."""
     ref = cells(reference_rows)
     return {c: {k: compare([_number(r.get(k)) for r in ref[c]], [_number(r.get(k)) for r in rs])
                 for k, _, _ in FIGURES}
@@ -149,14 +189,24 @@ def summary_cell(s, fmt: str) -> str:
     return f"{fmt.format(s.mean)} ± {fmt.format(s.half_width)}"
 
 
+def cell_paper(cell) -> dict | None:
+    """The paper's figures of the same experiment as ``cell``, or None (paper_missions)."""
+    return paper_cell(world_label(cell[0]), *cell[1:])
+
+
 def summary_table(agg: dict) -> tuple:
-    """(header, rows) of the per-cell table: runs, then each figure as mean ± ci95 half-width."""
+    """(header, rows) of the per-cell table: runs, then each figure as mean ± ci95 half-width;
+    under a cell the paper has, a row "paper" with its figures (one run each)."""
     header = ["world", "algorithm", "navigation", "localization", "runs"] + [h for _, h, _ in FIGURES]
     body = []
     for c, figs in agg.items():
         runs = max(s.n for s in figs.values())
         body.append([world_label(c[0]), *c[1:], str(runs)]
                     + [summary_cell(figs[k], fmt) for k, _, fmt in FIGURES])
+        paper = cell_paper(c)
+        if paper:
+            body.append(["", "", "", "", "paper"]
+                        + [fmt.format(paper[k]) if k in paper else "" for k, _, fmt in FIGURES])
     return header, body
 
 
@@ -175,3 +225,46 @@ def comparison_table(comp: dict) -> tuple:
                          f"{cmp.n_a} / {cmp.n_b}", "–" if cmp.difference is None else fmt.format(cmp.difference),
                          interval, "–" if cmp.p_value is None else f"{cmp.p_value:.3f}", cmp.verdict()])
     return header, body
+
+
+def _cell_label(cell) -> str:
+    return f"{world_label(cell[0])}\n{cell[1]}\n{cell[2]} / {cell[3]}"
+
+
+def box_plots(rows, out_dir: str) -> list:
+    """7: [(figure's short name, file name)] of the PNGs written into ``out_dir``: per figure
+    of BOX_FIGURES one box per cell over its runs, the runs as dots, the paper's value (where
+    it has the cell) as a red cross. Headless (matplotlib's Agg)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    groups = cells(rows)
+    if not groups:
+        return []
+    names = {k: name for k, name, _ in FIGURES}
+    written = []
+    for key, file in BOX_FIGURES:
+        values = [list(finite(_number(r.get(key)) for r in rs)) for rs in groups.values()]
+        fig, ax = plt.subplots(figsize=(max(4.0, 1.1 * len(groups) + 1.5), 4.2))
+        ax.boxplot([v if v else [float("nan")] for v in values], widths=0.5, showfliers=False)
+        for i, v in enumerate(values, 1):
+            ax.plot([i + 0.08 * ((j % 5) - 2) / 2 for j in range(len(v))], v, ".", color="tab:blue", ms=4)
+        paper_label = False
+        for i, c in enumerate(groups, 1):
+            p = cell_paper(c)
+            if p and key in p:
+                ax.plot(i, p[key], "x", color="tab:red", ms=8, mew=2,
+                        label=None if paper_label else f"paper ({p['table']})")
+                paper_label = True
+        ax.set_xticks(range(1, len(groups) + 1))
+        ax.set_xticklabels([_cell_label(c) for c in groups], fontsize=7)
+        ax.set_ylabel(names[key])
+        ax.set_title(f"{names[key]} per cell (runs: dots)")
+        if paper_label:
+            ax.legend(fontsize=7)
+        ax.grid(axis="y", alpha=0.3)
+        fig.tight_layout()
+        fig.savefig(os.path.join(out_dir, file), dpi=100)
+        plt.close(fig)
+        written.append((names[key], file))
+    return written

@@ -12,11 +12,14 @@ map go to the worker that already holds it, so a map is rendered about once per 
 DaskExecutor: the same jobs on a dask.distributed cluster (an address, or a LocalCluster
 of N single-thread workers). Dask cannot kill a task, so the timeout is enforced inside
 the task: the plan runs in a thread that is abandoned when it overruns; a hung planner
-then keeps one worker thread busy until it returns.
+then keeps one worker thread busy until it returns. ``dask_client``, ``dask_session`` and
+``run_on_dask`` are the cluster plumbing it shares with scripts/evaluate's missions
+(``mission_jobs.DaskMissions``).
 """
 from __future__ import annotations
 
 import collections
+import contextlib
 import logging
 import multiprocessing as mp
 import os
@@ -151,52 +154,89 @@ class ProcessPool:
 LOOPBACK = "127.0.0.1"
 
 
+def dask_client(scheduler=None, workers: int = 2, processes: bool = True,
+                dashboard_address: str | None = None, worker_env: dict | None = None):
+    """(client, cluster, owned): a Client of ``scheduler`` (an address "tcp://host:8786", or
+    a Client, which is used as it is), or of a new LocalCluster of ``workers`` processes
+    (threads without ``processes``) with one thread each. ``owned``: this call made the
+    client, and the caller closes it (and the cluster, when there is one).
+
+    The LocalCluster's scheduler (tcp with processes, in-process without) and its dashboard
+    listen on loopback only (":0" alone binds every interface: anyone on the network could
+    see and submit jobs); ``dashboard_address`` (e.g. ":8787") moves the dashboard where the
+    user asks. Port 0: a free one. Worker processes (Nanny) get PYTHONPATH and ``worker_env``."""
+    from distributed import Client, LocalCluster
+    if scheduler is not None and not isinstance(scheduler, str):
+        return scheduler, None, False
+    if scheduler:
+        return Client(scheduler), None, True
+    extra = ({"host": LOOPBACK, "env": {"PYTHONPATH": os.environ.get("PYTHONPATH", ""), **(worker_env or {})}}
+             if processes else {})
+    cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=processes,
+                           dashboard_address=dashboard_address or f"{LOOPBACK}:0",
+                           silence_logs=logging.WARNING, **extra)
+    return Client(cluster), cluster, True
+
+
+@contextlib.contextmanager
+def dask_session(scheduler=None, workers: int = 2, processes: bool = True,
+                 dashboard_address: str | None = None, worker_env: dict | None = None):
+    """``dask_client`` as a context: what it made is closed on the way out."""
+    client, cluster, owned = dask_client(scheduler, workers, processes, dashboard_address, worker_env)
+    try:
+        yield client
+    finally:
+        if owned:
+            client.close()
+        if cluster is not None:
+            cluster.close()
+
+
+def run_on_dask(client, fn, jobs, on_result, on_error) -> None:
+    """Each ``(tag, args)`` of ``jobs`` as ``fn(*args)`` on the cluster; ``on_result(tag,
+    value)`` or, when the task raised or was lost, ``on_error(tag, exc)``, in this process,
+    in completion order. What has not run yet is cancelled on the way out (Ctrl-C)."""
+    from distributed import as_completed
+    futures = {}
+    try:
+        for tag, args in jobs:
+            futures[client.submit(fn, *args, pure=False)] = tag
+        for fut in as_completed(list(futures)):
+            tag = futures.pop(fut)
+            try:
+                value = fut.result()
+            except Exception as exc:   # noqa: BLE001 - a lost worker, pickling...
+                on_error(tag, exc)
+                continue
+            on_result(tag, value)
+    finally:
+        if futures:
+            client.cancel(list(futures))
+
+
 class DaskExecutor:
     """Jobs on dask.distributed: ``scheduler`` an address ("tcp://host:8786"), a Client,
     or None for a LocalCluster of ``workers`` processes with one thread each."""
 
     def __init__(self, scheduler=None, workers: int = 2,
-                 timeout: float | None = benchmark.TIMEOUT, processes: bool = True):
+                 timeout: float | None = benchmark.TIMEOUT, processes: bool = True,
+                 dashboard_address: str | None = None):
         self.scheduler, self.workers, self.timeout = scheduler, workers, timeout
-        self.processes = processes
+        self.processes, self.dashboard_address = processes, dashboard_address
+
+    def _args(self):
+        return (self.scheduler, self.workers, self.processes, self.dashboard_address,
+                {"OMP_NUM_THREADS": "1"})
 
     def _client(self):
-        from distributed import Client, LocalCluster
-        if self.scheduler is not None and not isinstance(self.scheduler, str):
-            return self.scheduler, None
-        if self.scheduler:
-            return Client(self.scheduler), None
-        # worker processes (Nanny) get the environment; the scheduler (tcp with processes,
-        # in-process without) and its dashboard listen on loopback only (":0" alone binds
-        # every interface: anyone on the network could see and submit jobs); port 0: a free one
-        extra = ({"host": LOOPBACK, "env": {"OMP_NUM_THREADS": "1",
-                                            "PYTHONPATH": os.environ.get("PYTHONPATH", "")}}
-                 if self.processes else {})
-        cluster = LocalCluster(n_workers=self.workers, threads_per_worker=1,
-                               processes=self.processes, dashboard_address=f"{LOOPBACK}:0",
-                               silence_logs=logging.WARNING, **extra)
-        return Client(cluster), cluster
+        client, cluster, _ = dask_client(*self._args())
+        return client, cluster
 
     def run(self, dataset, jobs, settings, on_result):
-        from distributed import as_completed
-        client, cluster = self._client()
-        owned = cluster is not None
-        futures = {}
-        try:
-            for m, a in jobs:
-                fut = client.submit(benchmark.run_job, dataset, m, a, settings,
-                                    self.timeout or None, pure=False)
-                futures[fut] = (m, a)
-            for fut in as_completed(list(futures)):
-                m, a = futures.pop(fut)
-                try:
-                    result = fut.result()
-                except Exception as exc:   # noqa: BLE001 - a lost worker, pickling...
-                    result = {"row": benchmark.empty_row(m, a, "crash", f"dask: {exc!r}"),
-                              "poses": None}
-                on_result(result)
-        finally:
-            client.cancel(list(futures))
-            if owned:
-                client.close()
-                cluster.close()
+        def crash(job, exc):
+            on_result({"row": benchmark.empty_row(*job, "crash", f"dask: {exc!r}"), "poses": None})
+
+        with dask_session(*self._args()) as client:
+            run_on_dask(client, benchmark.run_job,
+                        [((m, a), (dataset, m, a, settings, self.timeout or None)) for m, a in jobs],
+                        lambda job, result: on_result(result), crash)

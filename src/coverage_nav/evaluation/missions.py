@@ -47,11 +47,12 @@ def mission_command(world: str, algorithm: str, navigation: str, localization: s
     return cmd if seed is None else cmd + ["--seed", str(int(seed))]
 
 
-def run_child(cmd, log, timeout: float) -> None:
-    """One run_sim_mission. Ctrl-C is passed on to it as SIGINT and waited for (it cancels
-    its mission and writes the report; subprocess.run would SIGKILL it and lose the
-    report), then re-raised; a run past ``timeout`` gets SIGINT too."""
-    child = subprocess.Popen(cmd, cwd=ROOT, stdout=log, stderr=subprocess.STDOUT)
+def run_child(cmd, log, timeout: float, env: dict | None = None) -> None:
+    """One run_sim_mission (in ``env``, default this process's). Ctrl-C is passed on to it
+    as SIGINT and waited for (it cancels its mission and writes the report; subprocess.run
+    would SIGKILL it and lose the report), then re-raised; a run past ``timeout`` gets
+    SIGINT too."""
+    child = subprocess.Popen(cmd, cwd=ROOT, stdout=log, stderr=subprocess.STDOUT, env=env)
     try:
         child.wait(timeout)
     except (KeyboardInterrupt, subprocess.TimeoutExpired) as exc:
@@ -65,16 +66,22 @@ def run_child(cmd, log, timeout: float) -> None:
             raise
 
 
-def run_mission(cmd, out: str, log_path: str, timeout: float) -> dict | None:
-    """Runs ``cmd`` (a mission_command writing into ``out``) unless ``out`` holds a report
-    already; the report, or None when the run left none."""
+def read_report(out: str) -> dict | None:
+    """The report.json a mission left in ``out``, or None."""
     report = os.path.join(out, "report.json")
-    if not os.path.isfile(report):
-        with open(log_path, "a", encoding="utf-8") as log:
-            log.write(f"\n### {' '.join(cmd)}\n")
-            log.flush()
-            run_child(cmd, log, timeout + 300)
     if not os.path.isfile(report):
         return None
     with open(report, encoding="utf-8") as f:
         return json.load(f)
+
+
+def run_mission(cmd, out: str, log_path: str, timeout: float, env: dict | None = None) -> dict | None:
+    """Runs ``cmd`` (a mission_command writing into ``out``; in ``env``, default this
+    process's) unless ``out`` holds a report already; the report, or None when the run
+    left none."""
+    if not os.path.isfile(os.path.join(out, "report.json")):
+        with open(log_path, "a", encoding="utf-8") as log:
+            log.write(f"\n### {' '.join(cmd)}\n")
+            log.flush()
+            run_child(cmd, log, timeout + 300, env)
+    return read_report(out)
