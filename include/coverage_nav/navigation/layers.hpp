@@ -49,6 +49,7 @@ class StaticLayer : public Layer {
   /** Updates where the map frame lies in the global frame (moving map->odom). */
   void setMapPose(const Pose2D& map_in_global);
   bool hasMap() const { return has_map_; }
+  const StaticLayerParams& params() const { return params_; }
   const Costmap2D& grid() const { return map_; }
   void matchSize(const Costmap2D& master) override;
   void updateBounds(const Costmap2D& master, CellBounds& bounds) override;
@@ -82,6 +83,7 @@ class ObstacleLayer : public Layer {
   /** Clears what lies outside the square of side `window` around (x, y) (clear_costmaps). */
   void resetOutside(double x, double y, double window);
   const Costmap2D& grid() const { return grid_; }
+  bool trackUnknown() const { return track_unknown_; }
   void matchSize(const Costmap2D& master) override;
   void shiftOrigin(const Costmap2D& master) override;
   void updateBounds(const Costmap2D& master, CellBounds& bounds) override;
@@ -159,6 +161,7 @@ class LayeredCostmap {
   /** Marks everything dirty and lets every layer forget its data. */
   void resetLayers();
   bool rollingWindow() const { return rolling_; }
+  bool trackUnknown() const { return track_unknown_; }
   const Costmap2D& costmap() const { return master_; }
   /** Cells repainted by the last update. */
   const CellBounds& lastBounds() const { return last_bounds_; }

@@ -41,6 +41,13 @@ CostmapROS::CostmapROS(const std::string& name, ros::NodeHandle& private_nh, tf2
   const double res = param(nh, "resolution", 0.05);
   if (res <= 0.0) throw ConfigError(nh.getNamespace() + "/resolution: must be > 0");
   addLayers(nh);
+  resolution_ = res;
+  width_ = param(nh, "width", 6.0);
+  height_ = param(nh, "height", 6.0);
+  origin_x_ = param(nh, "origin_x", 0.0);
+  origin_y_ = param(nh, "origin_y", 0.0);
+  // move_base publishes both costmaps at the global costmap's publish_frequency.
+  publish_frequency_ = std::max(param(ros::NodeHandle(private_nh, "global_costmap"), "publish_frequency", 1.0), 0.1);
   if (layered_.rollingWindow() || !static_) {
     const int nx = static_cast<int>(std::lround(param(nh, "width", 6.0) / res));
     const int ny = static_cast<int>(std::lround(param(nh, "height", 6.0) / res));
@@ -57,6 +64,7 @@ void CostmapROS::addLayers(ros::NodeHandle& nh) {
     if (!plugins[i].hasMember("name") || !plugins[i].hasMember("type"))
       throw ConfigError(nh.getNamespace() + "/plugins[" + std::to_string(i) + "]: needs name and type");
     const std::string lname = plugins[i]["name"], type = plugins[i]["type"];
+    layer_names_.emplace_back(lname, type);
     ros::NodeHandle lnh(nh, lname);
     if (type == "costmap_2d::StaticLayer") {
       StaticLayerParams p;
@@ -66,7 +74,8 @@ void CostmapROS::addLayers(ros::NodeHandle& nh) {
       p.trinary_costmap = param(lnh, "trinary_costmap", p.trinary_costmap);
       static_ = std::make_shared<StaticLayer>(p);
       layered_.addLayer(static_);
-      map_sub_ = ros::NodeHandle().subscribe(param<std::string>(lnh, "map_topic", "map"), 1, &CostmapROS::onMap, this);
+      map_topic_ = param<std::string>(lnh, "map_topic", "map");
+      map_sub_ = ros::NodeHandle().subscribe(map_topic_, 1, &CostmapROS::onMap, this);
     } else if (type == "costmap_2d::ObstacleLayer" || type == "costmap_2d::VoxelLayer") {
       addObstacleLayer(lnh);
     } else if (type == "coverage_nav::KeepOutLayer") {
@@ -305,6 +314,52 @@ bool CostmapROS::mapBlocked(double x, double y, double radius) const {
       if (m.inside(xx, yy) && m.cost(xx, yy) == kLethal && std::hypot(wx - x, wy - y) <= radius) return true;
     }
   return false;
+}
+
+void CostmapROS::describe(std::ostream& os) const {
+  const std::string n = name_ + "/";
+  os << n << "global_frame: " << global_frame_ << "\n" << n << "robot_base_frame: " << robot_base_frame_ << "\n"
+     << n << "transform_tolerance: " << transform_tolerance_ << "\n" << n << "update_frequency: " << 1.0 / update_period_
+     << "\n" << n << "publish_frequency: " << publish_frequency_ << "\n" << n << "rolling_window: " << layered_.rollingWindow()
+     << "\n" << n << "track_unknown_space: " << layered_.trackUnknown() << "\n" << n << "resolution: " << resolution_ << "\n";
+  if (layered_.rollingWindow() || !static_)
+    os << n << "width: " << width_ << "\n" << n << "height: " << height_ << "\n" << n << "origin_x: " << origin_x_ << "\n"
+       << n << "origin_y: " << origin_y_ << "\n";
+  os << n << "footprint:";
+  for (const auto& p : footprint_) os << " [" << p.x << ", " << p.y << "]";
+  os << "\n";
+  size_t obstacle = 0;
+  std::string layers;
+  for (const auto& l : layer_names_) layers += (layers.empty() ? "" : ", ") + l.first + " " + l.second;
+  os << n << "plugins: " << layers << "\n";
+  for (const auto& l : layer_names_) {
+    const std::string m = n + l.first + "/";
+    if (l.second == "costmap_2d::StaticLayer") {
+      const auto& p = static_->params();
+      os << m << "map_topic: " << map_topic_ << "\n" << m << "track_unknown_space: " << p.track_unknown_space << "\n"
+         << m << "lethal_cost_threshold: " << p.lethal_cost_threshold << "\n" << m << "unknown_cost_value: "
+         << p.unknown_cost_value << "\n" << m << "trinary_costmap: " << p.trinary_costmap << "\n";
+    } else if (l.second == "costmap_2d::ObstacleLayer" || l.second == "costmap_2d::VoxelLayer") {
+      os << m << "track_unknown_space: " << obstacles_[obstacle++]->trackUnknown() << "\n";
+      std::string names;
+      for (const auto& s : sources_) names += (names.empty() ? "" : " ") + s->name;
+      os << m << "observation_sources: " << names << "\n";
+      for (const auto& s : sources_) {
+        const std::string q = m + s->name + "/";
+        os << q << "topic: " << s->topic << "\n" << q << "data_type: LaserScan\n" << q << "obstacle_range: "
+           << s->obstacle_range << "\n" << q << "raytrace_range: " << s->raytrace_range << "\n" << q
+           << "inf_is_valid: " << s->inf_is_valid << "\n" << q << "marking: " << s->marking << "\n" << q
+           << "clearing: " << s->clearing << "\n" << q << "expected_update_rate: " << s->expected_update_rate << "\n";
+      }
+    } else if (l.second == "coverage_nav::KeepOutLayer") {
+      os << m << "topic: " << area_topic_ << "\n";
+    } else if (l.second == "costmap_2d::InflationLayer") {
+      const auto& p = inflation_->params();
+      os << m << "inflation_radius: " << p.inflation_radius << "\n" << m << "cost_scaling_factor: "
+         << p.cost_scaling_factor << "\n" << m << "inflate_unknown: " << p.inflate_unknown << "\n" << m
+         << "inscribed_radius: " << p.inscribed_radius << "\n";
+    }
+  }
 }
 
 uint8_t CostmapROS::footprintCheckCost() const {

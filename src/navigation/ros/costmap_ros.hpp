@@ -10,6 +10,7 @@
 #include <tf2_ros/buffer.h>
 
 #include <deque>
+#include <ostream>
 #include <memory>
 #include <string>
 #include <vector>
@@ -50,6 +51,8 @@ class CostmapROS {
   uint8_t footprintCheckCost() const;
   double updatePeriod() const { return update_period_; }
   double lastUpdateMs() const { return last_update_ms_; }
+  /** Effective parameter values, one `name: value` line each (move_base --print-params). */
+  void describe(std::ostream& os) const;
 
  private:
   struct Source {
@@ -84,6 +87,10 @@ class CostmapROS {
   Polygon area_;  // in area_frame_; empty: no area
   ros::Subscriber area_sub_;
   std::vector<std::unique_ptr<Source>> sources_;
+  std::vector<std::pair<std::string, std::string>> layer_names_;  // (name, type), bottom first
+  std::string map_topic_;
+  double publish_frequency_ = 1.0, width_ = 0.0, height_ = 0.0, origin_x_ = 0.0, origin_y_ = 0.0,
+         resolution_ = 0.05;
   std::string map_frame_;
   ros::Subscriber map_sub_;
   ros::Publisher grid_pub_;

@@ -12,6 +12,8 @@
 #include <tf2_geometry_msgs/tf2_geometry_msgs.h>
 #include <tf2_ros/transform_listener.h>
 
+#include <sstream>
+
 #include "coverage_nav/navigation/footprint.hpp"
 #include "coverage_nav/navigation/goal_check.hpp"
 #include "params.hpp"
@@ -22,6 +24,18 @@ namespace nav {
 
 class MoveBaseNode {
  public:
+  /** Effective parameter values, one `name: value` line each (--print-params). */
+  void describe(std::ostream& os) const {
+    const MoveBaseParams& p = params_;
+    os << "planner_frequency: " << p.planner_frequency << "\ncontroller_frequency: " << p.controller_frequency
+       << "\nplanner_patience: " << p.planner_patience << "\ncontroller_patience: " << p.controller_patience
+       << "\noscillation_timeout: " << p.oscillation_timeout << "\noscillation_distance: " << p.oscillation_distance
+       << "\nmax_planning_retries: " << p.max_planning_retries << "\nrecovery_behavior_enabled: "
+       << p.recovery_behavior_enabled << "\n";
+    for (size_t i = 0; i < recovery_lines_.size(); ++i) os << "recovery_behaviors[" << i << "]: " << recovery_lines_[i] << "\n";
+    backend_.describe(os);
+  }
+
   MoveBaseNode(ros::NodeHandle& nh, ros::NodeHandle& pnh, tf2_ros::Buffer& tf)
       : tf_(tf),
         params_(readMoveBaseParams(pnh)),
@@ -58,19 +72,27 @@ class MoveBaseNode {
       core_.addRecovery(std::make_unique<RotateRecovery>("rotate_recovery", d.max_vel_theta, d.acc_lim_theta));
       core_.addRecovery(std::make_unique<ClearCostmapRecovery>("aggressive_reset", 4.0 * circumscribed));
       core_.addRecovery(std::make_unique<BackUpRecovery>("backup_recovery", 0.5, 0.2));
+      recovery_lines_ = {"conservative_reset clear reset_distance=" + std::to_string(param(pnh, "conservative_reset_dist", 3.0)),
+                         "rotate_recovery rotate max_vel_theta=" + std::to_string(d.max_vel_theta) + " acc_lim_theta=" + std::to_string(d.acc_lim_theta),
+                         "aggressive_reset clear reset_distance=" + std::to_string(4.0 * circumscribed),
+                         "backup_recovery backup backup_distance=0.500000 backup_speed=0.200000"};
       n_recoveries_ = 4;
       return;
     }
     for (int i = 0; i < list.size(); ++i) {
       const std::string name = list[i]["name"], type = list[i]["type"];
       ros::NodeHandle rnh(pnh, name);
-      if (type == "clear_costmap_recovery/ClearCostmapRecovery")
+      if (type == "clear_costmap_recovery/ClearCostmapRecovery") {
         core_.addRecovery(std::make_unique<ClearCostmapRecovery>(name, param(rnh, "reset_distance", 3.0)));
-      else if (type == "rotate_recovery/RotateRecovery")
+        recovery_lines_.push_back(name + " clear reset_distance=" + std::to_string(param(rnh, "reset_distance", 3.0)));
+      } else if (type == "rotate_recovery/RotateRecovery") {
         core_.addRecovery(std::make_unique<RotateRecovery>(name, d.max_vel_theta, d.acc_lim_theta));
-      else if (type == "coverage_nav/BackUpRecovery")
+        recovery_lines_.push_back(name + " rotate max_vel_theta=" + std::to_string(d.max_vel_theta) + " acc_lim_theta=" + std::to_string(d.acc_lim_theta));
+      } else if (type == "coverage_nav/BackUpRecovery") {
         core_.addRecovery(std::make_unique<BackUpRecovery>(name, param(rnh, "backup_distance", 0.5), param(rnh, "backup_speed", 0.2)));
-      else
+        recovery_lines_.push_back(name + " backup backup_distance=" + std::to_string(param(rnh, "backup_distance", 0.5)) +
+                                  " backup_speed=" + std::to_string(param(rnh, "backup_speed", 0.2)));
+      } else
         throw ConfigError(pnh.getNamespace() + "/recovery_behaviors: unknown type '" + type + "'");
       ++n_recoveries_;
     }
@@ -218,6 +240,7 @@ class MoveBaseNode {
   actionlib::SimpleActionServer<move_base_msgs::MoveBaseAction> server_;
   bool action_goal_ = false;
   size_t n_recoveries_ = 0;
+  std::vector<std::string> recovery_lines_;
   ros::Publisher cmd_pub_;
   ros::Subscriber simple_sub_;
   ros::ServiceServer plan_srv_, clear_srv_;
@@ -229,11 +252,19 @@ class MoveBaseNode {
 
 int main(int argc, char** argv) {
   ros::init(argc, argv, "move_base");
+  bool print_params = false;
+  for (int i = 1; i < argc; ++i) print_params = print_params || std::string(argv[i]) == "--print-params";
   ros::NodeHandle nh, pnh("~");
   tf2_ros::Buffer tf(ros::Duration(10.0));
   tf2_ros::TransformListener listener(tf);
   try {
     coverage_nav::nav::MoveBaseNode node(nh, pnh, tf);
+    if (print_params) {
+      std::ostringstream os;
+      node.describe(os);
+      std::fputs(os.str().c_str(), stdout);
+      return 0;
+    }
     ros::spin();
   } catch (const std::exception& e) {
     ROS_FATAL("move_base: refusing to start: %s", e.what());

@@ -34,6 +34,8 @@ class RosBackend : public NavBackend {
   CostmapROS& global() { return *global_; }
   CostmapROS& local() { return *local_; }
   double dt() const { return dt_; }
+  /** Effective parameter values of the planners and costmaps (move_base --print-params). */
+  void describe(std::ostream& os) const;
 
  private:
   bool planInLocalFrame(Path2D& out) const;
@@ -48,6 +50,7 @@ class RosBackend : public NavBackend {
   double dt_;
   ros::Subscriber odom_sub_;
   ros::Publisher plan_pub_;
+  std::string odom_topic_;
 };
 
 }  // namespace nav
