@@ -1,6 +1,7 @@
 # AMCL-like localizer (src/localizer), amcl's parameter names. Loaded by
-# launch/localization.launch into the node's private namespace. Defaults in the code
-# (include/coverage_nav/localizer/*.hpp) are the same values.
+# launch/localization.launch into the node's private namespace (the node runs as amcl: /amcl).
+# A line left out takes amcl's default (amcl_params.cpp); the ROS-free core's defaults
+# (include/coverage_nav/localizer/*.hpp, the benchmark's) are the values below.
 
 # Frames (REP-105: map -> odom -> base_link)
 global_frame_id: map          # the frame the pose is estimated in
@@ -26,12 +27,14 @@ update_min_d: 0.1             # m, at full speed (1 m/s) about one update per sc
 update_min_a: 0.1             # rad, ... or turned this much (one scan at 1 rad/s)
 
 # Odometry motion model (diff / skid-steer): variances per squared motion
+odom_model_type: diff-corrected  # alphas are variances (amcl's default diff reads them as sigmas)
 odom_alpha1: 0.02             # rad^2/rad^2, rotation noise from rotation (track slip in turns)
 odom_alpha2: 0.005            # rad^2/m^2, rotation noise from translation
 odom_alpha3: 0.01             # m^2/m^2, translation noise from translation
 odom_alpha4: 0.005            # m^2/rad^2, translation noise from rotation
 
 # Likelihood-field laser model
+laser_model_type: likelihood_field  # the only laser model here (beam is refused, not replaced)
 laser_max_beams: 60           # beams per update, spread evenly over the valid ones
 laser_min_range: -1.0         # m, < 0: the scan's range_min
 laser_max_range: -1.0         # m, < 0: the scan's range_max (readings at max are skipped)

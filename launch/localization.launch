@@ -1,5 +1,6 @@
 <!-- AMCL-like localizer: /scan + /map + TF odom->base_link in, /amcl_pose, /particlecloud
-     and TF map->odom out. Parameters: config/localizer.yaml (amcl's names).
+     and TF map->odom out. Parameters: config/localizer.yaml (amcl's names), in the node's
+     namespace: the node runs as amcl (/amcl/*), where amcl's tools and launch files look.
      roslaunch coverage_nav localization.launch initial_pose_x:=4.0 initial_pose_y:=2.5
      roslaunch coverage_nav localization.launch map:=$(find coverage_nav)/maps/circuit.yaml -->
 <launch>
@@ -13,7 +14,7 @@
 
   <node if="$(eval map != '')" pkg="coverage_nav" type="map_server" name="map_server" args="$(arg map)"/>
 
-  <node pkg="coverage_nav" type="localizer" name="localizer" output="screen">
+  <node pkg="coverage_nav" type="localizer" name="amcl" output="screen">
     <rosparam command="load" file="$(arg config)"/>
     <param name="initial_pose_x" value="$(arg initial_pose_x)"/>
     <param name="initial_pose_y" value="$(arg initial_pose_y)"/>

@@ -15,6 +15,8 @@ obstacle_layer:              # what the lidar sees, marked and cleared every sca
     obstacle_range: 5.0      # m, returns farther away are not marked
     raytrace_range: 6.0      # m, free space cleared up to this distance
     inf_is_valid: true       # no return: the ray is free up to raytrace_range
+    min_obstacle_height: -0.5  # m, in the costmap's frame: the flat scan lies at z 0, all kept
+    max_obstacle_height: 2.0   # m, ... up to here (costmap_2d's default, said here)
     expected_update_rate: 0.25  # s, an older scan makes the costmap stale and the robot stop:
                              # 2.5 periods at 10 Hz, with a control period + lag within 0.5 s
 

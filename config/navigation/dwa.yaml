@@ -1,9 +1,11 @@
 # Local planner (dwa_local_planner names; reverse_penalty, reverse_only_when_blocked and
-# rotate_to_heading_min_angle are ours). max_vel_x, max_vel_theta, acc_lim_x and
-# acc_lim_theta are the robot description's (/robot, config/robot.yaml).
+# rotate_to_heading_min_angle are ours). max_vel_x, max_vel_trans, max_vel_theta, acc_lim_x and
+# acc_lim_theta are the robot description's (/robot, config/robot.yaml); dwa_local_planner's
+# defaults stand for every line left out.
 DWAPlannerROS:               # the node's namespace for the local planner, as in ROS
   min_vel_x: -0.3            # m/s, reverse allowed down to this speed (backs out of tight spots)
-  min_in_place_vel_theta: 0.2  # rad/s, turns in place never slower: they always finish
+  odom_topic: /odom          # the base's velocity (nav_msgs/Odometry)
+  min_vel_theta: 0.2         # rad/s, turns in place never slower: they always finish
   sim_time: 1.7              # s, trajectories scored this far ahead: the braking distance and more
   sim_granularity: 0.025     # m, collision check step along a trajectory: half a costmap cell
   angular_sim_granularity: 0.1  # rad, the same for rotation
@@ -24,4 +26,4 @@ DWAPlannerROS:               # the node's namespace for the local planner, as in
   yaw_goal_tolerance: 0.1    # rad, goal heading reached this near
   latch_xy_goal_tolerance: true  # once in position, only turn (no swinging near the goal)
   trans_stopped_vel: 0.1     # m/s, slower counts as stopped at the goal
-  rot_stopped_vel: 0.1       # rad/s, ... and this for turning
+  theta_stopped_vel: 0.1     # rad/s, ... and this for turning

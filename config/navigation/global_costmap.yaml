@@ -4,7 +4,8 @@ global_costmap:              # costmap_2d's namespace in move_base
   update_frequency: 5.0      # Hz, half the scan rate: planning at 1 Hz needs no more
   publish_frequency: 1.0     # Hz, ~global_costmap/costmap: the coordinator's obstacles
   rolling_window: false      # sized by the map
-  track_unknown_space: true  # unknown stays unknown: NavFn may cross it at a higher cost
+                             # track_unknown_space unset (false): costmap_2d would copy it down
+                             # into obstacle_layer, which must keep false (costmap_common.yaml)
   resolution: 0.05           # m (taken from the map)
   plugins:                   # layers, bottom first
     - {name: static_layer, type: "costmap_2d::StaticLayer"}

@@ -13,7 +13,8 @@ add_library(cn_localizer_core STATIC
   ${CN_LOC_DIR}/sensors/odom_motion_model.cpp
   ${CN_LOC_DIR}/sensors/laser_model.cpp
   ${CN_LOC_DIR}/initial_pose.cpp
-  ${CN_LOC_DIR}/localizer.cpp)
+  ${CN_LOC_DIR}/localizer.cpp
+  ${CN_LOC_DIR}/amcl_params.cpp)
 target_include_directories(cn_localizer_core PUBLIC ${CN_LOC_DIR}/../../include ${EIGEN3_INCLUDE_DIR})
 
 # Synthetic maps, ray-cast scans and drifting odometry for the tests and the benchmark.

@@ -17,7 +17,8 @@ add_library(cn_navigation_core STATIC
   ${CN_NAV_DIR}/dwa_rollout.cpp
   ${CN_NAV_DIR}/recovery.cpp
   ${CN_NAV_DIR}/goal_check.cpp
-  ${CN_NAV_DIR}/move_base_core.cpp)
+  ${CN_NAV_DIR}/move_base_core.cpp
+  ${CN_NAV_DIR}/nav_config.cpp)
 target_include_directories(cn_navigation_core PUBLIC ${CN_NAV_ROOT}/include)
 set_target_properties(cn_navigation_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 

@@ -179,7 +179,7 @@ def test_clearances_and_rates_in_other_configs_fit_the_robot():
     assert gw["give_way_speed"] <= r.max_vel_x and gw["give_way_brake"] <= r.acc_lim_x
     assert rl["min_rotate_vel"] < rl["max_rotate_vel"] <= r.max_vel_theta
     dwa = load("navigation", "dwa.yaml")["DWAPlannerROS"]
-    assert -r.max_vel_x <= dwa["min_vel_x"] <= 0.0 and dwa["min_in_place_vel_theta"] < r.max_vel_theta
+    assert -r.max_vel_x <= dwa["min_vel_x"] <= 0.0 and dwa["min_vel_theta"] < r.max_vel_theta
     # move_base's rule for the aggressive reset: 4 x the circumradius.
     reset = load("navigation", "move_base.yaml")["aggressive_reset"]["reset_distance"]
     assert reset == pytest.approx(4 * r.circumradius, abs=0.01)

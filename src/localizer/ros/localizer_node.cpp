@@ -23,8 +23,8 @@ namespace localizer {
 
 class LocalizerNode {
  public:
-  LocalizerNode(ros::NodeHandle& nh, ros::NodeHandle& pnh)
-      : params_(loadNodeParams(pnh)), core_(params_.filter), tf_listener_(tf_buffer_) {
+  LocalizerNode(ros::NodeHandle& nh, const NodeParams& params)
+      : params_(params), core_(params_.filter), tf_listener_(tf_buffer_) {
     core_.setPose(params_.initial_pose, params_.initial_cov);
     pose_pub_ = nh.advertise<geometry_msgs::PoseWithCovarianceStamped>("amcl_pose", 2, true);
     cloud_pub_ = nh.advertise<geometry_msgs::PoseArray>("particlecloud", 2, true);
@@ -145,32 +145,22 @@ class LocalizerNode {
 }  // namespace coverage_nav
 
 int main(int argc, char** argv) {
-  ros::init(argc, argv, "localizer");
+  ros::init(argc, argv, "localizer");  // launch/localization.launch names it amcl
   ros::NodeHandle nh, pnh("~");
-  for (int i = 1; i < argc; ++i)
-    if (std::string(argv[i]) == "--print-params") {
-      const coverage_nav::localizer::NodeParams p = coverage_nav::localizer::loadNodeParams(pnh);
-      const auto& f = p.filter;
-      std::printf("min_particles: %d\nmax_particles: %d\nkld_err: %.10g\nkld_z: %.10g\nrecovery_alpha_slow: %.10g\n"
-                  "recovery_alpha_fast: %.10g\nmin_effective_fraction: %.10g\nodom_model_type: diff-corrected\n"
-                  "odom_alpha1: %.10g\nodom_alpha2: %.10g\nodom_alpha3: %.10g\nodom_alpha4: %.10g\n"
-                  "laser_model_type: likelihood_field\nlaser_z_hit: %.10g\nlaser_z_rand: %.10g\nlaser_sigma_hit: %.10g\n"
-                  "laser_max_beams: %d\nlaser_min_range: %.10g\nlaser_max_range: %.10g\nlaser_likelihood_max_dist: %.10g\n"
-                  "update_min_d: %.10g\nupdate_min_a: %.10g\nresample_interval: %d\nrecovery_candidates: %d\nseed: %llu\n"
-                  "global_frame_id: %s\nodom_frame_id: %s\nbase_frame_id: %s\ntransform_tolerance: %.10g\n"
-                  "tf_broadcast: %d\ninitial_pose_x: %.10g\ninitial_pose_y: %.10g\ninitial_pose_a: %.10g\n"
-                  "initial_cov_xx: %.10g\ninitial_cov_yy: %.10g\ninitial_cov_aa: %.10g\n",
-                  f.filter.min_particles, f.filter.max_particles, f.filter.kld_err, f.filter.kld_z, f.filter.alpha_slow,
-                  f.filter.alpha_fast, f.filter.min_effective_fraction, f.odom.alpha1, f.odom.alpha2, f.odom.alpha3,
-                  f.odom.alpha4, f.laser.z_hit, f.laser.z_rand, f.laser.sigma_hit, f.laser.max_beams, f.laser.range_min,
-                  f.laser.range_max, f.laser_likelihood_max_dist, f.update_min_d, f.update_min_a, f.resample_interval,
-                  f.recovery_candidates, static_cast<unsigned long long>(f.seed), p.global_frame_id.c_str(),
-                  p.odom_frame_id.c_str(), p.base_frame_id.c_str(), p.transform_tolerance, p.tf_broadcast,
-                  p.initial_pose.x, p.initial_pose.y, p.initial_pose.yaw, p.initial_cov(0, 0), p.initial_cov(1, 1),
-                  p.initial_cov(2, 2));
+  bool print_params = false;
+  for (int i = 1; i < argc; ++i) print_params = print_params || std::string(argv[i]) == "--print-params";
+  try {
+    const coverage_nav::localizer::NodeParams params = coverage_nav::localizer::loadNodeParams(pnh);
+    if (print_params) {  // the effective values, then exit (no node)
+      std::fputs(coverage_nav::localizer::describe(params).c_str(), stdout);
       return 0;
     }
-  coverage_nav::localizer::LocalizerNode node(nh, pnh);
-  ros::spin();
+    coverage_nav::localizer::LocalizerNode node(nh, params);
+    ros::spin();
+  } catch (const std::exception& e) {
+    ROS_FATAL("%s: refusing to start: %s", ros::this_node::getName().c_str(), e.what());
+    std::fprintf(stderr, "%s: refusing to start: %s\n", ros::this_node::getName().c_str(), e.what());
+    return 1;
+  }
   return 0;
 }

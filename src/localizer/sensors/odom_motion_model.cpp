@@ -36,8 +36,10 @@ Pose2D OdomMotionModel::apply(const Pose2D& pose, const OdomDelta& d) {
 OdomDelta OdomMotionModel::noiseStddev(const OdomDelta& d) const {
   const double t2 = d.trans * d.trans, r1 = d.rot1 * d.rot1, r2 = d.rot2 * d.rot2;
   const OdomModelParams& a = params_;
-  return {std::sqrt(a.alpha1 * r1 + a.alpha2 * t2), std::sqrt(a.alpha3 * t2 + a.alpha4 * (r1 + r2)),
-          std::sqrt(a.alpha1 * r2 + a.alpha2 * t2)};
+  const double rot1 = a.alpha1 * r1 + a.alpha2 * t2, trans = a.alpha3 * t2 + a.alpha4 * (r1 + r2),
+               rot2 = a.alpha1 * r2 + a.alpha2 * t2;
+  if (!a.corrected) return {rot1, trans, rot2};  // amcl's "diff": the variance formula as sigma
+  return {std::sqrt(rot1), std::sqrt(trans), std::sqrt(rot2)};
 }
 
 }  // namespace localizer

@@ -1,142 +1,96 @@
 #include "costmap_ros.hpp"
 
 #include <geometry_msgs/TransformStamped.h>
+#include <sensor_msgs/point_cloud2_iterator.h>
 #include <tf2/utils.h>
+#include <tf2_geometry_msgs/tf2_geometry_msgs.h>
 
 #include <chrono>
 #include <cmath>
 #include <limits>
 
 #include "coverage_nav/navigation/footprint.hpp"
-#include "params.hpp"
 
 namespace coverage_nav {
 namespace nav {
-namespace {
 
-std::shared_ptr<InflationLayer> makeInflation(const ros::NodeHandle& nh, const Polygon& fp) {
-  InflationParams p;
-  p.inflation_radius = param(nh, "inflation_radius", p.inflation_radius);
-  p.cost_scaling_factor = param(nh, "cost_scaling_factor", p.cost_scaling_factor);
-  p.inflate_unknown = param(nh, "inflate_unknown", p.inflate_unknown);
-  p.inscribed_radius = inscribedRadius(fp);
-  return std::make_shared<InflationLayer>(p);
-}
-
-}  // namespace
-
-CostmapROS::CostmapROS(const std::string& name, ros::NodeHandle& private_nh, tf2_ros::Buffer& tf)
-    : name_(name),
-      tf_(tf),
-      layered_(param(ros::NodeHandle(private_nh, name), "rolling_window", false),
-               param(ros::NodeHandle(private_nh, name), "track_unknown_space", false)) {
-  ros::NodeHandle nh(private_nh, name);
-  global_frame_ = param<std::string>(nh, "global_frame", "map");
-  robot_base_frame_ = param<std::string>(nh, "robot_base_frame", "base_link");
-  transform_tolerance_ = param(nh, "transform_tolerance", 0.5);
-  const double rate = param(nh, "update_frequency", 5.0);
-  if (rate <= 0.0) throw ConfigError(nh.getNamespace() + "/update_frequency: must be > 0");
-  update_period_ = 1.0 / rate;
-  footprint_ = readFootprint(nh);
-  const double res = param(nh, "resolution", 0.05);
-  if (res <= 0.0) throw ConfigError(nh.getNamespace() + "/resolution: must be > 0");
-  addLayers(nh);
-  resolution_ = res;
-  width_ = param(nh, "width", 6.0);
-  height_ = param(nh, "height", 6.0);
-  origin_x_ = param(nh, "origin_x", 0.0);
-  origin_y_ = param(nh, "origin_y", 0.0);
-  // move_base publishes both costmaps at the global costmap's publish_frequency.
-  publish_frequency_ = std::max(param(ros::NodeHandle(private_nh, "global_costmap"), "publish_frequency", 1.0), 0.1);
+CostmapROS::CostmapROS(const CostmapConfig& config, ros::NodeHandle& private_nh, tf2_ros::Buffer& tf)
+    : config_(config), tf_(tf), layered_(config.rolling_window, config.track_unknown_space) {
+  ros::NodeHandle nh(private_nh, config_.name);
+  for (const LayerConfig& l : config_.layers) {
+    switch (l.kind) {
+      case LayerConfig::Kind::Static:
+        static_ = std::make_shared<StaticLayer>(l.static_params);
+        layered_.addLayer(static_);
+        map_sub_ = ros::NodeHandle().subscribe(l.map_topic, 1, &CostmapROS::onMap, this);
+        break;
+      case LayerConfig::Kind::Obstacle:
+        addObstacleLayer(l);
+        break;
+      case LayerConfig::Kind::KeepOut:
+        keepout_ = std::make_shared<KeepOutLayer>();
+        layered_.addLayer(keepout_);
+        area_topic_ = l.area_topic;
+        area_sub_ = ros::NodeHandle().subscribe(area_topic_, 1, &CostmapROS::onArea, this);
+        break;
+      case LayerConfig::Kind::Inflation:
+        inflation_ = std::make_shared<InflationLayer>(l.inflation);
+        layered_.addLayer(inflation_);
+        break;
+    }
+  }
+  if (config_.pre_hydro) ROS_INFO("%s: layers made from pre-Hydro parameters", config_.name.c_str());
   if (layered_.rollingWindow() || !static_) {
-    const int nx = static_cast<int>(std::lround(param(nh, "width", 6.0) / res));
-    const int ny = static_cast<int>(std::lround(param(nh, "height", 6.0) / res));
-    layered_.resize(nx, ny, res, param(nh, "origin_x", 0.0), param(nh, "origin_y", 0.0));
+    const int nx = static_cast<int>(std::lround(config_.width / config_.resolution));
+    const int ny = static_cast<int>(std::lround(config_.height / config_.resolution));
+    layered_.resize(nx, ny, config_.resolution, config_.origin_x, config_.origin_y);
   }
   grid_pub_ = nh.advertise<nav_msgs::OccupancyGrid>("costmap", 1, true);
 }
 
-void CostmapROS::addLayers(ros::NodeHandle& nh) {
-  XmlRpc::XmlRpcValue plugins;
-  if (!nh.getParam("plugins", plugins) || plugins.getType() != XmlRpc::XmlRpcValue::TypeArray)
-    throw ConfigError(nh.getNamespace() + "/plugins: a list of {name, type} is needed");
-  for (int i = 0; i < plugins.size(); ++i) {
-    if (!plugins[i].hasMember("name") || !plugins[i].hasMember("type"))
-      throw ConfigError(nh.getNamespace() + "/plugins[" + std::to_string(i) + "]: needs name and type");
-    const std::string lname = plugins[i]["name"], type = plugins[i]["type"];
-    layer_names_.emplace_back(lname, type);
-    ros::NodeHandle lnh(nh, lname);
-    if (type == "costmap_2d::StaticLayer") {
-      StaticLayerParams p;
-      p.track_unknown_space = param(lnh, "track_unknown_space", p.track_unknown_space);
-      p.lethal_cost_threshold = param(lnh, "lethal_cost_threshold", p.lethal_cost_threshold);
-      p.unknown_cost_value = param(lnh, "unknown_cost_value", p.unknown_cost_value);
-      p.trinary_costmap = param(lnh, "trinary_costmap", p.trinary_costmap);
-      static_ = std::make_shared<StaticLayer>(p);
-      layered_.addLayer(static_);
-      map_topic_ = param<std::string>(lnh, "map_topic", "map");
-      map_sub_ = ros::NodeHandle().subscribe(map_topic_, 1, &CostmapROS::onMap, this);
-    } else if (type == "costmap_2d::ObstacleLayer" || type == "costmap_2d::VoxelLayer") {
-      addObstacleLayer(lnh);
-    } else if (type == "coverage_nav::KeepOutLayer") {
-      if (keepout_) throw ConfigError(nh.getNamespace() + "/plugins: only one coverage_nav::KeepOutLayer");
-      keepout_ = std::make_shared<KeepOutLayer>();
-      layered_.addLayer(keepout_);
-      area_topic_ = param<std::string>(lnh, "topic", "/coverage_area");
-      area_sub_ = ros::NodeHandle().subscribe(area_topic_, 1, &CostmapROS::onArea, this);
-    } else if (type == "costmap_2d::InflationLayer") {
-      inflation_ = makeInflation(lnh, footprint_);
-      layered_.addLayer(inflation_);
-    } else {
-      throw ConfigError(nh.getNamespace() + "/plugins: unknown layer type '" + type + "'");
-    }
-  }
-}
-
-void CostmapROS::addObstacleLayer(ros::NodeHandle& lnh) {
-  auto layer = std::make_shared<ObstacleLayer>(param(lnh, "track_unknown_space", false));
+void CostmapROS::addObstacleLayer(const LayerConfig& l) {
+  auto layer = std::make_shared<ObstacleLayer>(l.track_unknown_space);
   obstacles_.push_back(layer);
+  obstacle_max_height_.push_back(l.max_obstacle_height);
   layered_.addLayer(layer);
-  std::istringstream names(param<std::string>(lnh, "observation_sources", ""));
-  std::string sname;
-  while (names >> sname) {
-    ros::NodeHandle snh(lnh, sname);
+  for (const SourceConfig& sc : l.sources) {
     auto src = std::make_unique<Source>();
-    src->name = sname;
-    src->topic = param<std::string>(snh, "topic", sname);
-    const std::string type = param<std::string>(snh, "data_type", "LaserScan");
-    if (type != "LaserScan")
-      throw ConfigError(snh.getNamespace() + "/data_type: only LaserScan is supported, got '" + type + "'");
-    src->obstacle_range = param(snh, "obstacle_range", param(lnh, "obstacle_range", src->obstacle_range));
-    src->raytrace_range = param(snh, "raytrace_range", param(lnh, "raytrace_range", src->raytrace_range));
-    src->inf_is_valid = param(snh, "inf_is_valid", src->inf_is_valid);
-    src->marking = param(snh, "marking", src->marking);
-    src->clearing = param(snh, "clearing", src->clearing);
-    src->expected_update_rate = param(snh, "expected_update_rate", src->expected_update_rate);
-    Source* raw = src.get();
-    raw->sub = ros::NodeHandle().subscribe<sensor_msgs::LaserScan>(
-        src->topic, 5, [this, raw](const sensor_msgs::LaserScanConstPtr& m) { onScan(*raw, m); });
+    src->config = sc;
+    src->layer = obstacles_.size() - 1;
+    subscribe(*src);
     sources_.push_back(std::move(src));
   }
-  if (sources_.empty()) ROS_WARN("%s: obstacle layer without observation_sources", name_.c_str());
+  if (l.sources.empty()) ROS_WARN("%s: obstacle layer %s without observation_sources", config_.name.c_str(), l.name.c_str());
+}
+
+void CostmapROS::subscribe(Source& src) {
+  Source* raw = &src;
+  ros::NodeHandle g;
+  const std::string& type = src.config.data_type;
+  if (type == "LaserScan")
+    src.sub = g.subscribe<sensor_msgs::LaserScan>(src.config.topic, 5, [this, raw](const sensor_msgs::LaserScanConstPtr& m) { onScan(*raw, m); });
+  else if (type == "PointCloud")
+    src.sub = g.subscribe<sensor_msgs::PointCloud>(src.config.topic, 5, [this, raw](const sensor_msgs::PointCloudConstPtr& m) { onCloud(*raw, m); });
+  else
+    src.sub = g.subscribe<sensor_msgs::PointCloud2>(src.config.topic, 5, [this, raw](const sensor_msgs::PointCloud2ConstPtr& m) { onCloud2(*raw, m); });
 }
 
 void CostmapROS::onMap(const nav_msgs::OccupancyGridConstPtr& msg) {
   const auto& info = msg->info;
-  map_frame_ = msg->header.frame_id.empty() ? global_frame_ : msg->header.frame_id;
+  map_frame_ = msg->header.frame_id.empty() ? config_.global_frame : msg->header.frame_id;
   Pose2D map_pose;  // where the map lies in our frame (identity when the frames match)
-  if (map_frame_ != global_frame_ && !lookup(global_frame_, map_frame_, ros::Time(0), map_pose))
-    ROS_WARN("%s: no transform %s -> %s yet; map placed at the origin", name_.c_str(),
-             map_frame_.c_str(), global_frame_.c_str());
+  if (map_frame_ != config_.global_frame && !lookup(config_.global_frame, map_frame_, ros::Time(0), map_pose))
+    ROS_WARN("%s: no transform %s -> %s yet; map placed at the origin", config_.name.c_str(),
+             map_frame_.c_str(), config_.global_frame.c_str());
   const double ox = info.origin.position.x, oy = info.origin.position.y;
   if (!layered_.rollingWindow()) layered_.resize(info.width, info.height, info.resolution, ox, oy);
   static_->setMap(info.width, info.height, info.resolution, ox, oy, msg->data, map_pose);
-  ROS_INFO("%s: map %ux%u at %.3f m", name_.c_str(), info.width, info.height, info.resolution);
+  ROS_INFO("%s: map %ux%u at %.3f m", config_.name.c_str(), info.width, info.height, info.resolution);
 }
 
 void CostmapROS::onArea(const geometry_msgs::PolygonStampedConstPtr& msg) {
   if (msg->polygon.points.empty()) {  // no area: the layer is off
-    if (!area_.empty()) ROS_INFO("%s: %s is empty: keep-out layer off", name_.c_str(), area_topic_.c_str());
+    if (!area_.empty()) ROS_INFO("%s: %s is empty: keep-out layer off", config_.name.c_str(), area_topic_.c_str());
     area_.clear();
     keepout_->clearArea();
     return;
@@ -145,22 +99,22 @@ void CostmapROS::onArea(const geometry_msgs::PolygonStampedConstPtr& msg) {
   for (const auto& p : msg->polygon.points) poly.push_back({p.x, p.y});
   const std::string why = checkKeepOutArea(poly);
   if (!why.empty()) {
-    ROS_ERROR("%s: %s ignored: %s; %s", name_.c_str(), area_topic_.c_str(), why.c_str(),
+    ROS_ERROR("%s: %s ignored: %s; %s", config_.name.c_str(), area_topic_.c_str(), why.c_str(),
               keepout_->active() ? "keeping the previous area" : "keep-out layer stays off");
     return;
   }
   area_ = poly;
   area_frame_ = msg->header.frame_id.empty() ? "map" : msg->header.frame_id;
-  ROS_INFO("%s: keep-out area of %zu vertices in '%s'", name_.c_str(), area_.size(), area_frame_.c_str());
+  ROS_INFO("%s: keep-out area of %zu vertices in '%s'", config_.name.c_str(), area_.size(), area_frame_.c_str());
   placeArea();
 }
 
 void CostmapROS::placeArea() {
   if (!keepout_ || area_.empty()) return;
   Pose2D t;
-  if (area_frame_ != global_frame_ && !lookup(global_frame_, area_frame_, ros::Time(0), t)) {
-    ROS_ERROR_THROTTLE(5.0, "%s: %s: no transform %s -> %s; %s", name_.c_str(), area_topic_.c_str(),
-                       area_frame_.c_str(), global_frame_.c_str(),
+  if (area_frame_ != config_.global_frame && !lookup(config_.global_frame, area_frame_, ros::Time(0), t)) {
+    ROS_ERROR_THROTTLE(5.0, "%s: %s: no transform %s -> %s; %s", config_.name.c_str(), area_topic_.c_str(),
+                       area_frame_.c_str(), config_.global_frame.c_str(),
                        keepout_->active() ? "keeping the last placed area" : "keep-out layer stays off");
     return;
   }
@@ -172,48 +126,116 @@ void CostmapROS::placeArea() {
   }
   std::string why;
   if (!keepout_->setArea(placed, &why))  // cannot happen for a checked polygon; never crash
-    ROS_ERROR_THROTTLE(5.0, "%s: keep-out area refused after transform: %s", name_.c_str(), why.c_str());
+    ROS_ERROR_THROTTLE(5.0, "%s: keep-out area refused after transform: %s", config_.name.c_str(), why.c_str());
 }
 
-void CostmapROS::onScan(Source& src, const sensor_msgs::LaserScanConstPtr& msg) {
+void CostmapROS::queue(Source& src, Pending&& p) {
   src.last_msg = ros::Time::now();
-  src.pending.push_back(msg);
+  src.pending.push_back(std::move(p));
   while (src.pending.size() > 5) src.pending.pop_front();
 }
 
+void CostmapROS::onScan(Source& src, const sensor_msgs::LaserScanConstPtr& msg) {
+  Pending p{msg->header.frame_id, msg->header.stamp, {}, {}};
+  const double inf = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < msg->ranges.size(); ++i) {
+    const double r = msg->ranges[i], a = msg->angle_min + i * msg->angle_increment;
+    if (std::isfinite(r) && r >= msg->range_min && r <= msg->range_max)
+      p.hits.push_back({r * std::cos(a), r * std::sin(a), 0.0});
+    else if (src.config.inf_is_valid && (r == inf || r > msg->range_max))  // nothing there: clear the ray
+      p.free_ends.push_back({src.config.raytrace_range * std::cos(a), src.config.raytrace_range * std::sin(a), 0.0});
+    // NaN (no reading) and -inf (REP-117: too close, e.g. inside the body filter's padding)
+    // neither mark nor clear.
+  }
+  queue(src, std::move(p));
+}
+
+void CostmapROS::onCloud(Source& src, const sensor_msgs::PointCloudConstPtr& msg) {
+  Pending p{msg->header.frame_id, msg->header.stamp, {}, {}};
+  p.hits.reserve(msg->points.size());
+  for (const auto& q : msg->points)
+    if (std::isfinite(q.x) && std::isfinite(q.y) && std::isfinite(q.z)) p.hits.push_back({q.x, q.y, q.z});
+  queue(src, std::move(p));
+}
+
+void CostmapROS::onCloud2(Source& src, const sensor_msgs::PointCloud2ConstPtr& msg) {
+  bool xyz[3] = {false, false, false};
+  for (const auto& f : msg->fields)
+    for (int k = 0; k < 3; ++k)
+      if (f.name == std::string(1, "xyz"[k]) && f.datatype == sensor_msgs::PointField::FLOAT32) xyz[k] = true;
+  if (!xyz[0] || !xyz[1] || !xyz[2]) {
+    ROS_ERROR_THROTTLE(5.0, "%s: %s: a PointCloud2 without float32 x, y and z fields is dropped",
+                       config_.name.c_str(), src.config.topic.c_str());
+    return;
+  }
+  Pending p{msg->header.frame_id, msg->header.stamp, {}, {}};
+  p.hits.reserve(static_cast<size_t>(msg->width) * msg->height);
+  sensor_msgs::PointCloud2ConstIterator<float> x(*msg, "x"), y(*msg, "y"), z(*msg, "z");
+  for (; x != x.end(); ++x, ++y, ++z)
+    if (std::isfinite(*x) && std::isfinite(*y) && std::isfinite(*z)) p.hits.push_back({*x, *y, *z});
+  queue(src, std::move(p));
+}
+
 bool CostmapROS::lookup(const std::string& target, const std::string& source, const ros::Time& t,
-                        Pose2D& out, Point2D* origin) const {
+                        Pose2D& out) const {
   try {
     const auto tr = tf_.lookupTransform(target, source, t);
     out = {tr.transform.translation.x, tr.transform.translation.y, tf2::getYaw(tr.transform.rotation)};
-    if (origin) *origin = {out.x, out.y};
     return true;
   } catch (const tf2::TransformException&) {
     return false;
   }
 }
 
-bool CostmapROS::toObservation(const Source& src, const sensor_msgs::LaserScan& scan, Observation& obs) const {
-  Pose2D sensor;
-  if (!lookup(global_frame_, scan.header.frame_id, scan.header.stamp, sensor)) return false;
+bool CostmapROS::lookup3d(const std::string& target, const std::string& source, const ros::Time& t,
+                          geometry_msgs::Transform& out) const {
+  try {
+    out = tf_.lookupTransform(target, source, t).transform;
+    return true;
+  } catch (const tf2::TransformException&) {
+    return false;
+  }
+}
+
+bool CostmapROS::toObservation(const Source& src, const Pending& msg, Observation& obs) const {
+  const SourceConfig& sc = src.config;
+  geometry_msgs::Transform tm;
+  if (!lookup3d(config_.global_frame, msg.frame, msg.stamp, tm)) return false;
+  tf2::Transform t;
+  tf2::fromMsg(tm, t);
+  tf2::Vector3 origin(tm.translation.x, tm.translation.y, tm.translation.z);  // the message's frame, or sensor_frame
+  if (!sc.sensor_frame.empty() && sc.sensor_frame != msg.frame) {
+    geometry_msgs::Transform sm;
+    if (!lookup3d(config_.global_frame, sc.sensor_frame, msg.stamp, sm)) return false;
+    origin = tf2::Vector3(sm.translation.x, sm.translation.y, sm.translation.z);
+  }
   obs = Observation{};
-  obs.origin = {sensor.x, sensor.y};
-  obs.obstacle_range = src.obstacle_range;
-  obs.raytrace_range = src.raytrace_range;
-  obs.marking = src.marking;
-  obs.clearing = src.clearing;
-  const double c = std::cos(sensor.yaw), s = std::sin(sensor.yaw);
-  const auto place = [&](double r, double a) {
-    const double lx = r * std::cos(a), ly = r * std::sin(a);
-    return Point2D{sensor.x + c * lx - s * ly, sensor.y + s * lx + c * ly};
+  obs.origin = {origin.x(), origin.y()};
+  obs.obstacle_range = sc.obstacle_range;
+  obs.raytrace_range = sc.raytrace_range;
+  obs.marking = sc.marking;
+  obs.clearing = sc.clearing;
+  // A frame turned about z alone (a level sensor, the usual case) is placed in the plane with
+  // the yaw, as before points were 3-D; any other with the full rotation.
+  const bool level = tm.rotation.x == 0.0 && tm.rotation.y == 0.0;
+  const double yaw = level ? tf2::getYaw(tm.rotation) : 0.0, c = std::cos(yaw), s = std::sin(yaw);
+  const double tx = tm.translation.x, ty = tm.translation.y, tz = tm.translation.z;
+  const double max_mark = obstacle_max_height_[src.layer];
+  const auto place = [&](const Point3& p) {
+    if (level) return tf2::Vector3(tx + c * p[0] - s * p[1], ty + s * p[0] + c * p[1], tz + p[2]);
+    return t * tf2::Vector3(p[0], p[1], p[2]);
   };
-  for (size_t i = 0; i < scan.ranges.size(); ++i) {
-    const double r = scan.ranges[i], a = scan.angle_min + i * scan.angle_increment;
-    if (std::isfinite(r) && r >= scan.range_min && r <= scan.range_max) obs.hits.push_back(place(r, a));
-    else if (src.inf_is_valid && (r == std::numeric_limits<double>::infinity() || r > scan.range_max))
-      obs.free_ends.push_back(place(src.raytrace_range, a));  // nothing there: clear the ray
-    // NaN (no reading) and -inf (REP-117: too close, e.g. inside the body filter's padding)
-    // neither mark nor clear.
+  const double r2 = sc.obstacle_range * sc.obstacle_range;
+  for (const Point3& p : msg.hits) {
+    const tf2::Vector3 g = place(p);
+    if (g.z() < sc.min_obstacle_height || g.z() > sc.max_obstacle_height) continue;  // not an obstacle height
+    // Too high for the layer, or farther than obstacle_range (3-D): it clears, it does not mark.
+    const bool mark = g.z() <= max_mark && (g - origin).length2() <= r2;
+    (mark ? obs.hits : obs.free_ends).push_back({g.x(), g.y()});
+  }
+  for (const Point3& p : msg.free_ends) {
+    const tf2::Vector3 g = place(p);
+    obs.free_ends.push_back({g.x(), g.y()});
   }
   return true;
 }
@@ -225,21 +247,22 @@ void CostmapROS::update() {
   for (auto& src : sources_) {
     while (!src->pending.empty()) {
       Observation obs;
-      const auto& scan = *src->pending.front();
-      if (!toObservation(*src, scan, obs)) {
-        // TF may lag a little behind the scan; give it up to transform_tolerance.
-        if ((now - scan.header.stamp).toSec() < transform_tolerance_) break;
-        ROS_WARN_THROTTLE(5.0, "%s: dropping a scan in '%s' (no transform)", name_.c_str(), scan.header.frame_id.c_str());
+      const Pending& msg = src->pending.front();
+      if (!toObservation(*src, msg, obs)) {
+        // TF may lag a little behind the message; give it up to transform_tolerance.
+        if ((now - msg.stamp).toSec() < config_.transform_tolerance) break;
+        ROS_WARN_THROTTLE(5.0, "%s: dropping a message of %s in '%s' (no transform)", config_.name.c_str(),
+                          src->config.topic.c_str(), msg.frame.c_str());
       } else {
-        for (auto& layer : obstacles_) layer->addObservation(obs);
+        obstacles_[src->layer]->addObservation(obs);
       }
       src->pending.pop_front();
     }
   }
   Pose2D robot;
-  if (static_ && static_->hasMap() && map_frame_ != global_frame_) {
+  if (static_ && static_->hasMap() && map_frame_ != config_.global_frame) {
     Pose2D map_pose;
-    if (lookup(global_frame_, map_frame_, ros::Time(0), map_pose)) static_->setMapPose(map_pose);
+    if (lookup(config_.global_frame, map_frame_, ros::Time(0), map_pose)) static_->setMapPose(map_pose);
   }
   placeArea();  // map -> odom moves with localization: the area moves in a local costmap
   if (robotPose(robot) || !layered_.rollingWindow()) layered_.update(robot.x, robot.y);
@@ -251,7 +274,7 @@ void CostmapROS::publish() {
   const Costmap2D& cm = costmap();
   nav_msgs::OccupancyGrid g;
   g.header.stamp = ros::Time::now();
-  g.header.frame_id = global_frame_;
+  g.header.frame_id = config_.global_frame;
   g.info.resolution = cm.resolution();
   g.info.width = cm.sizeX();
   g.info.height = cm.sizeY();
@@ -266,14 +289,14 @@ void CostmapROS::publish() {
 bool CostmapROS::current(std::string& why) const {
   const ros::Time now = ros::Time::now();
   for (const auto& src : sources_) {
-    if (src->expected_update_rate <= 0.0) continue;
-    if (src->last_msg.isZero() || (now - src->last_msg).toSec() > src->expected_update_rate) {
-      why = name_ + ": sensor data on " + src->topic + " is out of date";
+    if (src->config.expected_update_rate <= 0.0) continue;
+    if (src->last_msg.isZero() || (now - src->last_msg).toSec() > src->config.expected_update_rate) {
+      why = config_.name + ": sensor data on " + src->config.topic + " is out of date";
       return false;
     }
   }
   if (!ready()) {
-    why = name_ + ": no map yet";
+    why = config_.name + ": no map yet";
     return false;
   }
   Pose2D p;
@@ -282,15 +305,15 @@ bool CostmapROS::current(std::string& why) const {
 
 bool CostmapROS::robotPose(Pose2D& pose, std::string* why) const {
   try {
-    const auto tr = tf_.lookupTransform(global_frame_, robot_base_frame_, ros::Time(0));
-    if ((ros::Time::now() - tr.header.stamp).toSec() > transform_tolerance_) {
-      if (why) *why = name_ + ": transform " + global_frame_ + " -> " + robot_base_frame_ + " is too old";
+    const auto tr = tf_.lookupTransform(config_.global_frame, config_.robot_base_frame, ros::Time(0));
+    if ((ros::Time::now() - tr.header.stamp).toSec() > config_.transform_tolerance) {
+      if (why) *why = config_.name + ": transform " + config_.global_frame + " -> " + config_.robot_base_frame + " is too old";
       return false;
     }
     pose = {tr.transform.translation.x, tr.transform.translation.y, tf2::getYaw(tr.transform.rotation)};
     return true;
   } catch (const tf2::TransformException& e) {
-    if (why) *why = name_ + ": no robot pose: " + e.what();
+    if (why) *why = config_.name + ": no robot pose: " + e.what();
     return false;
   }
 }
@@ -316,54 +339,8 @@ bool CostmapROS::mapBlocked(double x, double y, double radius) const {
   return false;
 }
 
-void CostmapROS::describe(std::ostream& os) const {
-  const std::string n = name_ + "/";
-  os << n << "global_frame: " << global_frame_ << "\n" << n << "robot_base_frame: " << robot_base_frame_ << "\n"
-     << n << "transform_tolerance: " << transform_tolerance_ << "\n" << n << "update_frequency: " << 1.0 / update_period_
-     << "\n" << n << "publish_frequency: " << publish_frequency_ << "\n" << n << "rolling_window: " << layered_.rollingWindow()
-     << "\n" << n << "track_unknown_space: " << layered_.trackUnknown() << "\n" << n << "resolution: " << resolution_ << "\n";
-  if (layered_.rollingWindow() || !static_)
-    os << n << "width: " << width_ << "\n" << n << "height: " << height_ << "\n" << n << "origin_x: " << origin_x_ << "\n"
-       << n << "origin_y: " << origin_y_ << "\n";
-  os << n << "footprint:";
-  for (const auto& p : footprint_) os << " [" << p.x << ", " << p.y << "]";
-  os << "\n";
-  size_t obstacle = 0;
-  std::string layers;
-  for (const auto& l : layer_names_) layers += (layers.empty() ? "" : ", ") + l.first + " " + l.second;
-  os << n << "plugins: " << layers << "\n";
-  for (const auto& l : layer_names_) {
-    const std::string m = n + l.first + "/";
-    if (l.second == "costmap_2d::StaticLayer") {
-      const auto& p = static_->params();
-      os << m << "map_topic: " << map_topic_ << "\n" << m << "track_unknown_space: " << p.track_unknown_space << "\n"
-         << m << "lethal_cost_threshold: " << p.lethal_cost_threshold << "\n" << m << "unknown_cost_value: "
-         << p.unknown_cost_value << "\n" << m << "trinary_costmap: " << p.trinary_costmap << "\n";
-    } else if (l.second == "costmap_2d::ObstacleLayer" || l.second == "costmap_2d::VoxelLayer") {
-      os << m << "track_unknown_space: " << obstacles_[obstacle++]->trackUnknown() << "\n";
-      std::string names;
-      for (const auto& s : sources_) names += (names.empty() ? "" : " ") + s->name;
-      os << m << "observation_sources: " << names << "\n";
-      for (const auto& s : sources_) {
-        const std::string q = m + s->name + "/";
-        os << q << "topic: " << s->topic << "\n" << q << "data_type: LaserScan\n" << q << "obstacle_range: "
-           << s->obstacle_range << "\n" << q << "raytrace_range: " << s->raytrace_range << "\n" << q
-           << "inf_is_valid: " << s->inf_is_valid << "\n" << q << "marking: " << s->marking << "\n" << q
-           << "clearing: " << s->clearing << "\n" << q << "expected_update_rate: " << s->expected_update_rate << "\n";
-      }
-    } else if (l.second == "coverage_nav::KeepOutLayer") {
-      os << m << "topic: " << area_topic_ << "\n";
-    } else if (l.second == "costmap_2d::InflationLayer") {
-      const auto& p = inflation_->params();
-      os << m << "inflation_radius: " << p.inflation_radius << "\n" << m << "cost_scaling_factor: "
-         << p.cost_scaling_factor << "\n" << m << "inflate_unknown: " << p.inflate_unknown << "\n" << m
-         << "inscribed_radius: " << p.inscribed_radius << "\n";
-    }
-  }
-}
-
 uint8_t CostmapROS::footprintCheckCost() const {
-  return inflation_ ? inflation_->costAt(circumscribedRadius(footprint_)) : 0;
+  return inflation_ ? inflation_->costAt(circumscribedRadius(config_.footprint)) : 0;
 }
 
 }  // namespace nav

@@ -24,25 +24,13 @@ namespace nav {
 
 class MoveBaseNode {
  public:
-  /** Effective parameter values, one `name: value` line each (--print-params). */
-  void describe(std::ostream& os) const {
-    const MoveBaseParams& p = params_;
-    os << "planner_frequency: " << p.planner_frequency << "\ncontroller_frequency: " << p.controller_frequency
-       << "\nplanner_patience: " << p.planner_patience << "\ncontroller_patience: " << p.controller_patience
-       << "\noscillation_timeout: " << p.oscillation_timeout << "\noscillation_distance: " << p.oscillation_distance
-       << "\nmax_planning_retries: " << p.max_planning_retries << "\nrecovery_behavior_enabled: "
-       << p.recovery_behavior_enabled << "\n";
-    for (size_t i = 0; i < recovery_lines_.size(); ++i) os << "recovery_behaviors[" << i << "]: " << recovery_lines_[i] << "\n";
-    backend_.describe(os);
-  }
-
-  MoveBaseNode(ros::NodeHandle& nh, ros::NodeHandle& pnh, tf2_ros::Buffer& tf)
+  MoveBaseNode(const MoveBaseConfig& config, ros::NodeHandle& nh, ros::NodeHandle& pnh, tf2_ros::Buffer& tf)
       : tf_(tf),
-        params_(readMoveBaseParams(pnh)),
-        backend_(pnh, tf, params_.controller_frequency),
+        params_(config.move_base),
+        backend_(config, pnh, tf),
         core_(params_, backend_),
         server_(nh, "move_base", false) {
-    addRecoveries(pnh);
+    addRecoveries(config.recoveries);
     cmd_pub_ = nh.advertise<geometry_msgs::Twist>("cmd_vel", 1);
     simple_sub_ = nh.subscribe("move_base_simple/goal", 1, &MoveBaseNode::onSimpleGoal, this);
     plan_srv_ = pnh.advertiseService("make_plan", &MoveBaseNode::onMakePlan, this);
@@ -53,47 +41,29 @@ class MoveBaseNode {
     control_timer_ = nh.createTimer(ros::Duration(1.0 / params_.controller_frequency), [this](const ros::TimerEvent&) { onControl(); });
     global_timer_ = nh.createTimer(ros::Duration(backend_.global().updatePeriod()), [this](const ros::TimerEvent&) { backend_.global().update(); });
     local_timer_ = nh.createTimer(ros::Duration(backend_.local().updatePeriod()), [this](const ros::TimerEvent&) { backend_.local().update(); });
-    const double pub = param(ros::NodeHandle(pnh, "global_costmap"), "publish_frequency", 1.0);
-    publish_timer_ = nh.createTimer(ros::Duration(1.0 / std::max(pub, 0.1)), [this](const ros::TimerEvent&) {
-      backend_.global().publish();
-      backend_.local().publish();
-    });
+    // Each costmap at its own publish_frequency; 0: never (costmap_2d's).
+    for (CostmapROS* cm : {&backend_.global(), &backend_.local()}) {
+      const double rate = cm->config().publish_frequency;
+      if (rate > 0.0)
+        publish_timers_.push_back(nh.createTimer(ros::Duration(1.0 / rate), [cm](const ros::TimerEvent&) { cm->publish(); }));
+    }
     ROS_INFO("move_base: ready (controller %.1f Hz, %zu recovery behaviours)", params_.controller_frequency, n_recoveries_);
   }
 
  private:
-  void addRecoveries(ros::NodeHandle& pnh) {
-    const double circumscribed = circumscribedRadius(backend_.local().footprint());
-    XmlRpc::XmlRpcValue list;
-    const DwaParams d = readDwaParams(ros::NodeHandle(pnh, "DWAPlannerROS"), params_.controller_frequency);
-    if (!pnh.getParam("recovery_behaviors", list)) {
-      // move_base's defaults, plus backing up last.
-      core_.addRecovery(std::make_unique<ClearCostmapRecovery>("conservative_reset", param(pnh, "conservative_reset_dist", 3.0)));
-      core_.addRecovery(std::make_unique<RotateRecovery>("rotate_recovery", d.max_vel_theta, d.acc_lim_theta));
-      core_.addRecovery(std::make_unique<ClearCostmapRecovery>("aggressive_reset", 4.0 * circumscribed));
-      core_.addRecovery(std::make_unique<BackUpRecovery>("backup_recovery", 0.5, 0.2));
-      recovery_lines_ = {"conservative_reset clear reset_distance=" + std::to_string(param(pnh, "conservative_reset_dist", 3.0)),
-                         "rotate_recovery rotate max_vel_theta=" + std::to_string(d.max_vel_theta) + " acc_lim_theta=" + std::to_string(d.acc_lim_theta),
-                         "aggressive_reset clear reset_distance=" + std::to_string(4.0 * circumscribed),
-                         "backup_recovery backup backup_distance=0.500000 backup_speed=0.200000"};
-      n_recoveries_ = 4;
-      return;
-    }
-    for (int i = 0; i < list.size(); ++i) {
-      const std::string name = list[i]["name"], type = list[i]["type"];
-      ros::NodeHandle rnh(pnh, name);
-      if (type == "clear_costmap_recovery/ClearCostmapRecovery") {
-        core_.addRecovery(std::make_unique<ClearCostmapRecovery>(name, param(rnh, "reset_distance", 3.0)));
-        recovery_lines_.push_back(name + " clear reset_distance=" + std::to_string(param(rnh, "reset_distance", 3.0)));
-      } else if (type == "rotate_recovery/RotateRecovery") {
-        core_.addRecovery(std::make_unique<RotateRecovery>(name, d.max_vel_theta, d.acc_lim_theta));
-        recovery_lines_.push_back(name + " rotate max_vel_theta=" + std::to_string(d.max_vel_theta) + " acc_lim_theta=" + std::to_string(d.acc_lim_theta));
-      } else if (type == "coverage_nav/BackUpRecovery") {
-        core_.addRecovery(std::make_unique<BackUpRecovery>(name, param(rnh, "backup_distance", 0.5), param(rnh, "backup_speed", 0.2)));
-        recovery_lines_.push_back(name + " backup backup_distance=" + std::to_string(param(rnh, "backup_distance", 0.5)) +
-                                  " backup_speed=" + std::to_string(param(rnh, "backup_speed", 0.2)));
-      } else
-        throw ConfigError(pnh.getNamespace() + "/recovery_behaviors: unknown type '" + type + "'");
+  void addRecoveries(const std::vector<RecoveryConfig>& list) {
+    for (const RecoveryConfig& r : list) {
+      switch (r.kind) {
+        case RecoveryConfig::Kind::ClearCostmap:
+          core_.addRecovery(std::make_unique<ClearCostmapRecovery>(r.name, r.reset_distance));
+          break;
+        case RecoveryConfig::Kind::Rotate:
+          core_.addRecovery(std::make_unique<RotateRecovery>(r.name, r.max_vel_theta, r.acc_lim_theta));
+          break;
+        case RecoveryConfig::Kind::BackUp:
+          core_.addRecovery(std::make_unique<BackUpRecovery>(r.name, r.backup_distance, r.backup_speed));
+          break;
+      }
       ++n_recoveries_;
     }
   }
@@ -240,11 +210,11 @@ class MoveBaseNode {
   actionlib::SimpleActionServer<move_base_msgs::MoveBaseAction> server_;
   bool action_goal_ = false;
   size_t n_recoveries_ = 0;
-  std::vector<std::string> recovery_lines_;
   ros::Publisher cmd_pub_;
   ros::Subscriber simple_sub_;
   ros::ServiceServer plan_srv_, clear_srv_;
-  ros::Timer control_timer_, global_timer_, local_timer_, publish_timer_;
+  ros::Timer control_timer_, global_timer_, local_timer_;
+  std::vector<ros::Timer> publish_timers_;
 };
 
 }  // namespace nav
@@ -255,16 +225,15 @@ int main(int argc, char** argv) {
   bool print_params = false;
   for (int i = 1; i < argc; ++i) print_params = print_params || std::string(argv[i]) == "--print-params";
   ros::NodeHandle nh, pnh("~");
-  tf2_ros::Buffer tf(ros::Duration(10.0));
-  tf2_ros::TransformListener listener(tf);
   try {
-    coverage_nav::nav::MoveBaseNode node(nh, pnh, tf);
-    if (print_params) {
-      std::ostringstream os;
-      node.describe(os);
-      std::fputs(os.str().c_str(), stdout);
+    const coverage_nav::nav::MoveBaseConfig config = coverage_nav::nav::loadMoveBaseConfig();
+    if (print_params) {  // the effective values, then exit (no node)
+      std::fputs(coverage_nav::nav::describe(config).c_str(), stdout);
       return 0;
     }
+    tf2_ros::Buffer tf(ros::Duration(10.0));
+    tf2_ros::TransformListener listener(tf);
+    coverage_nav::nav::MoveBaseNode node(config, nh, pnh, tf);
     ros::spin();
   } catch (const std::exception& e) {
     ROS_FATAL("move_base: refusing to start: %s", e.what());

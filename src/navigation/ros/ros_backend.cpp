@@ -3,49 +3,19 @@
 #include <tf2/utils.h>
 
 #include "coverage_nav/navigation/footprint.hpp"
-#include "params.hpp"
 
 namespace coverage_nav {
 namespace nav {
 
-RosBackend::RosBackend(ros::NodeHandle& pnh, tf2_ros::Buffer& tf, double controller_frequency)
-    : tf_(tf), dt_(1.0 / controller_frequency) {
-  global_ = std::make_unique<CostmapROS>("global_costmap", pnh, tf);
-  local_ = std::make_unique<CostmapROS>("local_costmap", pnh, tf);
-  planner_.setParams(readNavfnParams(ros::NodeHandle(pnh, "NavfnROS")));
-  dwa_.setParams(readDwaParams(ros::NodeHandle(pnh, "DWAPlannerROS"), controller_frequency));
+RosBackend::RosBackend(const MoveBaseConfig& config, ros::NodeHandle& pnh, tf2_ros::Buffer& tf)
+    : tf_(tf), dt_(1.0 / config.move_base.controller_frequency) {
+  global_ = std::make_unique<CostmapROS>(config.global, pnh, tf);
+  local_ = std::make_unique<CostmapROS>(config.local, pnh, tf);
+  planner_.setParams(config.navfn);
+  dwa_.setParams(config.dwa);
   dwa_.setFootprint(local_->footprint(), local_->footprintCheckCost());
-  odom_topic_ = param<std::string>(pnh, "odom_topic", "odom");
-  odom_sub_ = ros::NodeHandle().subscribe(odom_topic_, 5, &RosBackend::onOdom, this);
+  odom_sub_ = ros::NodeHandle().subscribe(config.odom_topic, 5, &RosBackend::onOdom, this);
   plan_pub_ = ros::NodeHandle(pnh, "NavfnROS").advertise<nav_msgs::Path>("plan", 1, true);
-}
-
-void RosBackend::describe(std::ostream& os) const {
-  global_->describe(os);
-  local_->describe(os);
-  const NavfnParams& n = planner_.params();
-  const std::string f = "NavfnROS/";
-  os << f << "allow_unknown: " << n.allow_unknown << "\n" << f << "default_tolerance: " << n.default_tolerance << "\n"
-     << f << "use_dijkstra: " << n.use_dijkstra << "\n" << f << "neutral_cost: " << n.neutral_cost << "\n" << f
-     << "cost_factor: " << n.cost_factor << "\n" << f << "escape_distance: " << n.escape_distance << "\n";
-  const DwaParams& d = dwa_.params();
-  const std::string w = "DWAPlannerROS/";
-  os << w << "odom_topic: " << odom_topic_ << "\n";
-#define CN_DWA(field, name) os << w << name << ": " << d.field << "\n"
-  CN_DWA(max_vel_x, "max_vel_x"); CN_DWA(min_vel_x, "min_vel_x"); CN_DWA(max_vel_theta, "max_vel_theta");
-  CN_DWA(min_in_place_vel_theta, "min_vel_theta"); CN_DWA(acc_lim_x, "acc_lim_x");
-  CN_DWA(acc_lim_theta, "acc_lim_theta"); CN_DWA(sim_time, "sim_time"); CN_DWA(sim_granularity, "sim_granularity");
-  CN_DWA(angular_sim_granularity, "angular_sim_granularity"); CN_DWA(vx_samples, "vx_samples");
-  CN_DWA(vth_samples, "vth_samples"); CN_DWA(sim_period, "sim_period");
-  CN_DWA(path_distance_bias, "path_distance_bias"); CN_DWA(goal_distance_bias, "goal_distance_bias");
-  CN_DWA(occdist_scale, "occdist_scale"); CN_DWA(forward_point_distance, "forward_point_distance");
-  CN_DWA(reverse_penalty, "reverse_penalty"); CN_DWA(reverse_only_when_blocked, "reverse_only_when_blocked");
-  CN_DWA(rotate_to_heading_min_angle, "rotate_to_heading_min_angle");
-  CN_DWA(oscillation_reset_dist, "oscillation_reset_dist"); CN_DWA(oscillation_reset_angle, "oscillation_reset_angle");
-  CN_DWA(xy_goal_tolerance, "xy_goal_tolerance"); CN_DWA(yaw_goal_tolerance, "yaw_goal_tolerance");
-  CN_DWA(latch_xy_goal_tolerance, "latch_xy_goal_tolerance"); CN_DWA(trans_stopped_vel, "trans_stopped_vel");
-  CN_DWA(rot_stopped_vel, "theta_stopped_vel");
-#undef CN_DWA
 }
 
 void RosBackend::onOdom(const nav_msgs::OdometryConstPtr& msg) {

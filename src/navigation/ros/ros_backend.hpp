@@ -12,6 +12,7 @@
 #include "costmap_ros.hpp"
 #include "coverage_nav/navigation/dwa.hpp"
 #include "coverage_nav/navigation/move_base_core.hpp"
+#include "coverage_nav/navigation/nav_config.hpp"
 #include "coverage_nav/navigation/navfn.hpp"
 
 namespace coverage_nav {
@@ -19,7 +20,7 @@ namespace nav {
 
 class RosBackend : public NavBackend {
  public:
-  RosBackend(ros::NodeHandle& private_nh, tf2_ros::Buffer& tf, double controller_frequency);
+  RosBackend(const MoveBaseConfig& config, ros::NodeHandle& private_nh, tf2_ros::Buffer& tf);
 
   bool current(std::string& why) override;
   PlanResult makePlan(const Pose2D& goal, Path2D& plan, std::string& why) override;
@@ -34,8 +35,6 @@ class RosBackend : public NavBackend {
   CostmapROS& global() { return *global_; }
   CostmapROS& local() { return *local_; }
   double dt() const { return dt_; }
-  /** Effective parameter values of the planners and costmaps (move_base --print-params). */
-  void describe(std::ostream& os) const;
 
  private:
   bool planInLocalFrame(Path2D& out) const;
@@ -50,7 +49,6 @@ class RosBackend : public NavBackend {
   double dt_;
   ros::Subscriber odom_sub_;
   ros::Publisher plan_pub_;
-  std::string odom_topic_;
 };
 
 }  // namespace nav

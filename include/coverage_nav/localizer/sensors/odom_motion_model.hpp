@@ -10,12 +10,15 @@
 namespace coverage_nav {
 namespace localizer {
 
-/// amcl's odom_alpha1..4, as variances per squared motion (stddev = sqrt(sum)).
+/// amcl's odom_alpha1..4. With `corrected` (amcl's diff-corrected) they are variances per
+/// squared motion (stddev = sqrt(sum)); without (amcl's diff, its default) the sum itself is
+/// taken as the standard deviation, as amcl_odom.cpp's ODOM_MODEL_DIFF does.
 struct OdomModelParams {
   double alpha1 = 0.02;   ///< rad²/rad²: rotation noise from rotation (skid-steer slips in turns)
   double alpha2 = 0.005;  ///< rad²/m²: rotation noise from translation
   double alpha3 = 0.01;   ///< m²/m²: translation noise from translation
   double alpha4 = 0.005;  ///< m²/rad²: translation noise from rotation
+  bool corrected = true;  ///< amcl's odom_model_type: true diff-corrected, false diff
 };
 
 /// A relative motion as rotate (rot1) - translate (trans) - rotate (rot2).
