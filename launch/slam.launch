@@ -8,9 +8,11 @@
   <arg name="initial_pose_y" default="0.0"/>   <!-- m -->
   <arg name="initial_pose_a" default="0.0"/>   <!-- rad -->
   <arg name="config" default="$(find coverage_nav)/config/slam.yaml"/>
+  <arg name="config_override" default=""/>    <!-- a YAML loaded after config: overrides some values -->
 
   <node pkg="coverage_nav" type="slam" name="slam" output="screen">
     <rosparam command="load" file="$(arg config)"/>
+    <rosparam if="$(eval config_override != '')" command="load" file="$(arg config_override)"/>
     <param name="initial_pose_x" value="$(arg initial_pose_x)"/>
     <param name="initial_pose_y" value="$(arg initial_pose_y)"/>
     <param name="initial_pose_a" value="$(arg initial_pose_a)"/>

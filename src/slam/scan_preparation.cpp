@@ -1,6 +1,8 @@
 #include "coverage_nav/slam/scan_preparation.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <sstream>
 
 namespace coverage_nav {
@@ -45,6 +47,37 @@ std::string checkBand(const RangeScan& scan, double max_range) {
 
 }  // namespace
 
+namespace {
+
+enum class Beam : uint8_t { kSkip, kHit, kNoReturn };
+
+// How far each no-return beam may clear. A short run of them between two hits is a dropout
+// (a bin the filter left empty, a dark patch), not an open direction: clearing maxUrange
+// along it would cut a free streak through the wall behind. It clears up to the nearer
+// of the two hits only.
+std::vector<double> clearRanges(const std::vector<Beam>& kind, const std::vector<double>& range,
+                                double usable, bool full_circle) {
+  constexpr size_t kMaxDropoutRun = 3;
+  const size_t n = kind.size();
+  std::vector<double> clear(n, usable);
+  for (size_t i = 0; i < n; ++i) {
+    if (kind[i] != Beam::kNoReturn || (i > 0 && kind[i - 1] == Beam::kNoReturn)) continue;
+    if (i == 0 && full_circle && kind[n - 1] == Beam::kNoReturn) continue;  // counted at its start
+    size_t len = 0;
+    while (len < n && kind[(i + len) % n] == Beam::kNoReturn && (full_circle || i + len < n)) ++len;
+    if (len > kMaxDropoutRun || len == n) continue;
+    const bool has_before = i > 0 || full_circle, has_after = i + len < n || full_circle;
+    if (!has_before || !has_after) continue;
+    const size_t before = (i + n - 1) % n, after = (i + len) % n;
+    if (kind[before] != Beam::kHit || kind[after] != Beam::kHit) continue;
+    const double limit = std::min({range[before], range[after], usable});
+    for (size_t k = 0; k < len; ++k) clear[(i + k) % n] = limit;
+  }
+  return clear;
+}
+
+}  // namespace
+
 std::string prepareScan(const RangeScan& scan, const RangeLimits& limits, PreparedScan& out) {
   out = PreparedScan{};
   const double max_range = limits.max_range > 0.0 ? limits.max_range : scan.range_max;
@@ -52,29 +85,38 @@ std::string prepareScan(const RangeScan& scan, const RangeLimits& limits, Prepar
   if (!bad.empty()) return bad;
   const double usable = std::min(limits.max_usable_range, max_range);
   out.sensor_pose = scan.sensor_pose;
+  const size_t n = scan.ranges.size();
+  std::vector<Beam> kind(n, Beam::kSkip);
+  std::vector<double> range(n, 0.0);
   size_t nan = 0, near = 0, hits = 0;
-  for (size_t i = 0; i < scan.ranges.size(); ++i) {
+  for (size_t i = 0; i < n; ++i) {
     const double r = scan.ranges[i];
+    range[i] = r;
+    if (std::isnan(r)) ++nan;
+    else if (r < scan.range_min) ++near;  // -inf too: too close to say anything
+    else if (r >= max_range) kind[i] = Beam::kNoReturn;  // +inf too: "free up to maxUrange"
+    else kind[i] = Beam::kHit, ++hits;
+  }
+  const bool full_circle = std::fabs(scan.angle_increment) * static_cast<double>(n) >
+                           2.0 * M_PI - 0.5 * std::fabs(scan.angle_increment);
+  const std::vector<double> clear = clearRanges(kind, range, usable, full_circle);
+  for (size_t i = 0; i < n; ++i) {
+    if (kind[i] == Beam::kSkip) continue;
     const double a = scan.angle_min + static_cast<double>(i) * scan.angle_increment;
     const double c = std::cos(a), s = std::sin(a);
-    if (std::isnan(r)) { ++nan; continue; }
-    if (r < scan.range_min) { ++near; continue; }  // -inf too: too close to say anything
-    if (r >= max_range) {  // +inf too: no return, the beam only says "free up to maxUrange"
-      out.beams.push_back({static_cast<float>(usable * c), static_cast<float>(usable * s), false});
+    if (kind[i] == Beam::kHit && range[i] <= usable) {
+      out.beams.push_back({static_cast<float>(range[i] * c), static_cast<float>(range[i] * s), true});
+      out.points.push_back(transformPoint(scan.sensor_pose, Point2{range[i] * c, range[i] * s}));
       continue;
     }
-    ++hits;
-    if (r > usable) {  // a far hit: too uncertain to place, still evidence of free space
-      out.beams.push_back({static_cast<float>(usable * c), static_cast<float>(usable * s), false});
-      continue;
-    }
-    out.beams.push_back({static_cast<float>(r * c), static_cast<float>(r * s), true});
-    out.points.push_back(transformPoint(scan.sensor_pose, Point2{r * c, r * s}));
+    // A far hit is too uncertain to place but still evidence of free space up to maxUrange.
+    const double d = kind[i] == Beam::kHit ? usable : clear[i];
+    out.beams.push_back({static_cast<float>(d * c), static_cast<float>(d * s), false});
   }
   if (out.points.empty()) {
     std::ostringstream s;
-    s << "no finite return within maxUrange (" << scan.ranges.size() << " beams: " << nan
-      << " NaN, " << near << " too close, " << hits << " hits, none within " << usable << " m)";
+    s << "no finite return within maxUrange (" << n << " beams: " << nan << " NaN, " << near
+      << " too close, " << hits << " hits, none within " << usable << " m)";
     out = PreparedScan{};
     return s.str();
   }

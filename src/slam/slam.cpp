@@ -27,14 +27,15 @@ AddScanResult Slam::addScan(const Pose2D& odom, const RangeScan& scan, double st
   auto prepared = std::make_shared<PreparedScan>();
   result.reason = prepareScan(scan, params_.range, *prepared);
   if (!result.reason.empty()) return result;
-  if (!initialized()) map_to_odom_ = compose(params_.initial_pose, inverse(odom));
   last_odom_ = odom;
   if (!policy_.due(odom, stamp)) {
     result.outcome = ScanOutcome::kNotDue;
     return result;
   }
   Keyframe keyframe{stamp, odom, 0.0, prepared};
-  Pose2D pose = params_.initial_pose;
+  // The first keyframe is wherever odometry says the robot has gone since its start, so
+  // the map frame is odometry's at the start (gmapping's), moved to the initial pose.
+  Pose2D pose = compose(params_.initial_pose, odom);
   Matrix3 covariance = Vector3(1e-6, 1e-6, 1e-8).asDiagonal();  // the anchor is the map's origin
   if (initialized()) {
     const Keyframe& last = keyframes_.back();

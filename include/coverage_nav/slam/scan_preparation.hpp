@@ -43,6 +43,8 @@ std::string checkScanLayout(double angle_min, double angle_max, double angle_inc
 
 /// Fills `out` from `scan`, or returns why the scan is refused (no keyframe is made):
 /// a non-finite or zero angle increment, a bad range band or sensor pose, no finite hit.
+/// Up to 3 consecutive no-return beams between two hits are dropouts: they clear free
+/// space only up to the nearer hit, not to maxUrange.
 std::string prepareScan(const RangeScan& scan, const RangeLimits& limits, PreparedScan& out);
 
 }  // namespace slam

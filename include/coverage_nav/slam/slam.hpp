@@ -42,7 +42,7 @@ class Slam {
   AddScanResult addScan(const Pose2D& odom_pose, const RangeScan& scan, double stamp);
 
   bool initialized() const { return !keyframes_.empty(); }
-  /// The correction map->odom (the initial pose until the first keyframe's odometry).
+  /// The correction map->odom (the initial pose until the first keyframe).
   Pose2D mapToOdom() const { return map_to_odom_; }
   /// base_link in the map at the last scan (keyframe or not).
   Pose2D pose() const { return compose(map_to_odom_, last_odom_); }

@@ -16,7 +16,9 @@ namespace coverage_nav {
 namespace slam {
 
 struct SlamParams {
-  Pose2D initial_pose;     ///< the first keyframe's pose in the map (initial_pose_x/_y/_a)
+  /// The robot's start (where odometry reads zero) in the map frame (initial_pose_x/_y/_a):
+  /// the map->odom correction before any scan. 0: the map frame is odom's at the start.
+  Pose2D initial_pose;
   RangeLimits range;       ///< maxRange, maxUrange
   UpdatePolicy update;     ///< linearUpdate, angularUpdate, temporalUpdate
   double minimum_score = 0.25;     ///< minimumScore: response (0..1) below which the

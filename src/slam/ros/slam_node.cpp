@@ -94,6 +94,7 @@ class SlamNode {
       return;
     }
     if (r.outcome == ScanOutcome::kProcessed) stamps_.push_back(msg->header.stamp);
+    last_stamp_ = msg->header.stamp;
     const Pose2D pose = slam_.pose(), map_odom = slam_.mapToOdom();
     const Matrix3 cov = slam_.poseCovariance();
     const uint32_t loops = static_cast<uint32_t>(slam_.loopClosureCount());
@@ -157,15 +158,19 @@ class SlamNode {
     }
   }
 
+  // Serialised (the map thread and the service may both ask); a map of an unchanged
+  // revision is not built twice.
   void buildAndPublishMap(const ros::Time& stamp) {
+    std::lock_guard<std::mutex> build(build_mutex_);
     MapSnapshot snapshot;
     std::vector<TrajectoryPoint> trajectory;
-    std::vector<ros::Time> stamps;
+    uint64_t revision = 0;
     {
       std::lock_guard<std::mutex> lock(slam_mutex_);
+      revision = slam_.revision();
+      if (revision == built_revision_ || !slam_.initialized()) return;
       snapshot = slam_.mapSnapshot();
-      trajectory = slam_.trajectory();
-      stamps = stamps_;
+      trajectory = trajectoryLocked();
     }
     const auto t0 = std::chrono::steady_clock::now();
     const OccupancyGridData grid = buildOccupancyGrid(snapshot.keyframes, snapshot.params);
@@ -177,22 +182,29 @@ class SlamNode {
     response.map = toMessage(grid, params_.map_frame, stamp);
     map_pub_.publish(response.map);
     meta_pub_.publish(response.map.info);
+    path_pub_.publish(toMessage(trajectory, params_.map_frame, stamp));
     {
       std::lock_guard<std::mutex> lock(map_msg_mutex_);
       last_map_ = response;
       have_map_ = true;
     }
-    for (size_t k = 0; k < trajectory.size() && k < stamps.size(); ++k)
-      trajectory[k].stamp = stamps[k].toSec();
-    path_pub_.publish(toMessage(trajectory, params_.map_frame, stamp));
+    built_revision_ = revision;
     ROS_DEBUG("slam: map %ux%u from %zu keyframes in %.0f ms", response.map.info.width,
               response.map.info.height, snapshot.keyframes.size(),
               std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
   }
 
+  // The map of every scan so far (built now if the last one is stale), as a mapping tool
+  // needs once the bag has ended and no more scans will trigger a periodic update.
   bool onGetMap(nav_msgs::GetMap::Request&, nav_msgs::GetMap::Response& response) {
+    ros::Time stamp;
+    {
+      std::lock_guard<std::mutex> lock(slam_mutex_);
+      stamp = last_stamp_;
+    }
+    buildAndPublishMap(stamp);
     std::lock_guard<std::mutex> lock(map_msg_mutex_);
-    if (!have_map_) return false;  // as gmapping: no map until the first one is built
+    if (!have_map_) return false;  // no keyframe yet
     response = last_map_;
     return true;
   }
@@ -243,6 +255,7 @@ class SlamNode {
   NodeParams params_;
   Slam slam_;
   std::vector<ros::Time> stamps_;  // each keyframe's exact scan stamp
+  ros::Time last_stamp_;           // of the last usable scan
   mutable std::mutex slam_mutex_;
   tf2_ros::Buffer tf_buffer_;
   tf2_ros::TransformListener tf_listener_;
@@ -260,6 +273,8 @@ class SlamNode {
   bool map_due_ = false, stop_ = false;
   uint64_t requested_revision_ = 0;
   ros::Time last_request_;
+  std::mutex build_mutex_;
+  uint64_t built_revision_ = 0;  // under build_mutex_
   std::mutex map_msg_mutex_;
   nav_msgs::GetMap::Response last_map_;
   bool have_map_ = false;

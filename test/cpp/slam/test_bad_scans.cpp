@@ -113,3 +113,31 @@ TEST(BadScans, FarHitsOnlyClearSpaceUpToMaxUrange) {
   ASSERT_EQ(prepareScan(s, limits, p), "");
   EXPECT_NEAR(std::hypot(p.beams[1].x, p.beams[1].y), 10.0, 1e-4);
 }
+
+TEST(BadScans, ShortRunsOfNoReturnBetweenHitsClearOnlyToTheHits) {
+  RangeScan s;
+  s.angle_min = -M_PI;
+  s.angle_increment = 2 * M_PI / 360;
+  s.range_min = 0.3;
+  s.range_max = 35.0;
+  s.ranges.assign(360, 3.0f);
+  s.ranges[10] = kInf;                          // a one-bin dropout in a wall 3 m away
+  s.ranges[20] = s.ranges[21] = s.ranges[22] = kInf;
+  s.ranges[22] = 2.5f;                          // ... two bins, the nearer side 2.5 m
+  for (int i = 100; i < 110; ++i) s.ranges[i] = kInf;  // a real opening: 10 bins
+  s.ranges[359] = s.ranges[0] = kInf;           // a dropout across the wrap of a full circle
+  PreparedScan p;
+  ASSERT_EQ(prepareScan(s, RangeLimits{}, p), "");
+  auto reach = [&](size_t beam) {
+    // Beams are kept in order; all 360 say something here.
+    return std::hypot(p.beams[beam].x, p.beams[beam].y);
+  };
+  ASSERT_EQ(p.beams.size(), 360u);
+  EXPECT_NEAR(reach(10), 3.0, 1e-4);
+  EXPECT_NEAR(reach(20), 2.5, 1e-4);
+  EXPECT_NEAR(reach(21), 2.5, 1e-4);
+  EXPECT_NEAR(reach(0), 3.0, 1e-4);
+  EXPECT_NEAR(reach(359), 3.0, 1e-4);
+  for (int i = 100; i < 110; ++i) EXPECT_NEAR(reach(i), 20.0, 1e-4);  // maxUrange
+  for (int i : {0, 10, 20, 21, 100, 359}) EXPECT_FALSE(p.beams[i].hit);
+}
