@@ -75,15 +75,15 @@ Polygon readFootprint(ParamReader& p, const std::string& cm, const ParamValue* r
 }
 
 // A velocity or acceleration limit: the namespace's own (or its deprecated name), else the
-// robot description's /robot/<robot_name>.
+// robot description's /robot/<robot_name>, else `fallback` (NaN: none, refused).
 double limit(ParamReader& p, const std::string& ns, const std::string& name, const std::string& old,
-             const ParamValue* robot, const std::string& robot_name) {
+             const ParamValue* robot, const std::string& robot_name, double fallback = std::nan("")) {
   if (p.has(joinName(ns, name)) || (!old.empty() && p.has(joinName(ns, old))))
     return old.empty() ? p.number(joinName(ns, name), 0.0) : p.renamedNumber(ns, name, old, 0.0);
   const ParamValue* v = robot ? robot->find(robot_name) : nullptr;
-  if (!v || !v->isNumber())
-    throw ConfigError(p.fullName(joinName(ns, name)) + " and /robot/" + robot_name + kRobotHint);
-  return v->number();
+  if (v && v->isNumber()) return v->number();
+  if (!std::isnan(fallback)) return fallback;
+  throw ConfigError(p.fullName(joinName(ns, name)) + " and /robot/" + robot_name + kRobotHint);
 }
 
 // A renamed parameter this stack does not implement: the real warning, and it stays unused.
@@ -269,7 +269,8 @@ DwaParams readDwa(ParamReader& p, const std::string& ns, const ParamValue* robot
   DwaParams d;
   // Limits (base_local_planner's LocalPlannerLimits): the robot description's where unset.
   d.max_vel_x = limit(p, ns, "max_vel_x", "", robot, "max_vel_x");
-  const double max_vel_trans = limit(p, ns, "max_vel_trans", "max_trans_vel", robot, "max_vel_x");
+  // max_vel_trans: the robot's max_vel_x (a base without lateral motion), else DWA's 0.55.
+  const double max_vel_trans = limit(p, ns, "max_vel_trans", "max_trans_vel", robot, "max_vel_x", 0.55);
   d.min_vel_x = p.number(in("min_vel_x"), 0.0);
   d.max_vel_theta = limit(p, ns, "max_vel_theta", "max_rot_vel", robot, "max_vel_theta");
   d.min_in_place_vel_theta = p.renamedNumber(ns, "min_vel_theta", "min_rot_vel", 0.4);
