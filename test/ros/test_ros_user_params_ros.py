@@ -147,6 +147,19 @@ def test_a_local_planner_that_is_not_implemented_is_refused(ros, tmp_path):
         _delete(ros, ns)
 
 
+@pytest.mark.parametrize("param,value", [("odom_model_type", "omni"), ("laser_model_type", "beam")])
+def test_the_localizer_as_amcl_refuses_models_it_does_not_implement(ros, param, value):
+    out = subprocess.run(["rosrun", "coverage_nav", "localizer", "__name:=amcl_refuses", f"_{param}:={value}"],
+                         env=ros.env, capture_output=True, text=True, timeout=30)
+    try:
+        assert out.returncode != 0
+        assert "[FATAL]" in out.stdout + out.stderr
+        assert f"/amcl_refuses: refusing to start: /amcl_refuses/{param}: '{value}' is not implemented" in out.stderr, \
+            out.stderr
+    finally:
+        _delete(ros, "/amcl_refuses")
+
+
 PC2_TF = """
 import rospy, tf2_ros
 from coverage_nav.ros.conversions import make_transform
