@@ -35,7 +35,7 @@ minimumScore: 0.25              # response (0..1) below which the match is not t
 correlation_search_space_dimension: 0.8       # m, full width of the x/y window: +-0.4 m of slip per keyframe
 correlation_search_space_resolution: 0.05     # m, cell of the matching grid and x/y step of the search
 correlation_search_space_smear_deviation: 0.1 # m, Gaussian smear of the matching grid: its basin
-coarse_search_angle_offset: 0.349             # rad, half-width of the yaw window (both searches)
+coarse_search_angle_offset: 0.2               # rad, half-width of the yaw window (both searches): odometry errs < 1 deg per 0.2 rad keyframe
 coarse_angle_resolution: 0.0349               # rad, largest yaw step (near scans need no finer)
 fine_search_angle_offset: 0.00349             # rad, smallest yaw step (far points: one cell per step)
 scan_buffer_size: 15                          # keyframes in the submap: about 4 m of travel
@@ -50,6 +50,7 @@ loop_search_space_dimension: 4.0              # m, full width of the x/y window:
 loop_search_space_resolution: 0.05            # m, cell of the loop matching grid
 loop_search_space_smear_deviation: 0.1        # m, its smear
 loop_search_minimum_travel_distance: 6.0      # m of odometry travel before an old keyframe counts as a revisit
+loop_search_spacing: 1.0                      # m of travel after an accepted closure before the next search (0: every keyframe)
 loop_huber_delta: 1.0                         # sigma: loop residuals beyond weigh linearly (robust kernel)
 loop_outlier_chi2: 25.0                       # a loop edge left beyond this chi^2 by the solve is switched off
 

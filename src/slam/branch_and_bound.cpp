@@ -72,26 +72,27 @@ class Search {
   }
 
   // Depth-first, best child first; `best` is raised by each full-resolution candidate.
-  void descend(std::vector<Candidate>& candidates, int level, Candidate& best) const {
-    std::sort(candidates.begin(), candidates.end(),
+  void descend(Candidate* candidates, size_t n, int level, Candidate& best) const {
+    std::sort(candidates, candidates + n,
               [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
-    for (const Candidate& c : candidates) {
+    for (size_t i = 0; i < n; ++i) {
+      const Candidate& c = candidates[i];
       if (c.score <= best.score) return;  // sorted: nothing after this one can win either
       if (level == 0) {
         best = c;
         continue;
       }
       const int s = 1 << (level - 1);
-      std::vector<Candidate> children;
-      children.reserve(4);
+      Candidate children[4];
+      size_t count = 0;
       for (int dy = 0; dy <= s; dy += s)
         for (int dx = 0; dx <= s; dx += s) {
           Candidate child{c.angle, c.x + dx, c.y + dy, 0};
           if (child.x > w_ || child.y > w_) continue;  // the block starts past the window
           child.score = score(level - 1, child);
-          children.push_back(child);
+          children[count++] = child;
         }
-      descend(children, level - 1, best);
+      descend(children, count, level - 1, best);
     }
   }
 
@@ -126,7 +127,7 @@ DiscreteMatch branchAndBound(const LikelihoodGrid& grid, const PrecomputedGrids&
   Candidate best;
   best.score = static_cast<int64_t>(std::floor(std::max(min_score, 0.0) * 255.0 * n)) - 1;
   const int64_t threshold = best.score;
-  search.descend(roots, top, best);
+  search.descend(roots.data(), roots.size(), top, best);
   if (best.score <= threshold) return out;
   out.found = true;
   out.pose = {prior.x + best.x * grid.resolution(), prior.y + best.y * grid.resolution(),

@@ -17,8 +17,15 @@ constexpr double kTableStep = 1.0 / 64.0;
 }  // namespace
 
 LikelihoodGrid::LikelihoodGrid(const std::vector<Point2>& points, double resolution,
-                               double smear, double margin, int low_pad)
-    : resolution_(resolution) {
+                               double smear, double margin, int low_pad) {
+  build(points, resolution, smear, margin, low_pad);
+}
+
+void LikelihoodGrid::build(const std::vector<Point2>& points, double resolution, double smear,
+                           double margin, int low_pad) {
+  width_ = height_ = 0;
+  resolution_ = resolution;
+  points_.clear();
   if (points.empty() || !(resolution > 0.0)) return;
   double x0 = std::numeric_limits<double>::max(), y0 = x0, x1 = -x0, y1 = -x0;
   for (const Point2& p : points) {
@@ -37,8 +44,8 @@ LikelihoodGrid::LikelihoodGrid(const std::vector<Point2>& points, double resolut
   nearest_.assign(values_.size(), -1);
   points_ = points;
   bucketPoints();
-  // Beyond 3 sigma the Gaussian is below 1.2 %: not worth the cells it would touch.
-  const int radius = std::max(1, static_cast<int>(std::ceil(3.0 * smear / resolution)));
+  // Beyond 2.5 sigma the Gaussian is below 5 %: not worth the cells it would touch.
+  const int radius = std::max(1, static_cast<int>(std::ceil(2.5 * smear / resolution)));
   const double inv = resolution * resolution / (2.0 * smear * smear);  // per cell^2
   std::vector<float> table(static_cast<size_t>(2 * (radius + 1) * (radius + 1) / kTableStep) + 2);
   for (size_t k = 0; k < table.size(); ++k)
@@ -59,8 +66,6 @@ LikelihoodGrid::LikelihoodGrid(const std::vector<Point2>& points, double resolut
     if (best >= 0) splat(best, radius, table, kTableStep);
   }
   fitNormals();
-  bucket_start_.clear();
-  bucket_order_.clear();
 }
 
 void LikelihoodGrid::bucketPoints() {
@@ -68,14 +73,15 @@ void LikelihoodGrid::bucketPoints() {
   const size_t cells = static_cast<size_t>(width_) * height_;
   bucket_start_.assign(cells + 1, 0);
   bucket_order_.resize(points_.size());
-  std::vector<size_t> cell_of(points_.size());
+  bucket_cell_.resize(points_.size());
   for (size_t k = 0; k < points_.size(); ++k) {
-    cell_of[k] = static_cast<size_t>(cellY(points_[k].y)) * width_ + cellX(points_[k].x);
-    ++bucket_start_[cell_of[k] + 1];
+    bucket_cell_[k] = static_cast<int>(cellY(points_[k].y)) * width_ + cellX(points_[k].x);
+    ++bucket_start_[bucket_cell_[k] + 1];
   }
   for (size_t c = 0; c < cells; ++c) bucket_start_[c + 1] += bucket_start_[c];
-  std::vector<int> fill(bucket_start_.begin(), bucket_start_.end() - 1);
-  for (size_t k = 0; k < points_.size(); ++k) bucket_order_[fill[cell_of[k]]++] = static_cast<int>(k);
+  bucket_fill_.assign(bucket_start_.begin(), bucket_start_.end() - 1);
+  for (size_t k = 0; k < points_.size(); ++k)
+    bucket_order_[bucket_fill_[bucket_cell_[k]]++] = static_cast<int>(k);
 }
 
 void LikelihoodGrid::splat(int k, int radius, const std::vector<float>& table,
@@ -102,14 +108,15 @@ void LikelihoodGrid::fitNormals() {
   // Lines are fitted to every reference point near a cell's nearest point, not to the
   // nearest points themselves: those are picked from the free side of a noisy wall, and
   // their centroid would sit a noise sigma in front of it.
-  constexpr int kReach = 3;            // cells searched round a point
-  constexpr double kRadius = 3.0;      // cells: neighbours within this distance
+  constexpr int kReach = 2;            // cells searched round a point
+  constexpr double kRadius = 2.5;      // cells: neighbours within this distance
   constexpr double kMinNeighbours = 4; // fewer (the point included): no shape to speak of
   constexpr double kLineRatio = 0.25;  // smallest / largest spread below this: a line
   normals_.assign(points_.size(), Point2{0.0, 0.0});
   anchors_ = points_;
   shapes_.assign(points_.size(), Shape::kNone);
-  std::vector<uint8_t> used(points_.size(), 0);
+  std::vector<uint8_t>& used = bucket_used_;
+  used.assign(points_.size(), 0);
   for (int k : nearest_)
     if (k >= 0) used[k] = 1;
   const double r2 = kRadius * kRadius * resolution_ * resolution_;
@@ -165,10 +172,12 @@ double LikelihoodGrid::interpolate(double x, double y, double* grad_x, double* g
   return (1.0 - fy) * ((1.0 - fx) * v00 + fx * v10) + fy * ((1.0 - fx) * v01 + fx * v11);
 }
 
-PrecomputedGrids::PrecomputedGrids(const LikelihoodGrid& base, int depth)
-    : width_(base.width()), height_(base.height()) {
+void PrecomputedGrids::build(const LikelihoodGrid& base, int depth) {
+  width_ = base.width();
+  height_ = base.height();
   const size_t n = static_cast<size_t>(width_) * height_;
-  levels_.assign(static_cast<size_t>(std::max(depth, 0)) + 1, std::vector<uint8_t>(n, 0));
+  levels_.resize(static_cast<size_t>(std::max(depth, 0)) + 1);
+  for (std::vector<uint8_t>& level : levels_) level.resize(n);  // every cell is written below
   for (size_t i = 0; i < n; ++i)
     levels_[0][i] = static_cast<uint8_t>(std::lround(255.0f * base.values()[i]));
   // Level h from level h-1: a 2s block is four s blocks (s = 2^(h-1)); past the grid is 0.

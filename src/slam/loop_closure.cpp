@@ -56,11 +56,11 @@ std::optional<LoopClosure> matchLoopCandidate(
     const LoopCandidate& candidate, const std::vector<Pose2D>& poses,
     const std::vector<const std::vector<Point2>*>& keyframe_points,
     const std::vector<Point2>& points, const Pose2D& estimate, double crop_radius,
-    const LoopClosureParams& params) {
+    const LoopClosureParams& params, ScanMatcher& matcher) {
   const std::vector<Point2> reference =
       gatherPoints(candidate.chain, poses, keyframe_points, estimate, crop_radius);
   if (reference.empty()) return std::nullopt;
-  const ScanMatcher matcher(reference, params.resolution, params.smear, params.window.linear);
+  matcher.reset(reference, params.resolution, params.smear, params.window.linear);
   const MatchResult m = matcher.match(points, estimate, params.window, params.minimum_response);
   if (!m.found) return std::nullopt;
   return LoopClosure{candidate.anchor, m.pose, m.covariance, m.response};

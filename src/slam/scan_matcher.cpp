@@ -21,12 +21,18 @@ int depthFor(double window, double resolution) {
 }  // namespace
 
 ScanMatcher::ScanMatcher(const std::vector<Point2>& reference, double resolution, double smear,
-                         double max_linear_window)
-    : smear_(smear), max_linear_window_(max_linear_window) {
+                         double max_linear_window) {
+  reset(reference, resolution, smear, max_linear_window);
+}
+
+void ScanMatcher::reset(const std::vector<Point2>& reference, double resolution, double smear,
+                        double max_linear_window) {
+  smear_ = smear;
+  max_linear_window_ = max_linear_window;
   const int depth = depthFor(max_linear_window, resolution);
   // The margin keeps every point of a scan in the window near the reference on the grid.
-  grid_ = LikelihoodGrid(reference, resolution, smear, max_linear_window + 3.0 * smear, 1 << depth);
-  if (!grid_.empty()) pooled_ = PrecomputedGrids(grid_, depth);
+  grid_.build(reference, resolution, smear, max_linear_window + 3.0 * smear, 1 << depth);
+  if (!grid_.empty()) pooled_.build(grid_, depth);
 }
 
 double ScanMatcher::response(const std::vector<Point2>& points, const Pose2D& pose) const {

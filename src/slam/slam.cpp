@@ -55,7 +55,7 @@ AddScanResult Slam::addScan(const Pose2D& odom, const RangeScan& scan, double st
 }
 
 Pose2D Slam::matchSequential(const PreparedScan& scan, const Pose2D& prior,
-                             AddScanResult& result, Matrix3& covariance) const {
+                             AddScanResult& result, Matrix3& covariance) {
   // The submap: the last scan_buffer_size keyframes that are not too far from the prior.
   std::vector<int> recent;
   const std::vector<Pose2D>& poses = graph_.poses();
@@ -69,8 +69,8 @@ Pose2D Slam::matchSequential(const PreparedScan& scan, const Pose2D& prior,
   // Reference points beyond the scan's reach (plus the window) can never be matched.
   const double crop = params_.range.max_usable_range + window.linear + 3.0 * params_.match_smear;
   const std::vector<Point2> reference = gatherPoints(recent, poses, keyframePoints(), prior, crop);
-  const ScanMatcher matcher(reference, params_.match_resolution, params_.match_smear, window.linear);
-  const MatchResult m = matcher.match(scan.points, prior, window, params_.minimum_score);
+  submap_matcher_.reset(reference, params_.match_resolution, params_.match_smear, window.linear);
+  const MatchResult m = submap_matcher_.match(scan.points, prior, window, params_.minimum_score);
   result.response = m.response;
   result.matched = m.found;
   if (!m.found) return prior;
@@ -98,6 +98,9 @@ void Slam::addKeyframe(const Keyframe& keyframe, const Pose2D& pose, const Matri
 
 bool Slam::closeLoop(const PreparedScan& scan) {
   const int current = static_cast<int>(keyframes_.size()) - 1;
+  if (last_closure_path_ >= 0.0 &&
+      keyframes_.back().path - last_closure_path_ < params_.loop.search_spacing)
+    return false;
   std::vector<double> path;
   path.reserve(keyframes_.size());
   for (const Keyframe& k : keyframes_) path.push_back(k.path);
@@ -112,7 +115,8 @@ bool Slam::closeLoop(const PreparedScan& scan) {
   for (const LoopCandidate& candidate : candidates) {
     if (attempts++ >= params_.loop.max_attempts) break;
     const auto closure =
-        matchLoopCandidate(candidate, poses, points, scan.points, estimate, crop, params_.loop);
+        matchLoopCandidate(candidate, poses, points, scan.points, estimate, crop, params_.loop,
+                           loop_matcher_);
     if (!closure) continue;
     const Pose2D& anchor = poses[closure->anchor];
     GraphEdge edge;
@@ -125,7 +129,9 @@ bool Slam::closeLoop(const PreparedScan& scan) {
     graph_.optimize(params_.optimizer);
     ++revision_;
     // The optimiser may have switched the new edge off again as an outlier.
-    return graph_.edges().back().active;
+    if (!graph_.edges().back().active) return false;
+    last_closure_path_ = keyframes_.back().path;
+    return true;
   }
   return false;
 }

@@ -76,6 +76,7 @@ std::vector<std::string> validateParams(const SlamParams& p) {
   c.positive("loop_search_space_resolution", p.loop.resolution);
   c.positive("loop_search_space_smear_deviation", p.loop.smear);
   c.nonNegative("loop_search_minimum_travel_distance", p.loop.minimum_travel);
+  c.nonNegative("loop_search_spacing", p.loop.search_spacing);
   c.positive("loop_huber_delta", p.optimizer.huber_delta);
   c.positive("loop_outlier_chi2", p.optimizer.outlier_chi2);
   c.positive("delta", p.map.resolution);

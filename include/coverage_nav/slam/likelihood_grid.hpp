@@ -22,6 +22,10 @@ class LikelihoodGrid {
   /// `low_pad` extra empty cells on the low x and y sides (the pooled grids need them).
   LikelihoodGrid(const std::vector<Point2>& points, double resolution, double smear,
                  double margin, int low_pad = 0);
+  /// The same, in place: the buffers of the last build are reused (no fresh pages to fault
+  /// in for every keyframe).
+  void build(const std::vector<Point2>& points, double resolution, double smear, double margin,
+             int low_pad = 0);
 
   int width() const { return width_; }
   int height() const { return height_; }
@@ -73,7 +77,9 @@ class LikelihoodGrid {
   std::vector<Point2> normals_;
   std::vector<Point2> anchors_;
   std::vector<Shape> shapes_;
-  std::vector<int> bucket_start_, bucket_order_;  // points by cell, while building
+  // Points by cell, and scratch space, kept between builds.
+  std::vector<int> bucket_start_, bucket_order_, bucket_cell_, bucket_fill_;
+  std::vector<uint8_t> bucket_used_;
 };
 
 /// The multi-resolution side of the search (branch and bound as in Hess et al., "Real-Time
@@ -84,7 +90,9 @@ class PrecomputedGrids {
  public:
   PrecomputedGrids() = default;
   /// Levels 0..depth of `base`; `base` must have at least 2^depth cells of low-side padding.
-  PrecomputedGrids(const LikelihoodGrid& base, int depth);
+  PrecomputedGrids(const LikelihoodGrid& base, int depth) { build(base, depth); }
+  /// The same, in place, reusing the buffers of the last build.
+  void build(const LikelihoodGrid& base, int depth);
 
   int depth() const { return static_cast<int>(levels_.size()) - 1; }
   uint8_t at(int level, int ix, int iy) const {

@@ -19,12 +19,15 @@ struct LoopClosureParams {
   double search_maximum_distance = 4.0;  ///< m, loop_search_maximum_distance
   int minimum_chain_size = 5;            ///< loop_match_minimum_chain_size
   double minimum_response = 0.55;        ///< loop_match_minimum_response_fine, 0..1
-  SearchWindow window{2.0, 0.349, 0.00349, 0.0349};  ///< loop_search_space_dimension / 2, ...
+  SearchWindow window{2.0, 0.2, 0.00349, 0.0349};  ///< loop_search_space_dimension / 2, ...
   double resolution = 0.05;              ///< m, loop_search_space_resolution
   double smear = 0.1;                    ///< m, loop_search_space_smear_deviation
   int exclude_recent = 15;               ///< the last N keyframes are never candidates
   double minimum_travel = 6.0;           ///< m of odometry path between a candidate and now
   int max_attempts = 2;                  ///< chains matched per keyframe, nearest first
+  /// m of odometry travel after an accepted closure before the next search: the pass is
+  /// tied to the old one already, and a search per keyframe would mostly re-find the same.
+  double search_spacing = 1.0;           ///< loop_search_spacing; 0: search every keyframe
 };
 
 /// A run of consecutive old keyframes near the current estimate.
@@ -49,12 +52,13 @@ std::vector<LoopCandidate> findLoopCandidates(const std::vector<Pose2D>& poses,
                                               const LoopClosureParams& params);
 
 /// Matches `points` (base_link) against the chain's points (each keyframe's base_link points
-/// at its pose), keeping reference points within `crop_radius` m of `estimate`.
+/// at its pose), keeping reference points within `crop_radius` m of `estimate`; `matcher`
+/// is the workspace its grids are built in.
 std::optional<LoopClosure> matchLoopCandidate(
     const LoopCandidate& candidate, const std::vector<Pose2D>& poses,
     const std::vector<const std::vector<Point2>*>& keyframe_points,
     const std::vector<Point2>& points, const Pose2D& estimate, double crop_radius,
-    const LoopClosureParams& params);
+    const LoopClosureParams& params, ScanMatcher& matcher);
 
 /// Points of keyframes `indices` in the map frame, within `radius` m of `centre`.
 std::vector<Point2> gatherPoints(const std::vector<int>& indices, const std::vector<Pose2D>& poses,

@@ -16,7 +16,7 @@ namespace slam {
 /// Where to look around the prior (slam_toolbox's names in the node's parameters).
 struct SearchWindow {
   double linear = 0.4;              ///< m, half-width in x and in y
-  double angular = 0.349;           ///< rad, half-width in yaw (coarse_search_angle_offset)
+  double angular = 0.2;             ///< rad, half-width in yaw (coarse_search_angle_offset)
   double angle_step_min = 0.00349;  ///< rad, finest yaw step (fine_search_angle_offset)
   double angle_step_max = 0.0349;   ///< rad, coarsest yaw step (coarse_angle_resolution)
 };
@@ -37,9 +37,14 @@ struct DiscreteMatch {
 
 class ScanMatcher {
  public:
+  ScanMatcher() = default;
   /// Grids of the reference points (reference frame) for windows up to max_linear_window m.
   ScanMatcher(const std::vector<Point2>& reference, double resolution, double smear,
               double max_linear_window);
+  /// The same for another reference, reusing this matcher's buffers (one per search kind
+  /// lives as long as the SLAM front end: no fresh megabytes per keyframe).
+  void reset(const std::vector<Point2>& reference, double resolution, double smear,
+             double max_linear_window);
 
   bool empty() const { return grid_.empty(); }
   const LikelihoodGrid& grid() const { return grid_; }
@@ -53,8 +58,8 @@ class ScanMatcher {
   double response(const std::vector<Point2>& points, const Pose2D& pose) const;
 
  private:
-  double smear_;
-  double max_linear_window_;
+  double smear_ = 0.1;
+  double max_linear_window_ = 0.0;
   LikelihoodGrid grid_;
   PrecomputedGrids pooled_;
 };

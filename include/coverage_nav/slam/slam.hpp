@@ -68,7 +68,7 @@ class Slam {
   };
 
   Pose2D matchSequential(const PreparedScan& scan, const Pose2D& prior, AddScanResult& result,
-                         Matrix3& covariance) const;
+                         Matrix3& covariance);
   void addKeyframe(const Keyframe& keyframe, const Pose2D& pose, const Matrix3& covariance);
   bool closeLoop(const PreparedScan& scan);
   std::vector<const std::vector<Point2>*> keyframePoints() const;
@@ -81,6 +81,8 @@ class Slam {
   Pose2D last_odom_;
   Matrix3 pose_covariance_ = Matrix3::Identity() * 1e-4;
   uint64_t revision_ = 0;
+  double last_closure_path_ = -1.0;  // odometry path at the last accepted closure; < 0: none
+  ScanMatcher submap_matcher_, loop_matcher_;  // workspaces, rebuilt per keyframe
 };
 
 /// Covariance of odometry over a relative motion (the fallback edge's), in its start frame.

@@ -100,6 +100,7 @@ void readCore(Reader& r, SlamParams& c) {
   r.number("loop_search_space_resolution", l.resolution);
   r.number("loop_search_space_smear_deviation", l.smear);
   r.number("loop_search_minimum_travel_distance", l.minimum_travel);
+  r.number("loop_search_spacing", l.search_spacing);
   r.number("loop_huber_delta", c.optimizer.huber_delta);
   r.number("loop_outlier_chi2", c.optimizer.outlier_chi2);
   // One yaw window for both searches, as slam_toolbox; the submap's keyframes are never
