@@ -34,7 +34,8 @@ Extent dataExtent(const std::vector<MapKeyframe>& keyframes, const MapperParams&
 }
 
 // Log-odds accumulated as hits * 1 - misses * t / (1 - t): positive exactly when the hit
-// share exceeds t = occ_thresh, so the trinary threshold is gmapping's and sits at 0.
+// share exceeds t = occ_thresh, so the trinary threshold is gmapping's and sits at 0. A hit
+// whose bearing may have moved it off its surface counts as a fraction of a hit.
 class LogOddsRaster {
  public:
   LogOddsRaster(const localizer::GridGeometry& g, double occ_thresh)
@@ -42,14 +43,14 @@ class LogOddsRaster {
         odds_(static_cast<size_t>(g.width) * g.height, 0.0f),
         seen_(odds_.size(), 0) {}
 
-  void castBeam(int x0, int y0, int x1, int y1, bool hit) {
+  void castBeam(int x0, int y0, int x1, int y1, bool hit, float weight) {
     // Bresenham's line from the sensor's cell to the end cell; the end is the hit.
     const int dx = std::abs(x1 - x0), dy = -std::abs(y1 - y0);
     const int sx = x0 < x1 ? 1 : -1, sy = y0 < y1 ? 1 : -1;
     int err = dx + dy;
     for (;;) {
       const bool end = x0 == x1 && y0 == y1;
-      update(x0, y0, end && hit ? 1.0f : miss_);
+      update(x0, y0, end && hit ? weight : miss_);
       if (end) return;
       const int e2 = 2 * err;
       if (e2 >= dy) err += dy, x0 += sx;
@@ -104,7 +105,7 @@ OccupancyGridData buildOccupancyGrid(const std::vector<MapKeyframe>& keyframes,
     const int sx = g.cellX(sensor.x), sy = g.cellY(sensor.y);
     for (const MapBeam& b : k.scan->beams) {
       const Point2 q = transformPoint(sensor, Point2{b.x, b.y});
-      raster.castBeam(sx, sy, g.cellX(q.x), g.cellY(q.y), b.hit);
+      raster.castBeam(sx, sy, g.cellX(q.x), g.cellY(q.y), b.hit, b.weight);
     }
   }
   out.data = raster.trinary();

@@ -76,6 +76,32 @@ std::vector<double> clearRanges(const std::vector<Beam>& kind, const std::vector
   return clear;
 }
 
+// The weight of hit i as obstacle evidence: the surface through its neighbours' end points
+// gives the incidence; the bearing error r * (increment / 2) times its sine along the
+// surface is how far in front of the surface the point may sit. Without two neighbouring
+// hits on one surface (an edge, a post) there is nothing to judge against: full weight.
+float hitWeight(const std::vector<Beam>& kind, const std::vector<double>& range, size_t i,
+                const RangeScan& scan, double max_offset, bool full_circle) {
+  const size_t n = kind.size();
+  if (max_offset <= 0.0 || n < 3) return 1.0f;
+  if (!full_circle && (i == 0 || i + 1 == n)) return 1.0f;
+  const size_t a = (i + n - 1) % n, b = (i + 1) % n;
+  if (kind[a] != Beam::kHit || kind[b] != Beam::kHit) return 1.0f;
+  auto end = [&](size_t k) {
+    const double th = scan.angle_min + static_cast<double>(k) * scan.angle_increment;
+    return Point2{range[k] * std::cos(th), range[k] * std::sin(th)};
+  };
+  const Point2 pa = end(a), pb = end(b), pi = end(i);
+  const double tx = pb.x - pa.x, ty = pb.y - pa.y, tl = std::hypot(tx, ty);
+  // Three end points off one line are not one surface (a corner, a depth jump): no judging.
+  // (Their spacing is no test: along a grazing wall neighbours are metres apart.)
+  const double off_line = std::fabs((pi.x - pa.x) * ty - (pi.y - pa.y) * tx) / tl;
+  if (!(tl > 0.0) || off_line > 0.05 + 0.005 * range[i]) return 1.0f;
+  const double along = std::fabs((pi.x * tx + pi.y * ty) / (range[i] * tl));  // sin(incidence)
+  const double offset = range[i] * 0.5 * std::fabs(scan.angle_increment) * along;
+  return offset <= max_offset ? 1.0f : static_cast<float>(max_offset / offset);
+}
+
 }  // namespace
 
 std::string prepareScan(const RangeScan& scan, const RangeLimits& limits, PreparedScan& out) {
@@ -105,13 +131,14 @@ std::string prepareScan(const RangeScan& scan, const RangeLimits& limits, Prepar
     const double a = scan.angle_min + static_cast<double>(i) * scan.angle_increment;
     const double c = std::cos(a), s = std::sin(a);
     if (kind[i] == Beam::kHit && range[i] <= usable) {
-      out.beams.push_back({static_cast<float>(range[i] * c), static_cast<float>(range[i] * s), true});
+      const float w = hitWeight(kind, range, i, scan, limits.max_bearing_offset, full_circle);
+      out.beams.push_back({static_cast<float>(range[i] * c), static_cast<float>(range[i] * s), true, w});
       out.points.push_back(transformPoint(scan.sensor_pose, Point2{range[i] * c, range[i] * s}));
       continue;
     }
     // A far hit is too uncertain to place but still evidence of free space up to maxUrange.
     const double d = kind[i] == Beam::kHit ? usable : clear[i];
-    out.beams.push_back({static_cast<float>(d * c), static_cast<float>(d * s), false});
+    out.beams.push_back({static_cast<float>(d * c), static_cast<float>(d * s), false, 0.0f});
   }
   if (out.points.empty()) {
     std::ostringstream s;

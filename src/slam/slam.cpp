@@ -16,7 +16,10 @@ Matrix3 odometryCovariance(const Pose2D& motion) {
 }
 
 Slam::Slam(const SlamParams& params)
-    : params_(params), policy_(params.update), map_to_odom_(params.initial_pose) {}
+    : params_(params), policy_(params.update), map_to_odom_(params.initial_pose) {
+  // Hits that may sit more than half a map cell off their surface weigh less.
+  params_.range.max_bearing_offset = 0.5 * params_.map.resolution;
+}
 
 AddScanResult Slam::addScan(const Pose2D& odom, const RangeScan& scan, double stamp) {
   AddScanResult result;

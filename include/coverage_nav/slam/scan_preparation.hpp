@@ -19,6 +19,11 @@ struct RangeLimits {
   /// m, gmapping's maxUrange: hits beyond it are not matched or mapped as obstacles, and
   /// beams longer than it (or with no return) clear free space only up to it.
   double max_usable_range = 20.0;
+  /// m: a hit whose bearing uncertainty (half the angle increment: a binned scan reports its
+  /// nearest return at the bin's centre) can move it farther than this off its surface, at
+  /// its range and incidence, weighs max_bearing_offset / that much as evidence of an
+  /// obstacle: such hits land in front of walls seen at grazing angles. <= 0: all weigh 1.
+  double max_bearing_offset = 0.025;  ///< (Slam sets half a map cell)
 };
 
 /// One beam as the occupancy mapper uses it, in the sensor frame.
@@ -26,6 +31,7 @@ struct MapBeam {
   float x = 0.0f;    ///< m, where the beam ends (its hit, or maxUrange along it)
   float y = 0.0f;
   bool hit = false;  ///< true: the end is an obstacle; false: only free space up to it
+  float weight = 1.0f;  ///< of the hit, 0..1: less where its bearing error may move it off
 };
 
 /// A usable scan: matcher points in base_link, mapper beams in the sensor frame.
@@ -44,7 +50,7 @@ std::string checkScanLayout(double angle_min, double angle_max, double angle_inc
 /// Fills `out` from `scan`, or returns why the scan is refused (no keyframe is made):
 /// a non-finite or zero angle increment, a bad range band or sensor pose, no finite hit.
 /// Up to 3 consecutive no-return beams between two hits are dropouts: they clear free
-/// space only up to the nearer hit, not to maxUrange.
+/// space only up to the nearer hit, not to maxUrange. Grazing hits weigh less (max_bearing_offset).
 std::string prepareScan(const RangeScan& scan, const RangeLimits& limits, PreparedScan& out);
 
 }  // namespace slam

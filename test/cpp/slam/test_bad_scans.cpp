@@ -141,3 +141,31 @@ TEST(BadScans, ShortRunsOfNoReturnBetweenHitsClearOnlyToTheHits) {
   for (int i = 100; i < 110; ++i) EXPECT_NEAR(reach(i), 20.0, 1e-4);  // maxUrange
   for (int i : {0, 10, 20, 21, 100, 359}) EXPECT_FALSE(p.beams[i].hit);
 }
+
+TEST(ScanPreparation, HitsOnAWallSeenAtGrazingAnglesWeighLess) {
+  // A straight wall 2 m to the left (y = 2), scanned in 1-degree bins over 180 degrees.
+  RangeScan s;
+  s.angle_min = 0.01;
+  s.angle_increment = M_PI / 180.0;
+  s.range_min = 0.3;
+  s.range_max = 35.0;
+  for (int i = 0; i < 178; ++i) {
+    const double a = s.angle_min + i * s.angle_increment;
+    s.ranges.push_back(static_cast<float>(std::min(2.0 / std::sin(a), 30.0)));
+  }
+  RangeLimits limits;
+  limits.max_usable_range = 30.0;
+  limits.max_bearing_offset = 0.025;
+  PreparedScan p;
+  ASSERT_EQ(prepareScan(s, limits, p), "");
+  // Square on: the bearing error moves the point along the wall only.
+  EXPECT_FLOAT_EQ(p.beams[89].weight, 1.0f);
+  // At 20 m along the wall, half a degree of bearing is ~17 cm across it.
+  const size_t grazing = 5;  // ~5.5 degrees: range ~21 m
+  ASSERT_TRUE(p.beams[grazing].hit);
+  EXPECT_LT(p.beams[grazing].weight, 0.25f);
+  EXPECT_GT(p.beams[grazing].weight, 0.0f);
+  limits.max_bearing_offset = 0.0;  // off: every hit weighs 1
+  ASSERT_EQ(prepareScan(s, limits, p), "");
+  for (const MapBeam& b : p.beams) EXPECT_FLOAT_EQ(b.weight, b.hit ? 1.0f : 0.0f);
+}
