@@ -174,6 +174,11 @@ def overlay_png(built: GridMap, truth: GridMap, path: str, trajectory=None) -> N
     if trajectory is not None and len(trajectory):
         t = np.asarray(trajectory, float)
         ax.plot(t[:, 1], t[:, 2], "-", color="tab:blue", lw=0.8, label="SLAM trajectory")
+    seen = np.vstack([_cell_centres(built, built.data >= 0), walls])
+    if len(seen):           # the part that was mapped, not the whole preallocated grid
+        lo, hi = seen.min(axis=0) - 1.0, seen.max(axis=0) + 1.0
+        ax.set_xlim(lo[0], hi[0])
+        ax.set_ylim(lo[1], hi[1])
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     ax.legend(loc="upper right", fontsize=8)
