@@ -80,75 +80,81 @@ double PoseGraph::robustCost(double delta) const {
   return cost;
 }
 
-int PoseGraph::solve(const OptimizerParams& params, double& cost_before, double& cost_after) {
+void PoseGraph::normalEquations(const OptimizerParams& params, Eigen::SparseMatrix<double>& h,
+                                Eigen::VectorXd& g) const {
   const int n = static_cast<int>(poses_.size()) - 1;  // node 0 is not a variable
+  std::vector<Eigen::Triplet<double>> triplets;
+  triplets.reserve(edges_.size() * 36);
+  g = Eigen::VectorXd::Zero(3 * n);
+  for (const GraphEdge& edge : edges_) {
+    if (!edge.active) continue;
+    Matrix3 a, b;
+    const Vector3 e = edgeResidual(poses_[edge.from], poses_[edge.to], edge.measurement, &a, &b);
+    const Matrix3 w = edge.information * huberWeight(edge, e.dot(edge.information * e), params.huber_delta);
+    const Matrix3* jac[2] = {&a, &b};
+    const int var[2] = {edge.from - 1, edge.to - 1};  // -1: the fixed node
+    for (int p = 0; p < 2; ++p) {
+      if (var[p] < 0) continue;
+      g.segment<3>(3 * var[p]) += jac[p]->transpose() * w * e;
+      for (int q = 0; q < 2; ++q) {
+        if (var[q] < 0) continue;
+        const Matrix3 block = jac[p]->transpose() * w * *jac[q];
+        for (int r = 0; r < 3; ++r)
+          for (int c = 0; c < 3; ++c) triplets.emplace_back(3 * var[p] + r, 3 * var[q] + c, block(r, c));
+      }
+    }
+  }
+  h.resize(3 * n, 3 * n);
+  h.setFromTriplets(triplets.begin(), triplets.end());
+}
+
+bool PoseGraph::dampedStep(const Eigen::SparseMatrix<double>& h, const Eigen::VectorXd& g,
+                           double huber_delta, Solver& solver, bool& analysed, double& lambda,
+                           double& cost, double& step) {
+  const int n = static_cast<int>(poses_.size()) - 1;
+  const Eigen::VectorXd diag = h.diagonal();
+  const std::vector<Pose2D> saved = poses_;
+  // Levenberg-Marquardt: retry with more damping until the robust cost goes down.
+  for (; lambda < 1e6; lambda *= 10.0) {
+    Eigen::SparseMatrix<double> damped = h;
+    for (int k = 0; k < 3 * n; ++k) damped.coeffRef(k, k) += lambda * diag(k) + 1e-9;
+    if (!analysed) solver.analyzePattern(damped), analysed = true;  // same pattern each time
+    solver.factorize(damped);
+    if (solver.info() != Eigen::Success) continue;
+    const Eigen::VectorXd dx = solver.solve(-g);
+    if (!dx.allFinite()) continue;
+    for (int k = 0; k < n; ++k)
+      poses_[k + 1] = {saved[k + 1].x + dx(3 * k), saved[k + 1].y + dx(3 * k + 1),
+                       normalizeAngle(saved[k + 1].yaw + dx(3 * k + 2))};
+    const double next = robustCost(huber_delta);
+    if (next <= cost) {
+      const bool improved = cost - next > 1e-12 * std::max(1.0, cost);
+      cost = next;
+      step = dx.lpNorm<Eigen::Infinity>();
+      lambda = std::max(lambda * 0.1, 1e-9);
+      return improved;
+    }
+    poses_ = saved;
+  }
+  return false;
+}
+
+int PoseGraph::solve(const OptimizerParams& params, double& cost_before, double& cost_after) {
   cost_before = cost_after = robustCost(params.huber_delta);
-  if (n <= 0) return 0;
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
+  if (poses_.size() < 2) return 0;
+  Solver solver;
   bool analysed = false;
   double lambda = 1e-6;
   int it = 0;
-  for (; it < params.max_iterations; ++it) {
-    std::vector<Eigen::Triplet<double>> triplets;
-    triplets.reserve(edges_.size() * 36 + 3 * n);
-    Eigen::VectorXd g = Eigen::VectorXd::Zero(3 * n);
-    for (const GraphEdge& edge : edges_) {
-      if (!edge.active) continue;
-      Matrix3 a, b;
-      const Vector3 e = edgeResidual(poses_[edge.from], poses_[edge.to], edge.measurement, &a, &b);
-      const Matrix3 w = edge.information * huberWeight(edge, e.dot(edge.information * e), params.huber_delta);
-      const int vi = edge.from - 1, vj = edge.to - 1;  // -1: the fixed node
-      const Matrix3* jac[2] = {&a, &b};
-      const int var[2] = {vi, vj};
-      for (int p = 0; p < 2; ++p) {
-        if (var[p] < 0) continue;
-        g.segment<3>(3 * var[p]) += jac[p]->transpose() * w * e;
-        for (int q = 0; q < 2; ++q) {
-          if (var[q] < 0) continue;
-          const Matrix3 block = jac[p]->transpose() * w * *jac[q];
-          for (int r = 0; r < 3; ++r)
-            for (int c = 0; c < 3; ++c)
-              triplets.emplace_back(3 * var[p] + r, 3 * var[q] + c, block(r, c));
-        }
-      }
-    }
-    Eigen::SparseMatrix<double> h(3 * n, 3 * n);
-    h.setFromTriplets(triplets.begin(), triplets.end());
-    const Eigen::VectorXd diag = h.diagonal();
-    // Levenberg-Marquardt: retry with more damping until the robust cost goes down.
-    bool improved = false;
-    Eigen::VectorXd dx;
-    const std::vector<Pose2D> saved = poses_;
-    while (lambda < 1e6) {
-      Eigen::SparseMatrix<double> damped = h;
-      for (int k = 0; k < 3 * n; ++k) damped.coeffRef(k, k) += lambda * diag(k) + 1e-9;
-      if (!analysed) {
-        ldlt.analyzePattern(damped);
-        analysed = true;
-      }
-      ldlt.factorize(damped);
-      if (ldlt.info() != Eigen::Success) { lambda *= 10.0; continue; }
-      dx = ldlt.solve(-g);
-      if (!dx.allFinite()) { lambda *= 10.0; continue; }
-      for (int k = 0; k < n; ++k) {
-        Pose2D& p = poses_[k + 1];
-        p = {saved[k + 1].x + dx(3 * k), saved[k + 1].y + dx(3 * k + 1),
-             normalizeAngle(saved[k + 1].yaw + dx(3 * k + 2))};
-      }
-      const double cost = robustCost(params.huber_delta);
-      if (cost <= cost_after) {
-        improved = cost_after - cost > 1e-12 * std::max(1.0, cost_after);
-        cost_after = cost;
-        lambda = std::max(lambda * 0.1, 1e-9);
-        break;
-      }
-      poses_ = saved;
-      lambda *= 10.0;
-    }
-    if (!improved || dx.size() == 0 || dx.lpNorm<Eigen::Infinity>() < params.tolerance) {
-      ++it;
+  while (it < params.max_iterations) {
+    ++it;
+    Eigen::SparseMatrix<double> h;
+    Eigen::VectorXd g;
+    normalEquations(params, h, g);
+    double step = 0.0;
+    if (!dampedStep(h, g, params.huber_delta, solver, analysed, lambda, cost_after, step) ||
+        step < params.tolerance)
       break;
-    }
   }
   return it;
 }

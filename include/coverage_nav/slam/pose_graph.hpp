@@ -6,6 +6,8 @@
 // closure bends the graph only until it is found out.
 #pragma once
 
+#include <Eigen/Sparse>
+#include <Eigen/SparseCholesky>
 #include <vector>
 
 #include "coverage_nav/slam/types.hpp"
@@ -58,7 +60,15 @@ class PoseGraph {
   OptimizeReport optimize(const OptimizerParams& params);
 
  private:
+  using Solver = Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>;
   int solve(const OptimizerParams& params, double& cost_before, double& cost_after);
+  /// Gauss-Newton system of the robustly weighted edges over nodes 1..n-1.
+  void normalEquations(const OptimizerParams& params, Eigen::SparseMatrix<double>& h,
+                       Eigen::VectorXd& g) const;
+  /// One accepted LM step (poses updated, cost and step size out), or false: converged.
+  bool dampedStep(const Eigen::SparseMatrix<double>& h, const Eigen::VectorXd& g,
+                  double huber_delta, Solver& solver, bool& analysed, double& lambda,
+                  double& cost, double& step);
   double robustCost(double huber_delta) const;
 
   std::vector<Pose2D> poses_;
