@@ -32,6 +32,8 @@
   <depend>pcl_conversions</depend>
   <depend>rosgraph_msgs</depend>
   <depend>tf2_msgs</depend>
+  <exec_depend>visualization_msgs</exec_depend>  <!-- the coordinator's /coverage_mission/markers -->
+  <exec_depend>robot_state_publisher</exec_depend>  <!-- coverage.launch: TF from the URDF of config/robot.yaml -->
   <exec_depend>rosbag</exec_depend>
   <exec_depend>roslaunch</exec_depend>
   <exec_depend>roslib</exec_depend>

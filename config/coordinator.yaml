@@ -3,7 +3,7 @@
 # mission stage as there; the robot's figures come from /robot (config/robot.yaml).
 tick_rate: 10.0              # Hz, behaviour-tree ticks and feedback: one per navigation cycle
 obstacle_topic: /move_base/global_costmap/costmap  # unmapped obstacles for the planner; "" = none
-report_root: results         # reports go to results/coverage_mission-<stamp>/ unless told
+report_root: results         # reports: $ROS_HOME/results/coverage_mission-<stamp>/ unless told
 record: true                 # mission.bag beside the report, for rescore_bag
 localization_watch:          # LocalizationWatchConfig: abort (stopped) when the estimate spreads
   topic: /amcl_pose          # PoseWithCovarianceStamped; "": no watch (fake localization)

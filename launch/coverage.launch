@@ -1,11 +1,14 @@
 <!-- The coverage stack without the simulator (a real robot with its own drivers publishing
-     /ouster/points, /odom and TF odom->base_link->os_sensor): map_server, perception,
+     /ouster/points, /odom and TF odom->base_link): the robot's URDF (scripts/robot_urdf, from
+     config/robot.yaml) on /robot_description and robot_state_publisher (TF base_link->os_sensor),
+     map_server (map:= is required), perception,
      localizer, navigation (move_base, or rl_controller with navigation:=rl), coverage planner,
      coverage monitor, coordinator (/coverage_mission).
      roslaunch coverage_nav coverage.launch map:=/path/site.yaml initial_pose_x:=1 initial_pose_y:=1
      Then start a mission with scripts/run_mission (an area polygon or a world file). -->
 <launch>
-  <arg name="map" default="$(find coverage_nav)/maps/simple.yaml"/>  <!-- map_server YAML; "" = /map served elsewhere -->
+  <arg name="map" doc="required: the site's map_server YAML; '' = /map is served elsewhere (the simulator, a map_server of your own)"/>
+  <arg name="robot_description" default="true"/>    <!-- true: robot_state_publisher publishes TF base_link->os_sensor from /robot_description; false: that TF comes from elsewhere (the simulator) -->
   <arg name="algorithm" default="boustrophedon"/>   <!-- default planner of missions that leave it empty -->
   <arg name="navigation" default="move_base"/>      <!-- move_base | rl: default MoveBase server of missions, and the one started -->
   <arg name="start_navigation" default="true"/>     <!-- false: start no MoveBase server (one runs elsewhere; tests of a missing server) -->
@@ -16,11 +19,19 @@
   <arg name="initial_pose_y" default="0.0"/>
   <arg name="initial_pose_a" default="0.0"/>
   <arg name="record" default="true"/>               <!-- mission.bag beside each report -->
-  <arg name="report_dir" default=""/>               <!-- "" = results/coverage_mission-<stamp> -->
+  <arg name="report_dir" default=""/>               <!-- "" = $ROS_HOME/results/coverage_mission-<stamp>; a relative folder is under $ROS_HOME (~/.ros) -->
   <arg name="lane_spacing" default="1.7"/>          <!-- x r_c between boustrophedon lanes (< 2) -->
   <arg name="give_way" default=""/>                 <!-- true | false: GiveWay for moving people; "" = config/coordinator.yaml -->
 
   <include file="$(find coverage_nav)/launch/robot.launch"/>
+
+  <!-- The URDF of config/robot.yaml (scripts/robot_urdf): rviz's robot model, also in the sim.
+       robot_state_publisher turns it into TF base_link->os_sensor (/tf_static) on a real robot
+       only: the sim publishes that transform itself, and one transform has one publisher. -->
+  <param name="robot_description"
+         command="rosrun coverage_nav robot_urdf --robot $(find coverage_nav)/config/robot.yaml"/>
+  <node if="$(arg robot_description)" pkg="robot_state_publisher" type="robot_state_publisher"
+        name="robot_state_publisher"/>
 
   <node if="$(eval map != '')" pkg="coverage_nav" type="map_server" name="map_server" args="$(arg map)"/>
 

@@ -31,6 +31,7 @@
 
   <include file="$(find coverage_nav)/launch/coverage.launch">
     <arg name="map" value="$(arg map)"/>            <!-- "": sim.launch serves the world's map -->
+    <arg name="robot_description" value="false"/>   <!-- the sim publishes TF base_link->os_sensor -->
     <arg name="algorithm" value="$(arg algorithm)"/>
     <arg name="navigation" value="$(arg navigation)"/>
     <arg name="start_navigation" value="$(arg start_navigation)"/>

@@ -1,10 +1,13 @@
 """coordinator node: the /coverage_mission action server around the behaviour tree of
 coverage_nav.coordinator.bt.tree. Per goal: publish /coverage_area (latched, the virtual
 walls), reset the coverage monitor, tick the tree on sim time, send feedback, and at the
-end, whatever happened, stop the robot and write the report (and mission.bag).
+end, whatever happened, stop the robot and write the report (and mission.bag). For rviz, a
+latched MarkerArray on /coverage_mission/markers (coordinator.markers: area, sub-areas, plan,
+next pose, state), published only when one of them changes.
 
 Private parameters: config/coordinator.yaml (`mission:` and the node's own), plus
-~report_dir (a fixed folder for the next missions, as run_sim_mission sets it).
+~report_dir (a fixed folder for the next missions, as run_sim_mission sets it). A relative
+~report_root or ~report_dir is under $ROS_HOME (~/.ros), where roslaunch runs its nodes.
 """
 from __future__ import annotations
 
@@ -17,13 +20,16 @@ import actionlib
 import numpy as np
 import py_trees
 import rospy
-from geometry_msgs.msg import PolygonStamped, PoseWithCovarianceStamped, Twist
+import rospkg
+from geometry_msgs.msg import Point, PolygonStamped, PoseWithCovarianceStamped, Twist
 from nav_msgs.msg import OccupancyGrid, Path
 from py_trees.common import Status
 from std_srvs.srv import Trigger
+from visualization_msgs.msg import Marker, MarkerArray
 
 from coverage_nav.coordinator.bt.tree import create_root
 from coverage_nav.coordinator.config import MissionConfig, give_way_config
+from coverage_nav.coordinator import markers
 from coverage_nav.coordinator.localization import LocalizationWatch, LocalizationWatchConfig
 from coverage_nav.coordinator.mission import MissionGoal, MissionState
 from coverage_nav.coordinator.stages.area_check import MissionError, check_goal
@@ -37,7 +43,6 @@ from coverage_nav.ros.grid_msgs import msg_to_gridmap
 from coverage_nav.ros.mission_io import (MissionBag, RosNavigation, RosPlanner, RosWorld,
                                          polygon_msg, stop_robot, truth_trajectory)
 from coverage_nav.ros.planner_service import poses_to_path
-from coverage_nav.ros.processes import ROOT
 
 
 class Coordinator:
@@ -46,8 +51,8 @@ class Coordinator:
         self.config = MissionConfig.from_dict(rospy.get_param("~mission", {}), self.robot)
         self.tick_rate = float(rospy.get_param("~tick_rate", 10.0))
         self.timing = TickTiming(1.0 / self.tick_rate)   # the running mission's tick intervals
-        self.report_root = rospy.get_param("~report_root", "results")
-        self.report_dir = rospy.get_param("~report_dir", "")
+        self.report_root = _under_ros_home(rospy.get_param("~report_root", "results"))
+        self.report_dir = _under_ros_home(rospy.get_param("~report_dir", ""))
         self.record = bool(rospy.get_param("~record", True))
         self.map_msg = None
         self.safety_start = None       # the safety_limiter's counts when the mission began
@@ -56,6 +61,10 @@ class Coordinator:
                               rospy.get_param("~moving_obstacles", {}) if self.config.give_way else None)
         self.area_pub = rospy.Publisher("/coverage_area", PolygonStamped, queue_size=1, latch=True)
         self.plan_pub = rospy.Publisher("/coverage_mission/plan", Path, queue_size=1, latch=True)
+        self.marker_pub = rospy.Publisher("/coverage_mission/markers", MarkerArray, queue_size=1, latch=True)
+        self.missions = 0              # goals so far: the markers' mission
+        self.marker_keys = None        # (mission, static, progress) of the markers last published
+        self.static_markers = []       # their converted static part (one conversion per plan)
         self.cmd_pub = rospy.Publisher("/cmd_vel", Twist, queue_size=1)
         rospy.Subscriber("/map", OccupancyGrid, self._on_map, queue_size=1)
         self.localization = LocalizationWatch(
@@ -66,7 +75,8 @@ class Coordinator:
         self.server = actionlib.SimpleActionServer("/coverage_mission", CoverageMissionAction,
                                                    execute_cb=self.execute, auto_start=False)
         self.server.start()
-        rospy.loginfo("coordinator: /coverage_mission ready")
+        rospy.loginfo("coordinator: /coverage_mission ready; reports go to %s",
+                      self.report_dir or os.path.join(self.report_root, "coverage_mission-<stamp>"))
 
     def _on_map(self, msg):
         self.map_msg = msg
@@ -79,8 +89,8 @@ class Coordinator:
         started_wall = time.time()
         folder = self.report_dir or os.path.join(
             self.report_root, "coverage_mission-" + datetime.datetime.now().strftime("%Y%m%d-%H%M%S"))
-        folder = os.path.abspath(os.path.join(ROOT, folder) if not os.path.isabs(folder) else folder)
         os.makedirs(folder, exist_ok=True)
+        rospy.loginfo("coordinator: mission report in %s", folder)
         bag = MissionBag(os.path.join(folder, "mission.bag")) if self.record else None
         mission, status, nav = None, "aborted", None
         try:
@@ -109,7 +119,8 @@ class Coordinator:
         while self.map_msg is None and time.time() < deadline and not rospy.is_shutdown():
             time.sleep(0.05)
         if self.map_msg is None:
-            self._failed_reason = "no /map received"
+            self._failed_reason = ("no /map received (coverage.launch map:= names the site's map_server YAML; "
+                                   "map:='' needs /map from elsewhere)")
             return None, None, "aborted"
         grid = msg_to_gridmap(self.map_msg)
         mgoal = self._mission_goal(goal)
@@ -132,6 +143,7 @@ class Coordinator:
                       py_trees.display.ascii_tree(root))
         rate = rospy.Rate(self.tick_rate)
         self.timing = TickTiming(1.0 / self.tick_rate)
+        self.missions += 1
         plans_seen = 0
         while not rospy.is_shutdown():
             if self.server.is_preempt_requested():
@@ -151,6 +163,7 @@ class Coordinator:
             if len(mission.plans) > plans_seen:
                 plans_seen = len(mission.plans)
                 self.plan_pub.publish(poses_to_path(mission.plans[-1]["poses"], "map", rospy.Time.now()))
+            self._publish_markers(mission)
             self.server.publish_feedback(self._feedback(mission))
             if root.status != Status.RUNNING:
                 break
@@ -159,6 +172,29 @@ class Coordinator:
             root.stop(Status.INVALID)
             return mission, nav, "cancelled"
         return mission, nav, "succeeded" if root.status == Status.SUCCESS else "aborted"
+
+    def _publish_markers(self, mission, state: str | None = None) -> None:
+        """/coverage_mission/markers when what they show changed (coordinator.markers.marker_keys):
+        the static part (area, sub-areas, plan) is converted again only for a new plan or sub-area."""
+        try:
+            static, progress = markers.marker_keys(mission, state)
+            keys = (self.missions, static, progress)
+            if keys == self.marker_keys:
+                return
+            frame, stamp = mission.grid.frame_id or "map", rospy.Time(0)
+            if self.marker_keys is None or self.marker_keys[:2] != keys[:2]:
+                self.static_markers = [marker_msg(s, frame, stamp) for s in markers.static_markers(
+                    mission.goal.area, [a.polygon for a in mission.subareas], mission.subarea_index,
+                    mission.poses, self.robot.footprint)]
+            progress_msgs = [marker_msg(s, frame, stamp) for s in markers.progress_markers(
+                mission.goal.area, mission.poses, mission.pose_index, state or mission.state,
+                mission.subarea_index, mission.subarea_count)]
+            clear = Marker(action=Marker.DELETEALL)   # what an earlier mission or plan drew
+            clear.header.frame_id = frame
+            self.marker_pub.publish(MarkerArray(markers=[clear] + self.static_markers + progress_msgs))
+            self.marker_keys = keys
+        except Exception as exc:  # noqa: BLE001 - drawing must never end a mission
+            rospy.logwarn_throttle(10.0, "coordinator: markers not published: %s", exc)
 
     def _reset_monitor(self) -> None:
         """Forget what earlier missions covered; then wait for a grid of the new area."""
@@ -198,6 +234,8 @@ class Coordinator:
             result.replans = mission.replans
         result.report_dir = folder
         text = reason or status
+        if mission is not None:
+            self._publish_markers(mission, f"{status}: {reason}" if reason else status)
         rospy.loginfo("coordinator: mission %s %s; report in %s", status, reason, folder)
         if status == "succeeded":
             self.server.set_succeeded(result, text)
@@ -254,6 +292,32 @@ class Coordinator:
         write_report(folder, report, grid, m.goal.area, m.plans, [s.polygon for s in m.subareas],
                      traj, coverages)
         return report
+
+
+_MARKER_TYPES = {markers.LINE_STRIP: Marker.LINE_STRIP, markers.LINE_LIST: Marker.LINE_LIST,
+                 markers.POINTS: Marker.POINTS, markers.ARROW: Marker.ARROW,
+                 markers.TEXT: Marker.TEXT_VIEW_FACING}
+
+
+def marker_msg(spec: markers.MarkerSpec, frame: str, stamp) -> Marker:
+    """visualization_msgs/Marker of a coordinator.markers.MarkerSpec (added, no lifetime)."""
+    mk = Marker(ns=spec.ns, id=spec.id, type=_MARKER_TYPES[spec.kind], action=Marker.ADD, text=spec.text)
+    mk.header.frame_id, mk.header.stamp = spec.frame or frame, stamp
+    mk.scale.x, mk.scale.y, mk.scale.z = spec.scale
+    mk.color.r, mk.color.g, mk.color.b, mk.color.a = spec.colour
+    x, y, z, yaw = spec.pose
+    mk.pose.position.x, mk.pose.position.y, mk.pose.position.z = x, y, z
+    q = mk.pose.orientation
+    q.x, q.y, q.z, q.w = markers.yaw_quaternion(yaw)
+    mk.points = [Point(*p) for p in spec.points]
+    return mk
+
+
+def _under_ros_home(folder: str) -> str:
+    """An absolute folder as it is; a relative one under $ROS_HOME (~/.ros); "" stays ""."""
+    if not folder:
+        return ""
+    return os.path.abspath(os.path.join(rospkg.get_ros_home(), os.path.expanduser(folder)))
 
 
 def _valid(goal, grid, config) -> bool:
