@@ -26,9 +26,15 @@ struct ScanParams {
   float emptyRange() const;
 };
 
-/// Bins the points' (x, y) around the origin; z is ignored. A point whose bearing lies in
-/// [angle_min, angle_max] and whose range in [range_min, range_max] goes to bin
-/// min(floor((bearing - angle_min) / angle_increment), size() - 1).
+/// The bin of a bearing (rad, in the scan's frame), or -1 outside the scan: bin i is the
+/// beam at angle_min + i * angle_increment, as a LaserScan's consumers read it, and covers
+/// the half-increment either side of it (a bin covering [a_i, a_i + increment) but read at
+/// a_i shifted every return by half a bin: 0.5 deg for our 1 deg bins). A scan that covers
+/// the whole circle wraps round (a bearing just under +pi is the beam at -pi).
+int bearingBin(const ScanParams& params, int n, double bearing);
+
+/// Bins the points' (x, y) around the origin; z is ignored. A point whose range lies in
+/// [range_min, range_max] goes to bearingBin(its bearing).
 /// @param ranges  out: size() ranges in m
 void binScan(const pcl::PointCloud<pcl::PointXYZ>& points, const ScanParams& params, std::vector<float>& ranges);
 

@@ -17,13 +17,20 @@ float ScanParams::emptyRange() const {
   return use_inf ? std::numeric_limits<float>::infinity() : static_cast<float>(range_max + inf_epsilon);
 }
 
+int bearingBin(const ScanParams& params, int n, double bearing) {
+  if (n <= 0 || !std::isfinite(bearing)) return -1;
+  const double k = std::round((bearing - params.angle_min) / params.angle_increment);
+  if (n * params.angle_increment >= 2.0 * M_PI - 1e-9) {
+    const double wrapped = std::fmod(k, static_cast<double>(n));
+    return static_cast<int>(wrapped < 0.0 ? wrapped + n : wrapped);
+  }
+  return (k >= 0.0 && k <= n - 1) ? static_cast<int>(k) : -1;
+}
+
 namespace {
 
 int binOf(const ScanParams& params, int n, double x, double y) {
-  const double angle = std::atan2(y, x);
-  if (!(angle >= params.angle_min && angle <= params.angle_max)) return -1;
-  // The last bin is closed on the right: a point at exactly angle_max belongs to it.
-  return std::min(n - 1, static_cast<int>((angle - params.angle_min) / params.angle_increment));
+  return bearingBin(params, n, std::atan2(y, x));
 }
 
 }  // namespace

@@ -131,8 +131,8 @@ void VirtualBoundary::wallPoints(const ScanParams& params, const Pose2& robot, c
       // Into the robot frame, then the occlusion test against the bounded scan.
       const double x = c * w.x() + s * w.y(), y = -s * w.x() + c * w.y();
       const double ang = std::atan2(y, x);
-      const int bin = static_cast<int>((ang - params.angle_min) / params.angle_increment);
-      if (bin < 0 || bin >= bins) continue;
+      const int bin = bearingBin(params, bins, ang);
+      if (bin < 0) continue;
       // Tolerance: half a bin's arc (the sample sits off the beam axis) plus the spacing.
       if (r > bounded[bin] + spacing + r * params.angle_increment) continue;
       out.push_back(pcl::PointXYZ(static_cast<float>(x), static_cast<float>(y), 0.f));

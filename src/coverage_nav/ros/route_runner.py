@@ -100,15 +100,19 @@ class RouteDriver:
         if self.pose is None:
             raise RuntimeError(f"no /ground_truth/odom from the simulator within {timeout:.0f} s")
 
-    def drive(self, timeout_sim: float, progress=None) -> dict:
-        """Drive to the end of the route (or ``timeout_sim`` s of sim time)."""
+    def drive(self, timeout_sim: float, progress=None, stall_s: float | None = None) -> dict:
+        """Drive to the end of the route (or ``timeout_sim`` s of sim time, or ``stall_s`` s
+        of sim time without reaching the next waypoint: a route through an obstacle)."""
         rate = rospy.Rate(self.rate_hz)
         t0 = rospy.get_rostime().to_sec()
         total = len(self.follower.waypoints)
         next_report = 0.0
+        last_index, last_progress = self.follower.index, 0.0
         while not self.follower.done and not rospy.is_shutdown():
             elapsed = rospy.get_rostime().to_sec() - t0
-            if elapsed > timeout_sim:
+            if self.follower.index != last_index:
+                last_index, last_progress = self.follower.index, elapsed
+            if elapsed > timeout_sim or (stall_s is not None and elapsed - last_progress > stall_s):
                 break
             v, w = self.follower.command(*self.pose)
             self.cmd.publish(Twist(linear=Vector3(x=v), angular=Vector3(z=w)))

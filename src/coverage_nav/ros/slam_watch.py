@@ -8,8 +8,6 @@ from __future__ import annotations
 
 import json
 import os
-import subprocess
-import sys
 import threading
 import time
 
@@ -103,16 +101,22 @@ class SlamWatch:
             s.unregister()
 
 
-def save_with_map_saver(ros_env: dict, basename: str, timeout: float = 30.0) -> str:
-    """Run scripts/map_saver against the live /map; returns the YAML path (raises
-    RuntimeError with map_saver's output when it fails)."""
-    from coverage_nav.ros.processes import ROOT
-    cmd = [sys.executable, os.path.join(ROOT, "scripts", "map_saver"), "-f", basename,
-           "--timeout", str(timeout)]
-    done = subprocess.run(cmd, env=ros_env, capture_output=True, text=True, timeout=timeout + 30)
-    if done.returncode != 0 or not os.path.isfile(basename + ".yaml"):
-        raise RuntimeError(f"map_saver failed ({done.returncode}): {(done.stdout + done.stderr)[-1500:]}")
-    return basename + ".yaml"
+def save_final_map(out: str, timeout: float = 10.0) -> str:
+    """The map of every scan so far, from the slam node's dynamic_map service (the latched
+    /map may predate the last keyframes: the node republishes only on new scans), written
+    as map_saver writes it (DIR/map.yaml + .pgm, trinary); returns the YAML path. Raises
+    RuntimeError naming the service when there is no map."""
+    from nav_msgs.srv import GetMap
+
+    from coverage_nav.mapio import save_map
+    from coverage_nav.ros.grid_msgs import msg_to_gridmap
+    try:
+        rospy.wait_for_service("/dynamic_map", timeout=timeout)
+        grid = msg_to_gridmap(rospy.ServiceProxy("/dynamic_map", GetMap)().map)
+    except (rospy.ROSException, rospy.ServiceException, ValueError) as exc:
+        raise RuntimeError(f"no map from the slam node's /dynamic_map: {exc}") from exc
+    yml, _ = save_map(grid, os.path.join(out, "map"))
+    return yml
 
 
 def score_and_write(out: str, map_yaml: str, watch: SlamWatch, world=None, extra=None) -> dict:

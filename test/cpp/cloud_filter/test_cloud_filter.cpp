@@ -276,11 +276,12 @@ TEST(ScanBinner, MatchesABruteForceReferenceWithin1cm) {
   std::vector<float> ranges;
   binScan(flat, sp, ranges);
   ASSERT_EQ(static_cast<int>(ranges.size()), 360);
-  // Reference: every point put in its bin by the same formula, the nearest kept.
+  // Reference: every point put in the bin of the beam nearest its bearing (the circle
+  // wraps), the nearest point kept.
   std::vector<float> ref(sp.size(), std::numeric_limits<float>::infinity());
   for (const auto& q : flat.points) {
     const double a = std::atan2(double(q.y), double(q.x)), r = std::hypot(double(q.x), double(q.y));
-    const int bin = static_cast<int>(std::floor((a - sp.angle_min) / sp.angle_increment));
+    const int bin = static_cast<int>(std::lround((a - sp.angle_min) / sp.angle_increment)) % sp.size();
     if (bin >= 0 && bin < sp.size() && r >= sp.range_min && r <= sp.range_max) ref[bin] = std::min(ref[bin], float(r));
   }
   int seen = 0;
@@ -293,6 +294,38 @@ TEST(ScanBinner, MatchesABruteForceReferenceWithin1cm) {
     }
   }
   EXPECT_GT(seen, 350);  // the yard's walls surround the robot: every bin sees one
+}
+
+TEST(ScanBinner, AReturnGoesToTheBeamNearestItsBearing) {
+  // Beam i is read at angle_min + i * increment: a return 0.4 deg off beam 180 (bearing 0)
+  // belongs to it, not to the bin whose lower edge it passed (the old half-degree shift).
+  ScanParams sp;
+  const double deg = M_PI / 180.0;
+  auto at = [](double bearing) {
+    pcl::PointCloud<pcl::PointXYZ> c;
+    c.push_back(pcl::PointXYZ(float(5.0 * std::cos(bearing)), float(5.0 * std::sin(bearing)), 0.f));
+    return c;
+  };
+  std::vector<float> r;
+  const int n = sp.size();
+  const std::vector<std::pair<double, int>> cases = {
+      {0.4 * deg, 180}, {-0.4 * deg, 180}, {0.6 * deg, 181}, {-0.6 * deg, 179},
+      {179.7 * deg, 0}, {-179.7 * deg, 0}, {-178.6 * deg, 1}, {179.4 * deg, 359}};
+  for (const auto& [bearing, beam] : cases) {
+    binScan(at(bearing), sp, r);
+    ASSERT_EQ(static_cast<int>(r.size()), n);
+    for (int i = 0; i < n; ++i) EXPECT_EQ(std::isfinite(r[i]), i == beam) << bearing / deg << " deg, bin " << i;
+    EXPECT_EQ(bearingBin(sp, n, bearing), beam);
+  }
+  ScanParams half;                 // a half circle ahead: no wrap, beams -90..+89 deg
+  half.angle_min = -M_PI / 2;
+  half.angle_max = M_PI / 2;
+  const int m = half.size();
+  EXPECT_EQ(bearingBin(half, m, -90.4 * deg), 0);
+  EXPECT_EQ(bearingBin(half, m, -90.6 * deg), -1);
+  EXPECT_EQ(bearingBin(half, m, 89.4 * deg), m - 1);
+  EXPECT_EQ(bearingBin(half, m, 89.6 * deg), -1);
+  EXPECT_EQ(bearingBin(sp, n, std::nan("")), -1);
 }
 
 TEST(ScanBinner, AWallNearbyFillsEveryBinItSpans) {
