@@ -31,7 +31,6 @@ class SlamWatch:
         self.trajectory = np.zeros((0, 3))      # stamp, x, y of the optimised keyframes
         self.truth: list = []                   # stamp, x, y
         self.maps = 0
-        self.last_map_wall = None
         self.subs = [rospy.Subscriber(f"{ns}/update_ms", Float32, self._on_update, queue_size=100),
                      rospy.Subscriber(f"{ns}/loop_closures", UInt32, self._on_loops, queue_size=5),
                      rospy.Subscriber(f"{ns}/trajectory", Path, self._on_path, queue_size=2),
@@ -55,7 +54,6 @@ class SlamWatch:
     def _on_map(self, _msg):
         with self.lock:
             self.maps += 1
-            self.last_map_wall = time.time()
 
     def _on_truth(self, msg):
         p = msg.pose.pose.position
@@ -70,18 +68,6 @@ class SlamWatch:
                 return
             time.sleep(0.2)
         raise RuntimeError(f"the slam node did not come up within {timeout:.0f} s")
-
-    def wait_next_map(self, timeout: float) -> bool:
-        """Wait (wall time) for a /map published after now: the map of every scan so far."""
-        with self.lock:
-            before = self.maps
-        end = time.time() + timeout
-        while time.time() < end and not rospy.is_shutdown():
-            with self.lock:
-                if self.maps > before:
-                    return True
-            time.sleep(0.1)
-        return False
 
     def figures(self) -> dict:
         with self.lock:
