@@ -121,6 +121,12 @@ def score_and_write(out: str, map_yaml: str, watch: SlamWatch, world=None, extra
         overlay_png(built, true_grid, os.path.join(out, "map_overlay.png"), estimate)
         figures["world"] = world.path
     figures.update(extra or {})
+    # The tracks behind trajectory_rmse_m, for plots and for checking it.
+    np.savetxt(os.path.join(out, "trajectory_slam.csv"), estimate, delimiter=",", fmt="%.4f",
+               header="stamp_s,x_m,y_m", comments="")
+    if len(truth):
+        np.savetxt(os.path.join(out, "trajectory_truth.csv"), truth, delimiter=",", fmt="%.4f",
+                   header="stamp_s,x_m,y_m", comments="")
     with open(os.path.join(out, "map_quality.json"), "w") as f:
         json.dump(figures, f, indent=1)
     return figures
