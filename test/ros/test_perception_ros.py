@@ -157,14 +157,15 @@ def score(records, height, obstacles, flat):
 
 
 def reference_scan(flat, n):
-    """pointcloud_to_laserscan's binning of /points_2d (/scan's bound), computed here with the configured
-    geometry (the message's float32 angles would shift bin edges by 1e-7 rad)."""
-    a0, a1, inc = CF["angle_min"], CF["angle_max"], CF["angle_increment"]
+    """The binning of /points_2d (/scan's bound): each return in the beam nearest its bearing
+    (beam i at angle_min + i * increment; the full circle wraps), computed here with the
+    configured geometry (the message's float32 angles would shift bin edges by 1e-7 rad)."""
+    a0, inc = CF["angle_min"], CF["angle_increment"]
     ref = np.full(n, np.inf)
     r = np.hypot(flat[:, 0], flat[:, 1])
     a = np.arctan2(flat[:, 1], flat[:, 0])
-    b = np.minimum(np.floor((a - a0) / inc).astype(int), n - 1)
-    ok = (r >= RANGE_MIN) & (r <= RANGE_MAX) & (a >= a0) & (a <= a1)
+    b = np.round((a - a0) / inc).astype(int) % n
+    ok = (r >= RANGE_MIN) & (r <= RANGE_MAX)
     np.minimum.at(ref, b[ok], r[ok])
     return ref
 
