@@ -25,9 +25,12 @@ add_executable(localizer_bench ${CN_LOC_DIR}/bench/bench_main.cpp)
 target_link_libraries(localizer_bench cn_localizer_testing)
 
 if(DEFINED CATKIN_DEVEL_PREFIX)
-  add_executable(localizer ${CN_LOC_DIR}/ros/localizer_node.cpp ${CN_LOC_DIR}/ros/conversions.cpp
-                           ${CN_LOC_DIR}/ros/node_params.cpp)
-  target_link_libraries(localizer cn_localizer_core ${catkin_LIBRARIES})
+  # The pose and map message conversions, shared with the slam node (the same Pose2D).
+  add_library(cn_localizer_ros STATIC ${CN_LOC_DIR}/ros/conversions.cpp)
+  target_link_libraries(cn_localizer_ros cn_localizer_core ${catkin_LIBRARIES})
+  add_dependencies(cn_localizer_ros ${catkin_EXPORTED_TARGETS})
+  add_executable(localizer ${CN_LOC_DIR}/ros/localizer_node.cpp ${CN_LOC_DIR}/ros/node_params.cpp)
+  target_link_libraries(localizer cn_localizer_ros ${catkin_LIBRARIES})
   add_dependencies(localizer ${catkin_EXPORTED_TARGETS})
 endif()
 

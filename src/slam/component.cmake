@@ -31,7 +31,7 @@ if(DEFINED CATKIN_DEVEL_PREFIX)
   find_package(Threads REQUIRED)
   add_executable(slam ${CN_SLAM_DIR}/ros/slam_node.cpp ${CN_SLAM_DIR}/ros/conversions.cpp
                       ${CN_SLAM_DIR}/ros/node_params.cpp)
-  target_link_libraries(slam cn_slam_core ${catkin_LIBRARIES} Threads::Threads)
+  target_link_libraries(slam cn_slam_core cn_localizer_ros ${catkin_LIBRARIES} Threads::Threads)
   add_dependencies(slam ${catkin_EXPORTED_TARGETS})
 endif()
 

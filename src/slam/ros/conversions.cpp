@@ -20,27 +20,8 @@ std::string fromMessage(const sensor_msgs::LaserScan& msg, const Pose2D& sensor_
 }
 
 bool fromMessage(const geometry_msgs::Transform& m, Pose2D& out) {
-  const auto& q = m.rotation;
-  out = {m.translation.x, m.translation.y, localizer::yawOfQuaternion(q.x, q.y, q.z, q.w)};
+  out = localizer::fromMessage(m);
   return out.isFinite();
-}
-
-geometry_msgs::Pose toPoseMessage(const Pose2D& pose) {
-  geometry_msgs::Pose m;
-  m.position.x = pose.x;
-  m.position.y = pose.y;
-  m.orientation.z = std::sin(0.5 * pose.yaw);
-  m.orientation.w = std::cos(0.5 * pose.yaw);
-  return m;
-}
-
-geometry_msgs::Transform toTransformMessage(const Pose2D& pose) {
-  geometry_msgs::Transform t;
-  t.translation.x = pose.x;
-  t.translation.y = pose.y;
-  t.rotation.z = std::sin(0.5 * pose.yaw);
-  t.rotation.w = std::cos(0.5 * pose.yaw);
-  return t;
 }
 
 boost::array<double, 36> toCovarianceMessage(const Matrix3& cov) {

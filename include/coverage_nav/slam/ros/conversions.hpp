@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "coverage_nav/localizer/ros/conversions.hpp"
 #include "coverage_nav/slam/slam.hpp"
 
 namespace coverage_nav {
@@ -23,8 +24,9 @@ std::string fromMessage(const sensor_msgs::LaserScan& msg, const Pose2D& sensor_
 /// The planar part of a transform (yaw about z); false if it is not finite.
 bool fromMessage(const geometry_msgs::Transform& msg, Pose2D& out);
 
-geometry_msgs::Pose toPoseMessage(const Pose2D& pose);
-geometry_msgs::Transform toTransformMessage(const Pose2D& pose);
+// Poses and transforms as the localizer writes them (one Pose2D for both nodes).
+using localizer::toPoseMessage;
+using localizer::toTransformMessage;
 /// A planar covariance (x, y, yaw) in the 6 x 6 layout of PoseWithCovariance.
 boost::array<double, 36> toCovarianceMessage(const Matrix3& cov);
 
