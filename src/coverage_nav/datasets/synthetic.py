@@ -266,7 +266,8 @@ def render_size(layout: dict) -> tuple:
 
 
 class SyntheticDataset:
-    """``n`` synthetic layouts of set ``seed``: ids() and layout(map_id), as HouseExpoDataset."""
+    """``n`` synthetic layouts of set ``seed``: ids(), layout(map_id) and grid(map_id), as
+    HouseExpoDataset."""
 
     def __init__(self, n: int, seed: int = 0):
         if n < 1:
@@ -286,3 +287,8 @@ class SyntheticDataset:
         if map_id_ not in self._index:
             raise LayoutError(f"{map_id_}: not in {self.spec}")
         return generate(self._index[map_id_], self.seed)
+
+    def grid(self, map_id_: str):
+        """The layout rendered as HouseExpo's viewer does (the benchmark's map)."""
+        from coverage_nav.datasets.houseexpo import render
+        return render(self.layout(map_id_))

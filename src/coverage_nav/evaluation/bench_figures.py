@@ -16,7 +16,6 @@ import os
 
 import numpy as np
 
-from coverage_nav.datasets.houseexpo import render
 from coverage_nav.evaluation.bench_report import COVERAGE_TARGET, TABLE
 from coverage_nav.evaluation.metrics import FIGURES
 
@@ -58,7 +57,7 @@ def preview_grid(dataset, out_dir: str, algorithms, map_ids) -> str | None:
     fig, axes = plt.subplots(len(map_ids), len(algorithms), squeeze=False,
                              figsize=(2.2 * len(algorithms), 2.2 * len(map_ids)))
     for i, m in enumerate(map_ids):
-        grid = render(dataset.layout(m))
+        grid = dataset.grid(m)
         for j, a in enumerate(algorithms):
             ax = axes[i][j]
             _draw_map(ax, grid)

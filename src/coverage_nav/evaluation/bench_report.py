@@ -48,7 +48,8 @@ PAPER = {
 }
 TABLE = (("coverage_free", "C% free", 2), ("coverage_coverable", "C% coverable", 2),
          ("coverage_limit", "C% free limit", 2),
-         ("planning_time", "T_c [s]", 3), ("cpu_time", "job CPU [s]", 3), ("path_length", "P_len [m]", 2),
+         ("planning_time", "T_c [s]", 3), ("cpu_time", "job CPU [s]", 3),
+         ("peak_rss_mb", "peak RSS [MiB]", 0), ("path_length", "P_len [m]", 2),
          ("rotation", "θ_T [rad]", 2), ("pose_separation", "λ_path", 2), ("n_poses", "poses", 0))
 
 

@@ -31,7 +31,8 @@ from dataclasses import asdict, dataclass, field
 import numpy as np
 from scipy import ndimage
 
-from coverage_nav.datasets.houseexpo import LayoutError, render
+from coverage_nav.datasets.houseexpo import LayoutError
+from coverage_nav.evaluation import peak_memory
 from coverage_nav.evaluation.metrics import FIGURES, check_plan, evaluate_plan
 from coverage_nav.planners import ALGORITHMS, PlanningError, get_planner
 from coverage_nav.planners import common
@@ -43,8 +44,9 @@ TIMEOUT = 120.0           # s per plan
 PREVIEW_MAPS = 3          # maps whose plans are kept for the qualitative figure
 # coverage_limit: % of the free pixels that are coverable, the most coverage_free can be;
 # cpu_time: CPU seconds of the whole job (plan and scoring), to tell a slow planner from a
-# busy machine (wall time / CPU time > 1 when other processes share the cores)
-EXTRA_FIGURES = ("coverage_limit", "cpu_time")
+# busy machine (wall time / CPU time > 1 when other processes share the cores);
+# peak_rss_mb: the worker's peak resident set (MiB) while it planned (peak_memory)
+EXTRA_FIGURES = ("coverage_limit", "cpu_time", "peak_rss_mb")
 COLUMNS = (("map_id", "algorithm", "status", "width", "height") + FIGURES + EXTRA_FIGURES
            + ("n_outside", "n_disconnected", "reason"))
 STATUSES = ("ok", "error", "timeout", "crash", "skipped")
@@ -95,7 +97,7 @@ def choose_start(prep: common.PreparedArea) -> tuple:
 
 def load_problem(dataset, map_id: str, settings: Settings):
     """(problem, prep) of a map; LayoutError / PlanningError when it cannot be planned."""
-    grid = render(dataset.layout(map_id))
+    grid = dataset.grid(map_id)
     probe = CoverageProblem(grid=grid, robot_radius=settings.robot_radius,
                             coverage_radius=settings.coverage_radius, seed=settings.seed,
                             params=dict(settings.params))
@@ -179,7 +181,9 @@ def run_job(dataset, map_id: str, algorithm: str, settings: Settings,
                coverage_limit=100.0 * prep.coverable.sum() / max(int(prep.target.sum()), 1))
     try:
         planner = resolve_planner(algorithm)
+        peak_memory.reset_peak()
         plan, seconds = _call_planner(planner, problem, thread_timeout)
+        row.update(peak_rss_mb=peak_memory.peak_mib())
         poses = np.asarray(plan.poses, float).reshape(-1, 3)
         row.update(evaluate_plan(problem, poses, seconds, prep=prep))
         checks = check_plan(problem, poses, prep=prep)
