@@ -105,7 +105,8 @@ def test_comparison_table_calls_a_clear_shift_and_not_noise():
     (["--rtf", "nan"], "--rtf"), (["--compare", "/nowhere"], "--compare"),
     (["--scheduler", "tcp://127.0.0.1:8786"], "--scheduler needs --executor dask"),
     (["--executor", "dask", "--scheduler", "tcp://127.0.0.1:8786", "--dashboard-address", ":8787"],
-     "--dashboard-address"), (["--executor", "ray"], "--executor")])
+     "--dashboard-address"), (["--executor", "ray"], "--executor"),
+    (["--safety", "maybe"], "--safety")])
 def test_evaluate_refuses_bad_arguments_before_running_anything(tmp_path, args, says):
     proc = subprocess.run([sys.executable, os.path.join(ROOT, "scripts", "evaluate"), "--out",
                            str(tmp_path / "out"), *args], capture_output=True, text=True, timeout=60)
@@ -135,3 +136,11 @@ def test_reports_of_an_existing_results_csv(tmp_path):
     assert doc["cells"][0]["paper"]["execution_time_min"] == pytest.approx(10.15)
     for png in ("box_c_r.png", "box_t_exec.png", "box_ratio_to_limit.png"):
         assert f"]({png})" in md and (out / png).stat().st_size > 1000
+
+
+def test_mission_command_passes_the_safety_setting_only_when_given():
+    from coverage_nav.evaluation.missions import mission_command
+    base = mission_command("simple", "boustrophedon", "move_base", "amcl", 4.0, 60.0, "/tmp/x")
+    assert "--safety" not in base
+    on = mission_command("simple", "boustrophedon", "move_base", "amcl", 4.0, 60.0, "/tmp/x", safety="on")
+    assert on[on.index("--safety") + 1] == "on"

@@ -45,6 +45,7 @@ class MissionSettings:
     rtf: float = 4.0
     timeout: float = 900.0         # s of wall time per mission
     give_way: str = "auto"
+    safety: str | None = None      # "on"/"off": the safety limiter; None: run_sim_mission's default
 
 
 # --- ProcessMissions -------------------------------------------------------------------
@@ -61,7 +62,8 @@ class ProcessMissions:
         def one(job):
             folder = os.path.join(out, "runs", job.folder)
             cmd = mission_command(job.world, job.algorithm, job.navigation, job.localization,
-                                  settings.rtf, settings.timeout, folder, settings.give_way, seed=job.seed)
+                                  settings.rtf, settings.timeout, folder, settings.give_way, seed=job.seed,
+                                  safety=settings.safety)
             report = (self.launch or run_mission)(cmd, folder, os.path.join(out, "runs.log"), settings.timeout)
             with lock:
                 on_result(job, report)
@@ -208,7 +210,7 @@ def run_portable(spec: PortableMission, launch=None) -> dict:
                 env[var] = value
         out, log = os.path.join(tmp, "out"), os.path.join(tmp, "mission.log")
         cmd = mission_command(world, job.algorithm, job.navigation, job.localization, s.rtf,
-                              s.timeout, out, s.give_way, seed=job.seed)
+                              s.timeout, out, s.give_way, seed=job.seed, safety=s.safety)
         report = launch(cmd, out, log, s.timeout, env=env)
         files, left_out = read_files(out) if os.path.isdir(out) else ({}, [])
         text = ""

@@ -39,11 +39,15 @@ def give_way_args(choice: str, world: str) -> list:
 
 
 def mission_command(world: str, algorithm: str, navigation: str, localization: str, rtf: float,
-                    timeout: float, out: str, give_way: str = "auto", seed: int | None = None) -> list:
+                    timeout: float, out: str, give_way: str = "auto", seed: int | None = None,
+                    safety: str | None = None) -> list:
+    """run_sim_mission's command line; ``safety`` "on"/"off" (None: run_sim_mission's default)."""
     cmd = [sys.executable, os.path.join(ROOT, "scripts", "run_sim_mission"), "--world", world,
            "--algorithm", algorithm, "--navigation", navigation, "--localization", localization,
            "--rtf", str(rtf), "--timeout", str(timeout), "--out", out, "--no-record",
            *give_way_args(give_way, world)]
+    if safety is not None:
+        cmd += ["--safety", safety]
     return cmd if seed is None else cmd + ["--seed", str(int(seed))]
 
 
