@@ -45,6 +45,7 @@ Helpers:
 """
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field
 
@@ -59,13 +60,17 @@ from coverage_nav.coverage import CoverageFootprint, stamp
 from coverage_nav.gridmap import GridMap
 from coverage_nav.geometry import PolygonError, rasterize_polygon, validate_polygon
 from coverage_nav.planners import sizing
+from coverage_nav.planners.masks import NearestPixel, clearance, disc_dilate
 from coverage_nav.planners.base import CoverageProblem, PlanningError
 
 # --- parameter defaults (problem.params keys) --------------------------------------
 KEEP_INSIDE_AREA = True   # poses and transits stay inside the polygon (virtual walls)
 FILL_GAPS = True          # add poses for coverable pixels the algorithm missed
 CONNECT = True            # insert via points so straight segments avoid obstacles
-FILL_GOAL = 0.99          # fraction of coverable pixels fill_gaps aims at
+FINISH = "gaps"           # "gaps": our gap-filling finish on top; "none": the algorithm's plan
+FINISHES = ("none", "gaps")
+FILL_GOAL = 0.999         # fraction of coverable pixels the gap-filling finish aims at
+POSE_SPACING = 0.0        # × r_c: least step a pose is kept at when dropping it loses nothing
 FILL_MIN_GAIN = 0.01      # a gap pose must cover this fraction of a disc's cells
 MAX_GAP_POSES = 2000      # safety bound on fill_gaps iterations
 
@@ -105,6 +110,20 @@ class PreparedArea:
     _nearest: object = field(default=None, repr=False)
     _mcp: object = field(default=None, repr=False)
     _useful: object = field(default=None, repr=False)
+    _clearance: object = field(default=None, repr=False)
+    finish_cost: dict = field(default_factory=lambda: {"time_s": 0.0, "poses": 0})
+
+    @property
+    def finish(self) -> str:
+        """``gaps`` (our gap-filling finish on top of the algorithm) or ``none``."""
+        return self.param("finish", FINISH)
+
+    @property
+    def clearance(self) -> np.ndarray:
+        """Distance (px) from each cell to the nearest cell outside ``reachable`` (once)."""
+        if self._clearance is None:
+            self._clearance = clearance(self.reachable)
+        return self._clearance
 
     @property
     def useful(self) -> np.ndarray:
@@ -112,13 +131,18 @@ class PreparedArea:
             if self.problem.target is None:
                 self._useful = self.reachable
             else:       # a re-plan: poses only where their disc reaches what is left
-                near = cv2.dilate(self.coverable.astype(np.uint8), disc_kernel(self.rc_px))
-                self._useful = self.reachable & near.astype(bool)
+                self._useful = self.reachable & disc_dilate(self.coverable, disc_kernel(self.rc_px))
         return self._useful
 
     @property
     def resolution(self) -> float:
         return self.grid.resolution
+
+    def nearest_reachable(self, rc) -> tuple:
+        """((N, 2) nearest reachable pixels, (N,) distances px) of (N, 2) pixels in the map."""
+        if self._nearest is None:
+            self._nearest = NearestPixel(self.reachable)
+        return self._nearest.query(rc)
 
     def param(self, name: str, default):
         return self.problem.params.get(name, default)
@@ -136,6 +160,7 @@ class PreparedArea:
         return np.c_[iy, ix]
 
 
+@functools.lru_cache(maxsize=16)
 def disc_kernel(radius_px: float) -> np.ndarray:
     """uint8 (2k+1)^2 disc exactly as ``coverage.stamp`` draws it at a pixel centre.
 
@@ -147,7 +172,9 @@ def disc_kernel(radius_px: float) -> np.ndarray:
     grid = GridMap(np.zeros((size, size), np.int8), 1.0)
     stamp(canvas, grid, CoverageFootprint(radius=float(radius_px)), size // 2 + 0.5, size // 2 + 0.5)
     c = size // 2
-    return canvas[c - k:c + k + 1, c - k:c + k + 1].copy()
+    ker = canvas[c - k:c + k + 1, c - k:c + k + 1].copy()
+    ker.setflags(write=False)       # cached: shared by every caller
+    return ker
 
 
 def _area_region(problem: CoverageProblem) -> np.ndarray:
@@ -177,8 +204,8 @@ def _cspace(free: np.ndarray, robot_px: float) -> np.ndarray:
 
 
 def _nearest_true(mask: np.ndarray, rc) -> tuple:
-    _, idx = ndimage.distance_transform_edt(~mask, return_indices=True)
-    return int(idx[0][rc]), int(idx[1][rc])
+    near, _ = NearestPixel(mask).query([rc])
+    return int(near[0, 0]), int(near[0, 1])
 
 
 def _start_cell(problem, cspace, warnings) -> tuple:
@@ -208,14 +235,29 @@ def coverable_from(reachable: np.ndarray, target: np.ndarray, rc_px: float) -> n
     """Target cells that a coverage disc at some reachable cell centre covers."""
     # stamp's disc is not exactly symmetric (fixed-point rounding): pixel q is covered
     # from p when q - p lies in the kernel, so dilate with the reflected kernel
-    reach = cv2.dilate(reachable.astype(np.uint8), disc_kernel(rc_px)[::-1, ::-1].copy())
-    return target & reach.astype(bool)
+    return target & disc_dilate(reachable, disc_kernel(rc_px)[::-1, ::-1])
+
+
+def check_finish_params(params: dict) -> None:
+    """PlanningError naming the parameter for a bad ``finish``, ``fill_goal`` or
+    ``pose_spacing`` (the parameters every planner's finishing reads)."""
+    mode = params.get("finish", FINISH)
+    if mode not in FINISHES:
+        raise PlanningError(f"finish: expected one of {', '.join(FINISHES)}, got {mode!r}")
+    for name, low, high, default in (("fill_goal", 0.0, 1.0, FILL_GOAL),
+                                     ("pose_spacing", 0.0, math.inf, POSE_SPACING)):
+        value = params.get(name, default)
+        ok = isinstance(value, (int, float)) and not isinstance(value, bool)
+        if not ok or not (low <= value <= high) or not math.isfinite(value):
+            span = f"in [{low:g}, {high:g}]" if math.isfinite(high) else f">= {low:g} and finite"
+            raise PlanningError(f"{name}: expected a number {span}, got {value!r}")
 
 
 def prepare(problem: CoverageProblem) -> PreparedArea:
     """Validate a problem and build its masks; raises PlanningError with a clear message."""
     grid = problem.grid
     sizing.check_problem(problem)   # before any mask: a too-big request is refused, not run
+    check_finish_params(problem.params)
     region = _area_region(problem)
     free = grid.free_mask()
     target = region & free
@@ -235,12 +277,14 @@ def prepare(problem: CoverageProblem) -> PreparedArea:
                             f"{problem.robot_radius:.2f} m (the free space is too narrow)")
     warnings = []
     start_rc = _start_cell(problem, cspace, warnings)
-    labels, _ = ndimage.label(cspace, structure=np.ones((3, 3)))
-    reachable = labels == labels[start_rc]
+    labels, n_parts = ndimage.label(cspace, structure=np.ones((3, 3)))
+    reachable = labels == labels[start_rc] if n_parts > 1 else cspace
     coverable = coverable_from(reachable, target, rc_px)
     if not coverable.any():
         raise PlanningError("area: no target cell can be covered from the start's free space")
-    lost = int((coverable_from(cspace, target, rc_px) & ~coverable).sum())
+    # the free space the start cannot reach, only when there is some (one dilation less)
+    lost = (int((coverable_from(cspace & ~reachable, target, rc_px) & ~coverable).sum())
+            if n_parts > 1 else 0)
     if lost:
         warnings.append(f"{lost} target cells are coverable only from free space that the "
                         f"start cannot reach; they are left out")
@@ -257,24 +301,23 @@ def snap_to_reachable(prep: PreparedArea, rc) -> np.ndarray:
     h, w = prep.reachable.shape
     rc[:, 0] = rc[:, 0].clip(0, h - 1)
     rc[:, 1] = rc[:, 1].clip(0, w - 1)
-    bad = ~prep.reachable[rc[:, 0], rc[:, 1]]
-    if bad.any():
-        if prep._nearest is None:
-            prep._nearest = ndimage.distance_transform_edt(~prep.reachable, return_indices=True)[1]
-        near = prep._nearest
-        rc[bad] = np.c_[near[0][rc[bad, 0], rc[bad, 1]], near[1][rc[bad, 0], rc[bad, 1]]]
-    return rc
+    return prep.nearest_reachable(rc)[0]
 
 
 # --- coverage of a pose sequence -----------------------------------------------------
 
 def covered_mask(prep: PreparedArea, rc_seq) -> np.ndarray:
-    """Bool mask of what discs of coverage_radius at the (row, col) poses cover."""
-    mask = np.zeros(prep.target.shape, np.uint8)
-    fp = CoverageFootprint(radius=prep.problem.coverage_radius)
-    for x, y in prep.to_world(rc_seq) if len(rc_seq) else []:
-        stamp(mask, prep.grid, fp, x, y)
-    return mask.astype(bool)
+    """Bool mask of what discs of coverage_radius at the (row, col) poses cover: the stamp
+    kernel OR-ed in place (what ``coverage.stamp`` draws away from the map border, without
+    a cv2 call each)."""
+    ker = disc_kernel(prep.rc_px).astype(bool)
+    k = ker.shape[0] // 2
+    mask = np.zeros(prep.target.shape, bool)
+    h, w = mask.shape
+    for r, c in np.reshape(np.asarray(rc_seq, int), (-1, 2)):
+        r0, r1, c0, c1 = max(r - k, 0), min(r + k + 1, h), max(c - k, 0), min(c + k + 1, w)
+        mask[r0:r1, c0:c1] |= ker[r0 - r + k:r1 - r + k, c0 - c + k:c1 - c + k]
+    return mask
 
 
 def uncovered_mask(prep: PreparedArea, rc_seq) -> np.ndarray:
@@ -432,24 +475,16 @@ class WorkingGrid:
     def _place(self):
         s, h, w = self.cell_px, *self.prep.target.shape
         pad, has = used_blocks(self.prep.coverable, s)
-        # nearest reachable pixel to every pixel, once for the whole map
-        dmap, idx = ndimage.distance_transform_edt(~self.prep.reachable, return_indices=True)
-        cells, poses = [], []
-        for cy, cx in zip(*np.nonzero(has)):
-            centre = (min(int(cy * s + s // 2), h - 1), min(int(cx * s + s // 2), w - 1))
-            pose = (int(idx[0][centre]), int(idx[1][centre]))
-            if dmap[centre] > self.prep.rc_px + s:      # far away: the cell is fringe only
-                pose = self._nearest_covering(pad[cy * s:(cy + 1) * s, cx * s:(cx + 1) * s],
-                                              cy * s, cx * s, idx)
-            cells.append((cy, cx))
-            poses.append(pose)
-        return np.array(cells, int).reshape(-1, 2), np.array(poses, int).reshape(-1, 2)
-
-    @staticmethod
-    def _nearest_covering(block, r0, c0, idx):
-        rr, cc = np.nonzero(block)
-        r, c = int(rr[len(rr) // 2] + r0), int(cc[len(cc) // 2] + c0)
-        return int(idx[0][r, c]), int(idx[1][r, c])
+        cells = np.argwhere(has).reshape(-1, 2)
+        centres = np.minimum(cells * s + s // 2, (h - 1, w - 1))
+        poses, dist = self.prep.nearest_reachable(centres)
+        # far away: the cell is fringe only; snap its middle coverable pixel instead
+        for k in np.nonzero(dist > self.prep.rc_px + s)[0]:
+            (cy, cx) = cells[k]
+            rr, cc = np.nonzero(pad[cy * s:(cy + 1) * s, cx * s:(cx + 1) * s])
+            mid = (int(rr[len(rr) // 2] + cy * s), int(cc[len(cc) // 2] + cx * s))
+            poses[k] = self.prep.nearest_reachable([mid])[0][0]
+        return cells, poses.astype(int).reshape(-1, 2)
 
 
 def used_blocks(mask: np.ndarray, s: int) -> tuple:

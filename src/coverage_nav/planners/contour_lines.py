@@ -18,10 +18,10 @@ Steps:
          ω shrinks just enough that the innermost contour lies r_c·(1 - overlap) from
          the cell's ridge: no strip is left at the centre
     V.   each contour (OpenCV findContours of d_c > i·ω, holes included) becomes poses
-         ``pose_spacing``·r_c apart, its corners kept; a cell's contours are driven from
+         ``contour_step``·r_c apart, its corners kept; a cell's contours are driven from
          the outermost inwards, each from the point nearest the robot, and cells follow
          each other through their doors (the critical point as a via pose)
-    VI.  what the contours miss - the ridge left at a cell's centre, the corners the
+    VI.  (``finish`` = ``gaps`` only) what the contours miss - the ridge left at a cell's centre, the corners the
          outer contour cannot reach, the scallops between poses - gets extra poses from
          the wall outline and the uncovered pixels (walks.add_covering_poses); then
          finish.finish_plan (gap filling, via points, yaw)
@@ -30,11 +30,12 @@ The paper's version covered 62.7 %: its poses were too sparse and it had no step
 
 Parameters (problem.params):
     contour_overlap (fraction of ω_c = 2·r_c, default 0.1): overlap of adjacent contours.
-    pose_spacing (× r_c, default 0.7): pose spacing along a contour (<= 2·sqrt(1 -
-        (1 - overlap)^2) keeps the strip between two contours covered).
+    contour_step (× r_c, default 0.7): pose spacing along a contour (<= 2·sqrt(1 -
+        (1 - overlap)^2) keeps the strip between two contours covered); common's
+        ``pose_spacing`` thins the finished plan afterwards.
     narrow_passage (× r_c, default 1.0): clearance below which a passage separates cells.
-    plus common's ``keep_inside_area``, ``fill_gaps``, ``fill_goal``, ``connect`` and
-    walks' ``wall_spacing``.
+    plus common's ``finish``, ``pose_spacing``, ``keep_inside_area``, ``fill_gaps``,
+    ``fill_goal``, ``connect`` and walks' ``wall_spacing``.
 """
 from __future__ import annotations
 
@@ -50,7 +51,7 @@ from coverage_nav.planners.base import CoveragePlan, CoverageProblem
 NAME = "contour_lines"
 
 OVERLAP = 0.1
-POSE_SPACING = 0.7
+CONTOUR_STEP = 0.7
 NARROW_PASSAGE = 1.0
 POLY_EPS_PX = 0.7        # approxPolyDP tolerance: keeps straight runs straight, corners sharp
 
@@ -224,7 +225,7 @@ def plan(problem: CoverageProblem) -> CoveragePlan:
     rc = prep.rc_px
     overlap = float(prep.param("contour_overlap", OVERLAP))
     omega = max(1.0, 2.0 * rc * (1.0 - overlap))
-    spacing = max(1.0, float(prep.param("pose_spacing", POSE_SPACING)) * rc)
+    spacing = max(1.0, float(prep.param("contour_step", CONTOUR_STEP)) * rc)
 
     dist = walks.clearance(prep.useful)
     labels, n_cells = voronoi_cells(prep.useful, dist,
@@ -256,8 +257,11 @@ def plan(problem: CoverageProblem) -> CoveragePlan:
     seq = np.asarray(seq, int).reshape(-1, 2)
     n_contour = len(seq)
 
-    seq, extra = walks.add_covering_poses(prep, seq, prep.param("fill_goal", common.FILL_GOAL),
-                                          dist, inner=True)
+    extra = 0
+    if prep.finish == "gaps":       # step VI is ours: the published planner stops at V
+        seq, extra = finish.timed_finish(prep, walks.add_covering_poses, seq,
+                                         prep.param("fill_goal", common.FILL_GOAL), dist,
+                                         inner=True)
     diag = {"cells": n_cells, "doors": len(doors), "contour_poses": n_contour,
             "levels": int(max((lv for ls in loops.values() for lv, _ in ls), default=-1) + 1),
             "extra_poses": extra,

@@ -9,8 +9,12 @@
         via points so that consecutive poses are joined by straight collision-free segments.
     assign_yaw(xy)
         heading of each pose towards the next one.
+    thin_poses(prep, rc_seq, spacing_px)
+        drop waypoints closer than ``pose_spacing`` that cover nothing on their own.
+    timed_finish(prep, step, seq)
+        run a finishing step and book its cost apart (``prep.finish_cost``).
     finish_plan(prep, rc_seq, algorithm, t0, diagnostics)
-        gap filling, connection, yaw, timing -> CoveragePlan.
+        thinning, gap filling (``finish`` = ``gaps``), connection, yaw, timing -> CoveragePlan.
 
 Pixel coordinates are (row, col) as in common.py.
 """
@@ -26,7 +30,8 @@ from scipy import ndimage
 from coverage_nav.coverage import CoverageFootprint, stamp
 from coverage_nav.gridmap import GridMap
 from coverage_nav.planners.base import CoveragePlan
-from coverage_nav.planners.common import (CONNECT, FILL_GAPS, FILL_GOAL, FILL_MIN_GAIN, MAX_GAP_POSES, PreparedArea, disc_kernel, segment_free, shortest_path, simplify_path, uncovered_mask)
+from coverage_nav.planners.masks import segments_free
+from coverage_nav.planners.common import (CONNECT, FILL_GAPS, FILL_GOAL, FILL_MIN_GAIN, MAX_GAP_POSES, POSE_SPACING, PreparedArea, disc_kernel, shortest_path, simplify_path, uncovered_mask)
 
 
 def _cheapest_insert(seq: list, p) -> int:
@@ -63,7 +68,9 @@ def fill_gaps(prep: PreparedArea, rc_seq, goal: float | None = None) -> tuple:
     pieces = ndimage.find_objects(labels)
     sizes = np.bincount(labels.ravel())[1:]
     # gains only fall as poses are added: the first gain map bounds them all from above
-    bound = cv2.filter2D(left.astype(np.float32), -1, fkernel, borderType=cv2.BORDER_CONSTANT)
+    # (a box sum over the disc's square: O(1) per pixel where the disc filter is O(disc))
+    bound = cv2.boxFilter(left.astype(np.float32), -1, ker.shape, normalize=False,
+                          borderType=cv2.BORDER_CONSTANT)
     missing, added = int(left.sum()), 0
     for lab in np.argsort(-sizes, kind="stable") + 1:
         if missing <= allowed or added >= MAX_GAP_POSES or sizes[lab - 1] < max(min_gain, 1):
@@ -159,8 +166,10 @@ def connect(prep: PreparedArea, rc_seq) -> tuple:
     consecutive poses leaves the reachable space. Returns (sequence, number of detours)."""
     seq = np.reshape(np.asarray(rc_seq, int), (-1, 2))
     out, detours = [seq[0]] if len(seq) else [], 0
-    for a, b in zip(seq[:-1], seq[1:]):
-        if not segment_free(prep, a, b):
+    # every segment at once (clearance discs first), then a shortest path for the cut ones
+    free = segments_free(prep.reachable, seq[:-1], seq[1:], prep.clearance)
+    for a, b, ok in zip(seq[:-1], seq[1:], free):
+        if not ok:
             path = simplify_path(prep.reachable, shortest_path(prep, a, b))
             out.extend(path[1:-1])
             detours += 1
@@ -186,21 +195,84 @@ def assign_yaw(xy, start_yaw: float = 0.0) -> np.ndarray:
     return yaw
 
 
+def timed_finish(prep: PreparedArea, step, seq, *args, **kwargs) -> tuple:
+    """Run a finishing step ``step(prep, seq, ...) -> (sequence, added)`` and book its
+    time, poses and straight-line length in ``prep.finish_cost`` (reported apart from the
+    algorithm's own figures)."""
+    t0 = time.perf_counter()
+    out, added = step(prep, seq, *args, **kwargs)
+    cost = prep.finish_cost
+    cost["time_s"] += time.perf_counter() - t0
+    cost["poses"] += int(added)
+    cost["length_px"] = cost.get("length_px", 0.0) + _length(out) - _length(seq)
+    return out, added
+
+
+def _length(seq) -> float:
+    seq = np.reshape(np.asarray(seq, float), (-1, 2))
+    return float(np.hypot(*np.diff(seq, axis=0).T).sum()) if len(seq) > 1 else 0.0
+
+
+def thin_poses(prep: PreparedArea, rc_seq, spacing_px: float) -> np.ndarray:
+    """Drop poses closer than ``spacing_px`` to the last pose kept, where the straight
+    segment from that pose to the next one is collision-free and the dropped pose alone
+    covers less than ``fill_min_gain`` of a disc (the threshold below which fill_gaps adds
+    no pose): sparser waypoints for the same coverage (param ``pose_spacing``, × r_c)."""
+    seq = np.reshape(np.asarray(rc_seq, int), (-1, 2))
+    if spacing_px <= 0 or len(seq) < 3:
+        return seq
+    ker = disc_kernel(prep.rc_px).astype(np.int32)
+    k = ker.shape[0] // 2
+    h, w = prep.coverable.shape
+    pad = np.zeros((h + 2 * k, w + 2 * k), np.int32)   # how many poses cover each pixel
+    for r, c in seq:
+        pad[r:r + 2 * k + 1, c:c + 2 * k + 1] += ker
+    need = np.pad(prep.coverable, k)
+    min_gain = math.floor(prep.param("fill_min_gain", FILL_MIN_GAIN) * ker.sum())
+    keep, last = [0], seq[0]
+    for i in range(1, len(seq) - 1):
+        r, c = seq[i]
+        win = np.s_[r:r + 2 * k + 1, c:c + 2 * k + 1]
+        close = math.hypot(*(seq[i] - last)) < spacing_px
+        if close and segments_free(prep.reachable, [last], [seq[i + 1]], prep.clearance)[0]:
+            alone = int(np.count_nonzero((pad[win] == 1) & (ker > 0) & need[win]))
+            if alone < max(min_gain, 1):
+                pad[win] -= ker
+                continue
+        keep.append(i)
+        last = seq[i]
+    keep.append(len(seq) - 1)
+    return seq[keep]
+
+
+def _thin(prep, seq):
+    thinned = thin_poses(prep, seq, float(prep.param("pose_spacing", POSE_SPACING)) * prep.rc_px)
+    return thinned, len(thinned) - len(np.reshape(seq, (-1, 2)))
+
+
 def finish_plan(prep: PreparedArea, rc_seq, algorithm: str, t0: float,
                 diagnostics: dict | None = None) -> CoveragePlan:
-    """Pose sequence (row, col) -> CoveragePlan: fill coverage gaps (param ``fill_gaps``),
+    """Pose sequence (row, col) -> CoveragePlan: thin the waypoints (param
+    ``pose_spacing``), fill coverage gaps (param ``finish`` = ``gaps`` and ``fill_gaps``),
     add via points (param ``connect``), set yaws, time the call from ``t0``
-    (time.perf_counter() taken before ``prepare``)."""
+    (time.perf_counter() taken before ``prepare``). The finish's own cost (time, poses,
+    straight-line length it adds) goes to the diagnostics as ``finish_*``."""
     diag = dict(diagnostics or {})
     seq = np.reshape(np.asarray(rc_seq, int), (-1, 2))
     diag["algorithm_poses"] = int(len(seq))
-    if prep.param("fill_gaps", FILL_GAPS):
-        seq, diag["gap_poses"] = fill_gaps(prep, seq)
+    seq, dropped = _thin(prep, seq)
+    diag["thinned_poses"] = -int(dropped)
+    if prep.finish == "gaps" and prep.param("fill_gaps", FILL_GAPS):
+        seq, diag["gap_poses"] = timed_finish(prep, fill_gaps, seq)
     if prep.param("connect", CONNECT) and len(seq) > 1:
         seq, diag["detours"] = connect(prep, seq)
     seq = np.reshape(np.asarray(seq, int), (-1, 2))
     xy = prep.to_world(seq)
     poses = np.c_[xy, assign_yaw(xy, prep.start_yaw)] if len(xy) else np.zeros((0, 3))
+    cost = prep.finish_cost
+    diag.update(finish=prep.finish, finish_time_s=float(cost["time_s"]),
+                finish_poses=int(cost["poses"]),
+                finish_length_m=float(cost.get("length_px", 0.0) * prep.resolution))
     diag["warnings"] = list(prep.warnings)
     diag["start_used"] = [float(v) for v in prep.to_world([prep.start_rc])[0]]
     return CoveragePlan(poses=poses, algorithm=algorithm,

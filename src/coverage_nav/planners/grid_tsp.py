@@ -10,14 +10,15 @@ Steps:
     II.  grid cells of side floor(sqrt(2)·(r_c - 1 px)): the drawn coverage disc at the
          cell centre covers the whole cell; one pose per cell with coverable pixels,
          the reachable pixel nearest the centre - common.WorkingGrid
-    III. wall passes: poses along the border of the reachable space, which cover the
+    III. (``finish`` = ``gaps`` only) wall passes: poses along the border of the reachable space, which cover the
          strips that cells cut by walls leave - finish.boundary_poses
     IV.  geodesic distance matrix (A*-like, on the configuration space) between the start
          and all poses; TSP path from the start: nearest neighbour + 2-opt + Or-opt
     V.   gap filling, via points around obstacles, yaw - finish.finish_plan
 
 Parameters (problem.params): ``cell_size`` (m, default from r_c), ``wall_spacing``
-(× r_c between wall-pass poses, default 0.5), ``tsp_time_limit`` (s, default 1.0).
+(× r_c between wall-pass poses, default 0.5), ``tsp_time_limit`` (s, default 1.0), and
+common's ``finish``, ``pose_spacing`` (finish.finish_plan).
 """
 from __future__ import annotations
 
@@ -41,7 +42,9 @@ def grid_poses(prep: common.PreparedArea) -> tuple:
     _, used = common.used_blocks(prep.coverable, cell_px)
     sizing.check_matrix(prep.problem, int(used.sum()) + 1, "grid cells")
     grid = common.WorkingGrid(prep, cell_px)
-    walls = finish.boundary_poses(prep, prep.param("wall_spacing", WALL_SPACING) * prep.rc_px)
+    # the wall passes are ours (the published planner visits the cells only)
+    walls = (finish.boundary_poses(prep, prep.param("wall_spacing", WALL_SPACING) * prep.rc_px)
+             if prep.finish == "gaps" else [])
     pts = np.vstack([grid.poses] + walls)
     return np.unique(pts, axis=0), grid.cell_px
 

@@ -29,6 +29,7 @@ from skimage.graph import MCP_Geometric
 from scipy.sparse.csgraph import dijkstra
 
 from coverage_nav.planners import common, finish
+from coverage_nav.planners.masks import clearance, segments_free  # noqa: F401 (walks' API)
 
 # (d_row, d_col) lattice steps, counter-clockwise from +x; rows grow with y, so the
 # heading of a step is atan2(d_row, d_col) in the map frame too
@@ -41,50 +42,19 @@ def wrap_angle(a):
     return (np.asarray(a) + math.pi) % (2 * math.pi) - math.pi
 
 
-def clearance(mask: np.ndarray) -> np.ndarray:
-    """Distance (px) from each cell centre to the nearest cell centre outside ``mask``."""
-    return cv2.distanceTransform(np.pad(mask.astype(np.uint8), 1), cv2.DIST_L2,
-                                 cv2.DIST_MASK_PRECISE)[1:-1, 1:-1]
-
-
-def segments_free(mask: np.ndarray, a, b, clear: np.ndarray | None = None) -> np.ndarray:
-    """Vectorised ``common.line_of_sight`` for M segments a[m] -> b[m] ((row, col)).
-
-    With ``clear`` (``clearance(mask)``) a segment that lies in the union of its end
-    points' clearance discs is accepted without sampling (most segments in open space)."""
-    a, b = np.asarray(a, float).reshape(-1, 2), np.asarray(b, float).reshape(-1, 2)
-    out = np.zeros(len(a), bool)
-    todo = np.arange(len(a))
-    if clear is not None and len(a):
-        ia, ib = a.astype(int), b.astype(int)
-        # every rounded sample lies within t + 0.71 px of its end point
-        easy = (np.hypot(*(b - a).T) <= clear[ia[:, 0], ia[:, 1]] + clear[ib[:, 0], ib[:, 1]] - 1.5)
-        out[easy] = True
-        todo = todo[~easy]
-    if len(todo) == 0:
-        return out
-    a, b = a[todo], b[todo]
-    # the same samples as line_of_sight: k/n for n = ceil(2 * chebyshev length) + 1
-    n = np.ceil(2 * np.abs(b - a).max(axis=1)).astype(int) + 1
-    k = np.arange(int(n.max()) + 1)[None, :]
-    t = (np.minimum(k, n[:, None]) / n[:, None])[:, :, None]
-    pts = np.rint(a[:, None, :] + t * (b - a)[:, None, :]).astype(int)
-    h, w = mask.shape
-    inside = ((pts >= 0) & (pts < (h, w))).all(axis=(1, 2))
-    pts = np.clip(pts, 0, (h - 1, w - 1))
-    out[todo] = inside & mask[pts[..., 0], pts[..., 1]].all(axis=1)
-    return out
-
-
 def nearest_visible(prep: common.PreparedArea, pts, clear=None) -> int:
     """Index of the point of ``pts`` ((N, 2) reachable pixels) nearest to the start among
     those seen from it in a straight line; the geodesically nearest when none is."""
     pts = np.asarray(pts).reshape(-1, 2)
     start = np.asarray(prep.start_rc)
     d = np.hypot(*(pts - start).T)
-    seen = segments_free(prep.reachable, np.repeat(start[None], len(pts), 0), pts, clear)
-    if seen.any():
-        return int(np.argmin(np.where(seen, d, np.inf)))
+    order = np.argsort(d, kind="stable")
+    # nearest first, a chunk at a time: the first one seen is usually among the nearest
+    for chunk in np.array_split(order, max(1, len(order) // 16)):
+        seen = segments_free(prep.reachable, np.repeat(start[None], len(chunk), 0), pts[chunk],
+                             clear)
+        if seen.any():
+            return int(chunk[np.argmax(seen)])
     geo = common.geodesic_distance(prep, [prep.start_rc])
     return int(np.argmin(geo[pts[:, 0], pts[:, 1]]))
 
@@ -108,7 +78,7 @@ class CellGraph:
         n = len(grid.poses)
         self.index = np.full(self.shape, -1, int)
         self.index[grid.cells[:, 0], grid.cells[:, 1]] = np.arange(n)
-        self.clear = clearance(prep.reachable)
+        self.clear = prep.clearance
         self.neighbours = self._neighbours()
         self._graph = self._csr()
         self.router = None
@@ -212,18 +182,6 @@ def insert_all(prep, seq: np.ndarray, added, clear=None, tries: int = 4) -> np.n
     return np.insert(seq, place[order], added[order], axis=0)
 
 
-def covered(prep: common.PreparedArea, seq) -> np.ndarray:
-    """Bool mask under the coverage discs at the (row, col) pixels ``seq``: the stamp
-    kernel OR-ed in place (what ``common.covered_mask`` draws, without a cv2 call each)."""
-    ker = common.disc_kernel(prep.rc_px).astype(bool)
-    k = ker.shape[0] // 2
-    mask = np.zeros(prep.target.shape, bool)
-    for p in np.reshape(seq, (-1, 2)):
-        win, kw = _window(mask.shape, p, k)
-        mask[win] |= ker[kw]
-    return mask
-
-
 def add_covering_poses(prep: common.PreparedArea, seq, goal: float, clear=None,
                        inner: bool = False, min_gain: int = 1) -> tuple:
     """Greedy (lazy) set cover: add the candidate poses that cover the most coverable
@@ -234,7 +192,7 @@ def add_covering_poses(prep: common.PreparedArea, seq, goal: float, clear=None,
 
     Returns (sequence (M, 2), number added)."""
     seq = np.reshape(np.asarray(seq, int), (-1, 2))
-    left = prep.coverable & ~covered(prep, seq)
+    left = prep.coverable & ~common.covered_mask(prep, seq)
     allowed = int((1.0 - goal) * prep.coverable.sum())
     missing = int(left.sum())
     if missing <= allowed:
@@ -409,10 +367,12 @@ def cell_lattice(prep: common.PreparedArea) -> tuple:
 
 def finish_walk(prep: common.PreparedArea, grid, graph: CellGraph, order, name: str,
                 t0: float):
-    """A cell walk's plan: wall passes for the scallops one pose per cell leaves, links
-    around obstacles, then common finishing (gap fill, yaw, timing)."""
-    seq, wall = add_covering_poses(prep, grid.poses[order],
-                                   prep.param("fill_goal", common.FILL_GOAL), graph.clear)
+    """A cell walk's plan: with ``finish`` = ``gaps``, wall passes for the scallops one pose
+    per cell leaves; links around obstacles, then common finishing (gap fill, yaw, timing)."""
+    seq, wall = grid.poses[order], 0
+    if prep.finish == "gaps":       # ours, not the published walk: the wall passes
+        seq, wall = finish.timed_finish(prep, add_covering_poses, seq,
+                                        prep.param("fill_goal", common.FILL_GOAL), graph.clear)
     diag = {"cells": int(len(grid.cells)), "cell_px": grid.cell_px,
             "revisits": int(len(order) - len(set(order))), "wall_poses": wall}
     return finish.finish_plan(prep, link_all(prep, seq, graph.clear), name, t0, diag)
