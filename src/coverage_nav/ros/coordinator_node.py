@@ -40,8 +40,9 @@ from coverage_nav.msg import CoverageMissionAction, CoverageMissionFeedback, Cov
 from coverage_nav.planners.base import ALGORITHMS
 from coverage_nav.ros.robot_params import robot_from_params
 from coverage_nav.ros.grid_msgs import msg_to_gridmap
-from coverage_nav.ros.mission_io import (MissionBag, RosNavigation, RosPlanner, RosWorld,
-                                         polygon_msg, stop_robot, truth_trajectory)
+from coverage_nav.ros.mission_bag import MissionBag
+from coverage_nav.ros.mission_io import (RosNavigation, RosPlanner, RosWorld, polygon_msg, stop_robot,
+                                         truth_trajectory)
 from coverage_nav.ros.planner_service import poses_to_path
 
 
@@ -94,7 +95,7 @@ class Coordinator:
         bag = MissionBag(os.path.join(folder, "mission.bag")) if self.record else None
         mission, status, nav = None, "aborted", None
         try:
-            mission, nav, status = self._run(goal, bag)
+            mission, nav, status = self._run(goal)
         except Exception as exc:  # noqa: BLE001 - a mission must end with a result, never kill the node
             rospy.logerr("coordinator: mission failed: %s\n%s", exc, traceback.format_exc())
             if mission is not None:
@@ -112,7 +113,7 @@ class Coordinator:
         return MissionGoal(area, goal.algorithm or self.config.algorithm,
                            goal.navigation or self.config.navigation, float(goal.subarea_size))
 
-    def _run(self, goal, bag):
+    def _run(self, goal):
         """Ticks the tree to its end; returns (mission, nav, status)."""
         self._failed_reason = None
         deadline = time.time() + 10.0
@@ -131,10 +132,8 @@ class Coordinator:
         self.safety_start = self.world.safety.counts   # the limiter's counts before this mission
         if _valid(mgoal, grid, self.config):
             # Only a goal that will run moves the virtual walls and the monitor's area.
+            # Latched, as /map is: the mission's recorder (subscribed already) gets both.
             self.area_pub.publish(polygon_msg(mgoal.area, grid.frame_id))
-            if bag:
-                bag.write("/coverage_area", polygon_msg(mgoal.area, grid.frame_id))
-                bag.write("/map", self.map_msg)
         self._reset_monitor()
         server = self.config.navigation_servers.get(mgoal.navigation)
         nav = RosNavigation(server, self.config.server_timeout)

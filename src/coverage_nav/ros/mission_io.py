@@ -2,8 +2,7 @@
 MoveBase action client, the /plan_coverage client, and the world as the robot knows it
 (TF pose, /coverage/grid, the costmap's obstacles, moving obstacles tracked in the
 obstacle cloud), plus what simulation offers for the report (ground truth, collisions,
-the people figures of /sim/people), the safety_limiter's /safety/state counts, and the
-mission bag.
+the people figures of /sim/people) and the safety_limiter's /safety/state counts.
 """
 from __future__ import annotations
 
@@ -13,14 +12,13 @@ from concurrent.futures import ThreadPoolExecutor
 
 import actionlib
 import numpy as np
-import rosbag
 import roslib.message
 import rospy
 import tf2_ros
 from actionlib_msgs.msg import GoalStatus
-from geometry_msgs.msg import Point32, Pose2D, PolygonStamped, PoseWithCovarianceStamped, Twist
+from geometry_msgs.msg import Point32, Pose2D, PolygonStamped, Twist
 from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
-from nav_msgs.msg import OccupancyGrid, Odometry, Path
+from nav_msgs.msg import OccupancyGrid, Odometry
 from std_msgs.msg import Float32, String, UInt32
 
 from coverage_nav.coordinator.interfaces import NAV_ACTIVE, NAV_FAILED, NAV_LOST, NAV_SUCCEEDED, PlanAnswer
@@ -303,38 +301,6 @@ def stop_robot(pub, times: int = 3) -> None:
     for _ in range(times):
         pub.publish(Twist())
         rospy.sleep(0.05)
-
-
-class MissionBag:
-    """mission.bag: what replaying and re-scoring a mission needs (scripts/rescore_bag)."""
-
-    TOPICS = {"/map": OccupancyGrid, "/coverage_area": PolygonStamped, "/odom": Odometry,
-              "/ground_truth/odom": Odometry, "/coverage/percent": Float32,
-              "/ground_truth/coverage_percent": Float32, "/sim/collisions": UInt32, "/sim/people": String,
-              "/cmd_vel": Twist, "/coverage_mission/plan": Path,
-              "/amcl_pose": PoseWithCovarianceStamped}
-
-    def __init__(self, path: str):
-        self.bag = rosbag.Bag(path, "w", compression="lz4")
-        self.lock = threading.Lock()
-        self.subs = [rospy.Subscriber(t, cls, self._write, callback_args=t, queue_size=50)
-                     for t, cls in self.TOPICS.items()]
-
-    def write(self, topic, msg, stamp=None) -> None:
-        with self.lock:
-            if self.bag is not None:
-                self.bag.write(topic, msg, stamp or rospy.Time.now())
-
-    def _write(self, msg, topic):
-        self.write(topic, msg)
-
-    def close(self) -> None:
-        for s in self.subs:
-            s.unregister()
-        with self.lock:
-            if self.bag is not None:
-                self.bag.close()
-                self.bag = None
 
 
 def truth_trajectory(world: RosWorld) -> np.ndarray:
