@@ -9,6 +9,10 @@ max_vel_theta: 1.0       # rad/s, yaw rate limit of the base
 acc_lim_x: 1.0           # m/s^2, linear acceleration limit (the base brakes at it too)
 acc_lim_theta: 2.0       # rad/s^2, yaw acceleration limit
 coverage_radius: 0.58    # m, r_c: the footprint's enclosing circle covers; width 2 r_c
+max_climb_deg: 20.0      # deg, steepest grade the tracks climb; a steeper face stalls the base
+full_speed_grade_deg: 6.0  # deg, max_vel_x holds up to this grade; steeper: motor power limits it
+tip_over_pitch_deg: 30.0  # deg, pitch past which the base tips over (nose or tail): the run fails
+tip_over_roll_deg: 25.0  # deg, roll past which it rolls over (side slopes rate lower than grades)
 
 lidar:                     # the Ouster OS0-like sensor on top
   frame_id: os_sensor      # TF frame of the cloud (REP-105 child of base_link)

@@ -13,6 +13,8 @@ odometry:                    # biased and noisy as a skid-steer base's
   yaw_drift_per_m: 0.002     # rad/m, yaw drift while driving straight (track slip bias)
   trans_noise: 0.005         # m/sqrt(m), random walk of the distance per sqrt of distance driven
   yaw_noise: 0.005           # rad/sqrt(rad), random walk of the yaw per sqrt of rotation turned
+  slope_slip: 0.2            # on a grade the tracks slip: distance reads this x |sin pitch| more
+  side_slope_yaw_drift: 0.05  # rad/m per rad of roll: on a side slope the base creeps downhill
 
 lidar:                       # what the Ouster adds to the true ranges
   range_noise_sigma: 0.015   # m, Gaussian range noise (1 sigma) on every return

@@ -53,6 +53,10 @@ class RobotConfig:
     acc_lim_x: float = 1.0
     acc_lim_theta: float = 2.0
     coverage_radius: float = 0.58
+    max_climb_deg: float = 20.0          # steepest grade the tracks climb
+    full_speed_grade_deg: float = 6.0    # steeper grades limit the speed (motor power)
+    tip_over_pitch_deg: float = 30.0     # the base tips over past these
+    tip_over_roll_deg: float = 25.0
     lidar: LidarConfig = field(default_factory=LidarConfig)
 
     @property
@@ -144,10 +148,15 @@ def _robot_from_doc(r: FieldReader, doc: dict) -> RobotConfig:
     positive = {k: r.number(get(k, getattr(d, k)), k, 0.0, lo_open=True)
                 for k in ("body_height", "max_vel_x", "max_vel_theta", "acc_lim_x",
                           "acc_lim_theta", "coverage_radius")}
+    angles = {k: r.number(get(k, getattr(d, k)), k, 0.0, 90.0, lo_open=True)
+              for k in ("max_climb_deg", "full_speed_grade_deg", "tip_over_pitch_deg", "tip_over_roll_deg")}
     lidar_doc = get("lidar", {})
     if not isinstance(lidar_doc, dict):
         r.fail("lidar", "must be a mapping")
-    cfg = RobotConfig(footprint=np.asarray(fp, dtype=float), lidar=_lidar(r, lidar_doc), **positive)
+    cfg = RobotConfig(footprint=np.asarray(fp, dtype=float), lidar=_lidar(r, lidar_doc), **positive, **angles)
+    if cfg.full_speed_grade_deg > cfg.max_climb_deg:
+        r.fail("full_speed_grade_deg", f"must be <= max_climb_deg ({cfg.max_climb_deg}), "
+                                       f"got {cfg.full_speed_grade_deg}")
     if cfg.lidar.mount[2] <= cfg.body_height:
         r.fail("lidar.mount", f"z must be above body_height ({cfg.body_height}), got {cfg.lidar.mount[2]}")
     return cfg

@@ -16,9 +16,16 @@ from coverage_nav.config_fields import FieldReader
 from coverage_nav.geometry import PolygonError, validate_polygon
 from coverage_nav.gridmap import GridMap
 from coverage_nav.mapio import MapFormatError, load_map
+from coverage_nav.terrain import Berm, Crest, HeightGrid, Plane, Ramp, Terrain
 
 OBSTACLE_TYPES = ("box", "cylinder")
 ACTOR_TYPES = ("person", "machine")
+# Terrain shapes: their fields, required ones first (docs/architecture.md §6).
+SHAPE_FIELDS = {"plane": (("x", "y", "yaw", "slope_deg"), ("z",)),
+                "ramp": (("x", "y", "yaw", "length", "rise"), ()),
+                "berm": (("points", "height", "width"), ()),
+                "crest": (("x", "y", "yaw", "drop"), ("face_deg",))}
+HEIGHTMAP_FIELDS = ("file", "resolution", "origin", "height_scale", "z_offset")
 
 
 class WorldFormatError(ValueError):
@@ -122,6 +129,7 @@ class World:
     area: np.ndarray             # (N, 2) coverage polygon
     obstacles: list = field(default_factory=list)   # Box | Cylinder, not in the map
     actors: list = field(default_factory=list)      # Actor
+    terrain: Terrain | None = None                  # the ground's shape; None: flat z = 0
 
 
 def _load_grid(r: FieldReader, doc: dict, key: str, required: bool):
@@ -174,11 +182,97 @@ def _actor(r: FieldReader, d, name: str) -> Actor:
         waypoints=np.asarray(wps), wait=wait, once=r.boolean(g("once", False, False), name + ".once"))
 
 
-def _list(r: FieldReader, doc: dict, key: str) -> list:
-    items = r.get(doc, key, key, [], required=False)
+def _list(r: FieldReader, doc: dict, key: str, name: str | None = None) -> list:
+    name = name or key
+    items = r.get(doc, key, name, [], required=False)
     if not isinstance(items, list):
-        r.fail(key, f"must be a list, got {items!r}")
+        r.fail(name, f"must be a list, got {items!r}")
     return items
+
+
+def _only_known(r: FieldReader, d: dict, name: str, known) -> None:
+    """A terrain mapping with a key it does not know is refused: a misspelt field
+    would otherwise leave the ground silently flat."""
+    for key in d:
+        if key not in known:
+            r.fail(f"{name}.{key}", f"is not a field of {name} (known: {', '.join(known)})")
+
+
+def _read_heightmap_file(r: FieldReader, path: str, name: str) -> np.ndarray:
+    """The raw values (rows top first, as map images): a 16-bit PNG or a 2-D .npy."""
+    if not os.path.isfile(path):
+        r.fail(name, f"names a missing file {path}")
+    if path.lower().endswith(".npy"):
+        try:
+            raw = np.load(path, allow_pickle=False)
+        except (ValueError, OSError) as exc:
+            r.fail(name, f"cannot be read as .npy: {exc}")
+        if raw.ndim != 2 or raw.dtype.kind not in "iuf":
+            r.fail(name, f"must hold a 2-D numeric array, got {raw.dtype} of shape {raw.shape}")
+        if not np.isfinite(raw).all():
+            r.fail(name, "holds non-finite heights")
+        return raw.astype(float)
+    if not path.lower().endswith(".png"):
+        r.fail(name, f"must be a .png or .npy file, got {os.path.basename(path)}")
+    import cv2
+    raw = cv2.imread(path, cv2.IMREAD_UNCHANGED)
+    if raw is None or raw.ndim != 2 or raw.dtype != np.uint16:
+        got = "nothing decodable" if raw is None else f"{raw.dtype} with shape {raw.shape}"
+        r.fail(name, f"must be a single-channel 16-bit PNG, got {got}")
+    return raw.astype(float)
+
+
+def _heightmap(r: FieldReader, d, name: str) -> HeightGrid:
+    if not isinstance(d, dict):
+        r.fail(name, f"must be a mapping, got {d!r}")
+    _only_known(r, d, name, HEIGHTMAP_FIELDS)
+    g = lambda key, default=None, req=True: r.get(d, key, f"{name}.{key}", default, req)  # noqa: E731
+    raw = _read_heightmap_file(r, r.resolve(r.string(g("file"), name + ".file")), name + ".file")
+    res = r.number(g("resolution"), name + ".resolution", 0.0, lo_open=True)
+    origin = r.numbers(g("origin", [0.0, 0.0], False), name + ".origin", 2)
+    scale = r.number(g("height_scale", 1.0, False), name + ".height_scale", 0.0, lo_open=True)
+    offset = r.number(g("z_offset", 0.0, False), name + ".z_offset")
+    return HeightGrid(np.flipud(raw) * scale + offset, res, tuple(origin))
+
+
+def _shape(r: FieldReader, d, name: str):
+    if not isinstance(d, dict):
+        r.fail(name, f"must be a mapping, got {d!r}")
+    kind = r.string(r.get(d, "type", name + ".type"), name + ".type", tuple(SHAPE_FIELDS))
+    required, optional = SHAPE_FIELDS[kind]
+    _only_known(r, d, name, ("type",) + required + optional)
+
+    def num(key, lo=None, hi=None, lo_open=False, default=None):
+        value = r.get(d, key, f"{name}.{key}", default, key in required)
+        return r.number(value, f"{name}.{key}", lo, hi, lo_open=lo_open)
+    if kind == "berm":
+        pts = np.asarray(r.points(r.get(d, "points", name + ".points"), name + ".points", 2))
+        if np.hypot(*np.diff(pts, axis=0).T).max() <= 0.0:
+            r.fail(name + ".points", "must hold at least two distinct points")
+        return Berm(pts, num("height", 0.0, lo_open=True), num("width", 0.0, lo_open=True))
+    x, y, yaw = num("x"), num("y"), num("yaw")
+    if kind == "plane":
+        slope = num("slope_deg", -89.0, 89.0)
+        return Plane(x, y, yaw, slope, num("z", default=0.0))
+    if kind == "ramp":
+        return Ramp(x, y, yaw, num("length", 0.0, lo_open=True), num("rise"))
+    return Crest(x, y, yaw, num("drop", 0.0, lo_open=True), num("face_deg", 0.0, 90.0, lo_open=True,
+                                                                  default=90.0))
+
+
+def _terrain(r: FieldReader, doc: dict) -> Terrain | None:
+    d = r.get(doc, "terrain", "terrain", None, required=False)
+    if d is None:
+        return None
+    if not isinstance(d, dict):
+        r.fail("terrain", f"must be a mapping, got {d!r}")
+    _only_known(r, d, "terrain", ("heightmap", "shapes"))
+    hm = d.get("heightmap")
+    shapes = _list(r, d, "shapes", "terrain.shapes")
+    if hm is None and not shapes:
+        r.fail("terrain", "must give a heightmap or at least one shape")
+    return Terrain(heightmap=None if hm is None else _heightmap(r, hm, "terrain.heightmap"),
+                   shapes=[_shape(r, s, f"terrain.shapes[{i}]") for i, s in enumerate(shapes)])
 
 
 def _check_start(r: FieldReader, world: World, footprint) -> None:
@@ -227,6 +321,7 @@ def load_world(path: str, footprint=None) -> World:
         truth_map_path=truth_path or map_path, start=(start[0], start[1], math.remainder(start[2], 2 * math.pi)),
         area=area,
         obstacles=[_obstacle(r, o, f"obstacles[{i}]") for i, o in enumerate(_list(r, doc, "obstacles"))],
-        actors=[_actor(r, a, f"actors[{i}]") for i, a in enumerate(_list(r, doc, "actors"))])
+        actors=[_actor(r, a, f"actors[{i}]") for i, a in enumerate(_list(r, doc, "actors"))],
+        terrain=_terrain(r, doc))
     _check_start(r, world, footprint)
     return world

@@ -11,6 +11,12 @@ Step III: beams aimed into the robot's body (fixed in the sensor frame, precompu
 blocked; a few return from inside the body box (self-hits); dust returns appear at
 random beams; Gaussian noise perturbs every range; out-of-range beams report range 0.
 Simplification: the scan is taken at one pose (no motion skew within the 0.1 s sweep).
+
+On terrain (a world with ``terrain``), the sensor rides the tilted base: every beam is
+rotated into the map, binned by its world azimuth into the columns' 2-D candidates, and
+meets the shapes at its own world elevation; the ground is the height field
+(sim.terrain_ray), and shapes and walls stand on it (their tops are their heights above
+the ground under them). Ground too steep to climb (max_climb_deg) is labelled obstacle.
 """
 from __future__ import annotations
 
@@ -20,6 +26,7 @@ import numpy as np
 
 from coverage_nav.sim import cloud as C
 from coverage_nav.sim.raycast2d import ray_boxes, ray_discs
+from coverage_nav.sim.terrain_ray import TerrainCaster, rotation
 from coverage_nav.sim.walls import WallSegments
 
 # Calibrated reflectivity (0..255) a surface of each label returns.
@@ -51,6 +58,25 @@ class BeamModel:
         self.body_beams = np.flatnonzero(self.body_blocked)
 
 
+def _first_shape(tan, d_in, d_out, top, label) -> tuple:
+    """Horizontal distance and label (H, W) of each beam's nearest shape among C candidates.
+
+    ``tan``: elevation tangents broadcastable to (H, 1, W); ``d_in``, ``d_out``, ``top``
+    (top height relative to the sensor) and ``label``: broadcastable to (H, C, W).
+    """
+    z_in = tan * d_in
+    d_hit = np.where(z_in <= top, d_in, np.inf)
+    if np.any(top < 0):
+        # Low shapes: a downward beam passing over the top meets the top face.
+        with np.errstate(divide="ignore", invalid="ignore"):
+            d_top = np.where(tan < 0, top / tan, np.inf)
+        over = (z_in > top) & (d_top <= d_out)
+        d_hit = np.where(over & (top < 0), d_top, d_hit)
+    idx = np.argmin(d_hit, axis=1)[:, None]
+    d_obj = np.take_along_axis(d_hit, idx, 1)[:, 0]
+    return d_obj, np.take_along_axis(np.broadcast_to(label, d_hit.shape), idx, 1)[:, 0]
+
+
 def _ray_aabb(dirs: np.ndarray, box) -> tuple:
     """Entry/exit ranges (H, W) of rays from the origin through an axis-aligned box."""
     lo = np.array(box[0::2])
@@ -72,9 +98,11 @@ class Lidar:
         noise: sim.settings.LidarNoise.
         wall_height: m, height the truth map's walls are extruded to.
         rng: numpy Generator.
+        ground: terrain.HeightGrid the robot rides, or None (flat ground at z = 0).
     """
 
-    def __init__(self, world, robot, noise, wall_height: float, rng: np.random.Generator):
+    def __init__(self, world, robot, noise, wall_height: float, rng: np.random.Generator,
+                 ground=None):
         self.cfg = robot.lidar
         self.noise = noise
         self.rng = rng
@@ -91,26 +119,31 @@ class Lidar:
         b = self.beams
         self.ambient = rng.integers(50, 400, size=(b.channels, b.columns)).astype(np.uint16)
         self.t_ns = (np.arange(b.columns) * (1e9 / self.cfg.rate / b.columns)).astype(np.uint32)
+        self.ground = ground
+        self.caster = TerrainCaster(ground, b.columns, self.cfg.max_range) if ground is not None else None
+        self.max_climb = math.radians(robot.max_climb_deg)
 
     def sensor_pose(self, pose) -> tuple:
         c, s = math.cos(pose[2]), math.sin(pose[2])
         m = self.mount
         return pose[0] + c * m[0] - s * m[1], pose[1] + s * m[0] + c * m[1], pose[2]
 
-    def _candidates(self, sx, sy, syaw, actors):
-        """Per-column hits: d_in, d_out (C, W), top height rel. to the sensor (C,), label (C,)."""
+    def _candidates(self, sx, sy, syaw, actors, sz=None):
+        """Per-column hits: d_in, d_out (C, W), top height rel. to the sensor (C, 1) (on
+        terrain, with the sensor at height ``sz``: (C, W)), label (C, 1) or (C, W)."""
         b = self.beams
         ang = syaw + b.azimuth
         dx, dy = np.cos(ang), np.sin(ang)
         d_wall = self.walls.cast(sx, sy, syaw + b.az0, b.columns, self.cfg.max_range)
         d_in, d_out = [d_wall[None]], [(d_wall + self.wall_depth)[None]]
-        top, label = [self.wall_height], [C.STATIC]
+        top, label, centres = [self.wall_height], [C.STATIC], []
         if self.boxes:
             bx = np.array([[o.x, o.y, o.yaw, o.size[0] / 2, o.size[1] / 2] for o in self.boxes]).T
             i, o = ray_boxes(sx, sy, dx, dy, *bx)
             d_in.append(i), d_out.append(o)
             top += [o_.size[2] for o_ in self.boxes]
             label += [C.OBSTACLE] * len(self.boxes)
+            centres += [(o_.x, o_.y) for o_ in self.boxes]
         discs = [(o.x, o.y, o.radius, o.height, C.OBSTACLE) for o in self.cylinders]
         discs += [(x, y, r, h, C.ACTOR) for x, y, r, h in actors]
         if discs:
@@ -119,45 +152,66 @@ class Lidar:
             d_in.append(i), d_out.append(o)
             top += list(arr[3])
             label += [int(v) for v in arr[4]]
+            centres += list(zip(arr[0], arr[1]))
         d_in, d_out = np.vstack(d_in), np.vstack(d_out)
-        top = np.asarray(top) - self.mount[2]
+        if sz is None:
+            top = np.asarray(top) - self.mount[2]
+        else:   # each shape stands on the ground under it; a wall on the ground where it is hit
+            wall_base = self.ground.height(sx + np.nan_to_num(d_wall, posinf=0.0) * dx,
+                                           sy + np.nan_to_num(d_wall, posinf=0.0) * dy)
+            base = np.vstack([wall_base[None]] + ([self.ground.height(*np.array(centres).T)[:, None]
+                                                   * np.ones((1, b.columns))] if centres else []))
+            top = np.asarray(top)[:, None] + base - sz
         label = np.asarray(label, dtype=np.uint8)
         if len(top) > MAX_CANDIDATES:
             # Farther shapes are almost always hidden; keep the nearest few per column.
             k = np.argpartition(d_in, MAX_CANDIDATES - 1, axis=0)[:MAX_CANDIDATES]
             d_in = np.take_along_axis(d_in, k, 0)
             d_out = np.take_along_axis(d_out, k, 0)
-            return d_in, d_out, top[k], label[k]
-        return d_in, d_out, top[:, None], label[:, None]
+            return d_in, d_out, top[k] if top.ndim == 1 else np.take_along_axis(top, k, 0), label[k]
+        return d_in, d_out, top[:, None] if top.ndim == 1 else top, label[:, None]
 
     def _resolve(self, d_in, d_out, top, label):
-        """Horizontal distance (H, W) and label of each beam's first return."""
+        """Horizontal distance (H, W) and label of each beam's first return (flat ground)."""
         b = self.beams
-        tan_e = b.tan_e[:, None, None]
-        z_in = tan_e * d_in[None]
-        d_hit = np.where(z_in <= top[None], d_in[None], np.inf)
-        if np.any(top < 0):
-            # Low shapes: a downward beam passing over the top meets the top face.
-            with np.errstate(divide="ignore", invalid="ignore"):
-                d_top = np.where(tan_e < 0, top[None] / tan_e, np.inf)
-            over = (z_in > top[None]) & (d_top <= d_out[None])
-            d_hit = np.where(over & (top[None] < 0), d_top, d_hit)
-        idx = np.argmin(d_hit, axis=1)
-        d_obj = np.take_along_axis(d_hit, idx[:, None], 1)[:, 0]
-        lab = np.take_along_axis(np.broadcast_to(label, d_in.shape), idx, 0) if label.shape[1] > 1 \
-            else label[idx, 0]
+        d_obj, lab = _first_shape(b.tan_e[:, None, None], d_in[None], d_out[None], top[None], label[None])
         z_s = self.mount[2]
         with np.errstate(divide="ignore"):
             d_ground = np.where(b.tan_e < 0, -z_s / b.tan_e, np.inf)[:, None]
         ground = d_ground < d_obj
         return np.where(ground, d_ground, d_obj), np.where(ground, C.GROUND, lab).astype(np.uint8)
 
-    def scan(self, pose, stamp: float = 0.0, actors=()) -> C.Cloud:
-        """A cloud from the robot at true ``pose`` (x, y, yaw); ``actors``: (x, y, r, h)."""
+    def _terrain_scan(self, pose, attitude, actors) -> tuple:
+        """Sensor pose (x, y, yaw), ranges (H, W) and labels of a scan from the tilted base."""
+        b = self.beams
+        rot = rotation(pose[2], attitude.pitch, attitude.roll)
+        sx, sy, sz = np.array([pose[0], pose[1], attitude.z]) + rot @ self.mount
+        world = b.dirs.astype(float) @ rot.T                        # (H, W, 3) in the map
+        horiz = np.hypot(world[..., 0], world[..., 1])
+        tan = world[..., 2] / horiz
+        az = np.arctan2(world[..., 1], world[..., 0])
+        step = 2.0 * math.pi / b.columns
+        bins = np.rint((pose[2] + b.az0 - az) / step).astype(np.int64) % b.columns
+        d_in, d_out, top, label = self._candidates(sx, sy, pose[2], actors, sz)
+        # Each beam meets the 2-D candidates of its own azimuth bin, at its own elevation.
+        take = lambda arr: np.moveaxis(np.broadcast_to(arr, d_in.shape)[:, bins], 0, 1)  # noqa: E731
+        d_obj, lab = _first_shape(tan[:, None, :], take(d_in), take(d_out), take(top), take(label))
+        d_ground, slope = self.caster.cast((sx, sy, sz), pose[2] + b.azimuth, bins, az, tan)
+        ground = d_ground < d_obj
+        steep = np.where(slope > self.max_climb, C.OBSTACLE, C.GROUND)
+        label = np.where(ground, steep, lab).astype(np.uint8)
+        return (sx, sy, pose[2]), np.where(ground, d_ground, d_obj) / horiz, label
+
+    def scan(self, pose, stamp: float = 0.0, actors=(), attitude=None) -> C.Cloud:
+        """A cloud from the robot at true ``pose`` (x, y, yaw); ``actors``: (x, y, r, h);
+        ``attitude``: sim.terrain_ride.Attitude of the base on terrain (None: flat)."""
         b, cfg, n = self.beams, self.cfg, self.noise
-        sx, sy, syaw = self.sensor_pose(pose)
-        d_h, label = self._resolve(*self._candidates(sx, sy, syaw, actors))
-        rng = np.divide(d_h, b.cos_e[:, None])
+        if self.caster is None or attitude is None:
+            sx, sy, syaw = self.sensor_pose(pose)
+            d_h, label = self._resolve(*self._candidates(sx, sy, syaw, actors))
+            rng = np.divide(d_h, b.cos_e[:, None])
+        else:
+            (sx, sy, syaw), rng, label = self._terrain_scan(pose, attitude, actors)
         label[b.body_blocked] = C.SELF          # the body shadows what lies behind it
         rng[b.body_blocked] = np.inf
         flat_r, flat_l = rng.reshape(-1), label.reshape(-1)

@@ -10,6 +10,11 @@ radius or tyre wear) and its own random walk (``trans_noise``). Per step of true
     dθ_odom = dθ (1 + yaw_scale_error) + yaw_drift_per_m |ds| + N(0, yaw_noise² |dθ|)
 so over a closed loop the expected heading error is
     yaw_scale_error Σ dθ + yaw_drift_per_m Σ |ds|  (±3 yaw_noise sqrt(Σ |dθ|)).
+On terrain (pitch p, roll r of the base) ds is the distance along the surface, the tracks
+slip on the grade and the base creeps downhill on a side slope:
+    ds_odom += slope_slip |sin p| ds,    dθ_odom += side_slope_yaw_drift r |ds|
+(the simulator moves the robot ds cos p over the map, so odometry over-reads a grade even
+without slip).
 """
 from __future__ import annotations
 
@@ -36,14 +41,18 @@ class Odometry:
         self.v = 0.0
         self.w = 0.0
 
-    def update(self, v: float, w: float, dt: float) -> tuple:
-        """Advance by the true body velocities (v, w) over dt; returns the odom pose."""
+    def update(self, v: float, w: float, dt: float, pitch: float = 0.0, roll: float = 0.0) -> tuple:
+        """Advance by the true body velocities (v, w) over dt, the base at ``pitch`` and
+        ``roll`` (rad, on terrain); returns the odom pose."""
         n = self.noise
         ds, dth = v * dt, w * dt
         z = self.rng.standard_normal(2) if (ds or dth) else (0.0, 0.0)
         ds_o = ds * (1.0 + n.scale_error) + n.trans_noise * math.sqrt(abs(ds)) * z[0]
         dth_o = (dth * (1.0 + n.yaw_scale_error) + n.yaw_drift_per_m * abs(ds)
                  + n.yaw_noise * math.sqrt(abs(dth)) * z[1])
+        if pitch or roll:     # only on terrain: flat runs keep their exact arithmetic
+            ds_o += n.slope_slip * abs(math.sin(pitch)) * ds
+            dth_o += n.side_slope_yaw_drift * roll * abs(ds)
         self.v, self.w = ds_o / dt, dth_o / dt
         self.pose = integrate_pose(self.pose, self.v, self.w, dt)
         return self.pose

@@ -66,7 +66,7 @@ def _save_data(sim, traj: np.ndarray, pct: float, paths: dict) -> None:
             json.dump({"world": sim.world.path, "time": sim.time, "true_coverage_percent": pct,
                        "collisions": sim.collisions, "seed": sim.seed,
                        "collision_log": [list(c) for c in sim.collision_log],
-                       "people": sim.people.figures(),
+                       "people": sim.people.figures(), **sim.terrain_figures(),
                        "actor_contacts": [list(c) for c in sim.people.contacts]}, f, indent=1)
     _replace(paths["trajectory.csv"], csv)
     _replace(paths["summary.json"], summary)

@@ -21,6 +21,8 @@ class OdometryNoise:
     yaw_drift_per_m: float = 0.002   # rad/m, yaw bias per metre driven
     trans_noise: float = 0.005       # m/sqrt(m)
     yaw_noise: float = 0.005         # rad/sqrt(rad)
+    slope_slip: float = 0.2          # 1, extra distance read per |sin pitch| (slip on grades)
+    side_slope_yaw_drift: float = 0.05   # rad/m per rad of roll (creeping downhill)
 
 
 @dataclass
@@ -44,7 +46,7 @@ class SimConfig:
 
 # Fields that may be zero (noise off) versus those that must be strictly positive.
 _POSITIVE = {"dt", "watchdog_timeout", "wall_height", "dust_max_range"}
-_SIGNED = {"scale_error", "yaw_scale_error", "yaw_drift_per_m"}
+_SIGNED = {"scale_error", "yaw_scale_error", "yaw_drift_per_m", "side_slope_yaw_drift"}
 _FRACTIONS = {"dust_rate", "self_hit_rate"}
 
 

@@ -11,6 +11,11 @@ Typical use (no ROS)::
 
 Everything random comes from ``seed`` through independent streams (odometry, lidar),
 so a run is replayed exactly and turning the lidar off leaves the odometry unchanged.
+
+On a world with terrain the robot rides its raster (sim.terrain_ride): the base moves
+v cos(pitch) over the map, grades limit its speed, and once it tips over it stays down
+(commands are refused) and the report says so. A world without terrain runs exactly as
+before: none of this is computed.
 """
 from __future__ import annotations
 
@@ -28,6 +33,7 @@ from coverage_nav.sim.lidar import Lidar
 from coverage_nav.sim.odometry import Odometry
 from coverage_nav.sim.people import PeopleWatch
 from coverage_nav.sim.settings import SimConfig, load_sim_config
+from coverage_nav.sim.terrain_ride import TerrainRide
 
 _BISECTIONS = 5          # a blocked step is shortened to the last free 1/32 of it
 _CONTACT_CLEARANCE = 0.05   # m or rad the robot must move from a contact before the next counts
@@ -46,6 +52,7 @@ class StepResult:
     collision: str | None = None  # what a NEW contact touched ('wall', 'obstacles[0]', ...)
     cloud: object = None         # sim.cloud.Cloud when a scan completed in this step
     watchdog: bool = False       # True on the step the watchdog stopped the base
+    tipped_over: bool = False    # True on the step the robot tipped over (the run failed)
 
 
 class Simulator:
@@ -74,8 +81,11 @@ class Simulator:
         self.base = SkidSteer(self.limits)
         self.odometry = Odometry(self.config.odometry, odo_rng)
         self.checker = CollisionChecker(world.truth_map, self.robot.footprint, world.obstacles)
+        terrain = getattr(world, "terrain", None)
+        self.ground = terrain.raster(world.truth_map.extent) if terrain is not None else None
+        self.ride = TerrainRide(self.ground, self.robot) if terrain is not None else None
         self.lidar = Lidar(world, self.robot, self.config.lidar, self.config.wall_height,
-                           lidar_rng) if lidar else None
+                           lidar_rng, self.ground) if lidar else None
         area = rasterize_polygon(world.map, world.area) & world.map.free_mask()
         self.coverage = CoverageGrid(world.map, area, CoverageFootprint(radius=self.robot.coverage_radius))
         self.time = 0.0
@@ -90,6 +100,7 @@ class Simulator:
         self._stopped_by_watchdog = True
         self._next_scan = 1.0 / self.robot.lidar.rate   # the first sweep ends one period in
         self._last_cover = None
+        self.attitude = self.ride.attitude(self.pose) if self.ride is not None else None
         self._record_coverage()
 
     # --- commands -------------------------------------------------------------------
@@ -97,6 +108,9 @@ class Simulator:
         """Command body velocities (m/s, rad/s). Invalid commands are ignored (the report
         says why); out-of-limit ones are clamped. A valid command feeds the watchdog."""
         report = sanitize_command(v, w, self.limits)
+        if self.ride is not None and self.ride.tipped_over is not None:
+            return CommandReport(False, 0.0, 0.0, "cmd_vel ignored: the robot tipped over at "
+                                 f"t={self.ride.tipped_over['time']:.2f} s")
         if report.accepted:
             self._target = (report.v, report.w)
             self._last_cmd = self.time
@@ -126,6 +140,12 @@ class Simulator:
     def coverage_percent(self) -> float:
         return self.coverage.percent()
 
+    def terrain_figures(self) -> dict:
+        """max_tilt_deg, dropoff_crossings, tipped_over (None, or where and when)."""
+        if self.ride is None:
+            return {"max_tilt_deg": 0.0, "dropoff_crossings": 0, "tipped_over": None}
+        return self.ride.figures()
+
     # --- stepping -------------------------------------------------------------------
     def step(self, dt: float | None = None) -> StepResult:
         """Advance sim time by dt (default config.dt)."""
@@ -140,12 +160,16 @@ class Simulator:
         self.time += dt
         actors = [(x, y, r) for x, y, r, _ in self.actor_states()]
         v, w = self.base.step(target[0], target[1], dt)
+        if self.ride is not None:
+            v = self._grade_limited(v)
         out.collision = self._move(v, w, dt, actors)
+        if self.ride is not None:
+            out.tipped_over = self._settle()
         if actors:
             self._watch_people(out.collision, v, actors)
         self._record_coverage()
         if self.lidar is not None and self.time + 1e-9 >= self._next_scan:
-            out.cloud = self.lidar.scan(self.pose, self.time, self.actor_states())
+            out.cloud = self.lidar.scan(self.pose, self.time, self.actor_states(), self.attitude)
             self._next_scan += 1.0 / self.robot.lidar.rate
             if self._next_scan <= self.time:      # after a long dt: do not queue a burst
                 self._next_scan = self.time + 1.0 / self.robot.lidar.rate
@@ -167,15 +191,20 @@ class Simulator:
         """Move by (v, w) over dt unless that touches something; then move the largest
         free fraction, stop the base and count a collision when the contact is new."""
         what = self.checker.check(self.pose, actors) if actors else None
+        # On terrain v runs along the surface: over the map the base moves v cos(pitch).
+        vh = v if self.attitude is None else v * math.cos(self.attitude.pitch)
         if what is None and (v or w):
-            new = integrate_pose(self.pose, v, w, dt)
+            new = integrate_pose(self.pose, vh, w, dt)
             what = self.checker.check(new, actors)
             frac = 1.0
             if what is not None:
-                frac = self._free_fraction(v, w, dt, actors)
-                new = integrate_pose(self.pose, v, w, dt * frac)
+                frac = self._free_fraction(vh, w, dt, actors)
+                new = integrate_pose(self.pose, vh, w, dt * frac)
             self.pose = new
-            self.odometry.update(v * frac, w * frac, dt)
+            if self.attitude is None:
+                self.odometry.update(v * frac, w * frac, dt)
+            else:
+                self.odometry.update(v * frac, w * frac, dt, self.attitude.pitch, self.attitude.roll)
         else:
             self.odometry.update(0.0, 0.0, dt)
         if what is None:
@@ -190,6 +219,21 @@ class Simulator:
             self.collision_log.append((self.time, self.pose[0], self.pose[1], what))
             return what
         return None
+
+    def _grade_limited(self, v: float) -> float:
+        """The base's speed held within what the grade under it allows."""
+        fwd, rev = self.ride.speed_limits(self.attitude)
+        self.base.v = min(max(v, -rev), fwd)
+        return self.base.v
+
+    def _settle(self) -> bool:
+        """The attitude at the new pose; True on the step the robot tips over."""
+        self.attitude = self.ride.attitude(self.pose)
+        if self.ride.observe(self.time, self.pose, self.attitude):
+            self.base.stop()
+            self._target = (0.0, 0.0)
+            return True
+        return False
 
     def _watch_people(self, collision: str | None, v: float, actors) -> None:
         """The step for the people figures: a new contact with an actor at the speed the
@@ -233,6 +277,8 @@ class Simulator:
             return False, f"teleport refused: the footprint at {pose} would touch {what}"
         self.pose = pose
         self.base.stop()
+        if self.ride is not None:
+            self.attitude = self.ride.attitude(pose)
         self._contact = None
         self.coverage.break_trajectory()
         self._last_cover = None
