@@ -51,7 +51,6 @@ from dataclasses import dataclass, field
 
 import cv2
 import numpy as np
-from scipy import ndimage
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import dijkstra
 from skimage.graph import MCP_Geometric
@@ -111,12 +110,25 @@ class PreparedArea:
     _mcp: object = field(default=None, repr=False)
     _useful: object = field(default=None, repr=False)
     _clearance: object = field(default=None, repr=False)
+    _clear_bound: object = field(default=None, repr=False)
+    _free_dist: object = field(default=None, repr=False)
     finish_cost: dict = field(default_factory=lambda: {"time_s": 0.0, "poses": 0})
 
     @property
     def finish(self) -> str:
         """``gaps`` (our gap-filling finish on top of the algorithm) or ``none``."""
         return self.param("finish", FINISH)
+
+    @property
+    def clear_bound(self) -> np.ndarray:
+        """A lower bound (px) of ``clearance`` from the configuration space's own distance
+        transform (no new one): a pixel q nearer to reachable p than dist(p) - robot_px
+        has dist(q) > robot_px (distances are 1-Lipschitz), so it is in the same piece of
+        the configuration space. Good for the segment tests, which need no more."""
+        if self._clear_bound is None:
+            dist, r0 = self._free_dist
+            self._clear_bound = np.where(self.reachable, np.maximum(dist - r0, 0.0), 0.0)
+        return self._clear_bound
 
     @property
     def clearance(self) -> np.ndarray:
@@ -195,12 +207,13 @@ def _area_region(problem: CoverageProblem) -> np.ndarray:
     return region
 
 
-def _cspace(free: np.ndarray, robot_px: float) -> np.ndarray:
-    """Cells whose centre is at least robot_px from every blocked cell's edge."""
+def _cspace(free: np.ndarray, robot_px: float) -> tuple:
+    """(cells whose centre is at least robot_px from every blocked cell's edge, the
+    distance (px) of each cell centre to the nearest blocked one)."""
     padded = np.pad(free.astype(np.uint8), 1)   # outside the map counts as blocked
     dist = cv2.distanceTransform(padded, cv2.DIST_L2, cv2.DIST_MASK_PRECISE)[1:-1, 1:-1]
     # distance is centre to centre; a blocked cell's edge is half a cell closer
-    return free & (dist >= robot_px + 0.5)
+    return free & (dist >= robot_px + 0.5), dist
 
 
 def _nearest_true(mask: np.ndarray, rc) -> tuple:
@@ -271,13 +284,14 @@ def prepare(problem: CoverageProblem) -> PreparedArea:
     robot_px = problem.robot_radius / grid.resolution
     rc_px = problem.coverage_radius / grid.resolution
     keep_inside = problem.params.get("keep_inside_area", KEEP_INSIDE_AREA)
-    cspace = _cspace(free & region if keep_inside else free, robot_px)
+    cspace, free_dist = _cspace(free & region if keep_inside else free, robot_px)
     if not cspace.any():
         raise PlanningError(f"area: no collision-free pose for a robot of radius "
                             f"{problem.robot_radius:.2f} m (the free space is too narrow)")
     warnings = []
     start_rc = _start_cell(problem, cspace, warnings)
-    labels, n_parts = ndimage.label(cspace, structure=np.ones((3, 3)))
+    n_parts, labels = cv2.connectedComponents(cspace.astype(np.uint8), connectivity=8)
+    n_parts -= 1                    # label 0 is the background
     reachable = labels == labels[start_rc] if n_parts > 1 else cspace
     coverable = coverable_from(reachable, target, rc_px)
     if not coverable.any():
@@ -288,9 +302,11 @@ def prepare(problem: CoverageProblem) -> PreparedArea:
     if lost:
         warnings.append(f"{lost} target cells are coverable only from free space that the "
                         f"start cannot reach; they are left out")
-    return PreparedArea(problem, grid, region, target, cspace, reachable, coverable, start_rc,
+    prep = PreparedArea(problem, grid, region, target, cspace, reachable, coverable, start_rc,
                         float(problem.start[2]) if len(problem.start) > 2 else 0.0,
                         rc_px, robot_px, warnings)
+    prep._free_dist = (free_dist, robot_px + 0.5)
+    return prep
 
 
 def snap_to_reachable(prep: PreparedArea, rc) -> np.ndarray:

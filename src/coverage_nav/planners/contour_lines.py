@@ -108,9 +108,13 @@ def resample_loop(contour: np.ndarray, spacing: float, mask: np.ndarray) -> np.n
     if len(chain) < 3:
         return chain[:, ::-1].astype(int)
     corners = cv2.approxPolyDP(contour, POLY_EPS_PX, True).reshape(-1, 2)
-    # approxPolyDP returns chain points: find their positions along the chain
-    index = {tuple(p): i for i, p in enumerate(chain)}
-    cut = sorted({index[tuple(p)] for p in corners}) + [len(chain)]
+    # approxPolyDP returns chain points: find their positions along the chain (the last
+    # one where the chain passes a pixel twice), by a sorted search of pixel keys
+    key = chain[:, 0].astype(np.int64) << 32 | chain[:, 1]
+    by_key = np.argsort(key, kind="stable")
+    pos = np.searchsorted(key[by_key], corners[:, 0].astype(np.int64) << 32 | corners[:, 1],
+                          side="right") - 1
+    cut = sorted(set(by_key[pos].tolist())) + [len(chain)]
     closed = np.vstack([chain, chain[:1]]).astype(float)
     arc = np.r_[0.0, np.cumsum(np.hypot(*np.diff(closed, axis=0).T))]
     keep = []
@@ -135,7 +139,10 @@ def cell_levels(cell_dist: np.ndarray, labels: np.ndarray, n_cells: int, omega: 
     spread so that the innermost contour lies ``reach`` (the half-width a contour covers)
     from the cell's ridge, which leaves no strip uncovered at the centre."""
     depth = np.zeros(n_cells + 1)
-    depth[1:] = ndimage.maximum(cell_dist, labels, np.arange(1, n_cells + 1))
+    # per cell over its bounding box (ndimage.maximum sorts the whole map by label)
+    for lab, box in enumerate(ndimage.find_objects(labels, n_cells), start=1):
+        if box is not None:
+            depth[lab] = cell_dist[box][labels[box] == lab].max()
     n = np.maximum(np.ceil((depth - reach) / omega), 1.0)
     return np.maximum((depth - reach) / n, 1.0) if omega > 0 else depth
 
@@ -227,7 +234,8 @@ def plan(problem: CoverageProblem) -> CoveragePlan:
     omega = max(1.0, 2.0 * rc * (1.0 - overlap))
     spacing = max(1.0, float(prep.param("contour_step", CONTOUR_STEP)) * rc)
 
-    dist = walks.clearance(prep.useful)
+    # the reachable space's clearance, shared with the finish, unless a target narrows it
+    dist = prep.clearance if prep.problem.target is None else walks.clearance(prep.useful)
     labels, n_cells = voronoi_cells(prep.useful, dist,
                                     float(prep.param("narrow_passage", NARROW_PASSAGE)) * rc)
     doors = critical_points(labels, dist)

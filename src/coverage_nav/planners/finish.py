@@ -167,7 +167,7 @@ def connect(prep: PreparedArea, rc_seq) -> tuple:
     seq = np.reshape(np.asarray(rc_seq, int), (-1, 2))
     out, detours = [seq[0]] if len(seq) else [], 0
     # every segment at once (clearance discs first), then a shortest path for the cut ones
-    free = segments_free(prep.reachable, seq[:-1], seq[1:], prep.clearance)
+    free = segments_free(prep.reachable, seq[:-1], seq[1:], prep.clear_bound)
     for a, b, ok in zip(seq[:-1], seq[1:], free):
         if not ok:
             path = simplify_path(prep.reachable, shortest_path(prep, a, b))
@@ -234,7 +234,7 @@ def thin_poses(prep: PreparedArea, rc_seq, spacing_px: float) -> np.ndarray:
         r, c = seq[i]
         win = np.s_[r:r + 2 * k + 1, c:c + 2 * k + 1]
         close = math.hypot(*(seq[i] - last)) < spacing_px
-        if close and segments_free(prep.reachable, [last], [seq[i + 1]], prep.clearance)[0]:
+        if close and segments_free(prep.reachable, [last], [seq[i + 1]], prep.clear_bound)[0]:
             alone = int(np.count_nonzero((pad[win] == 1) & (ker > 0) & need[win]))
             if alone < max(min_gain, 1):
                 pad[win] -= ker

@@ -110,11 +110,22 @@ def segments_free(mask: np.ndarray, a, b, clear: np.ndarray | None = None) -> np
     a, b = a[todo], b[todo]
     # the same samples as line_of_sight: k/n for n = ceil(2 * chebyshev length) + 1
     n = np.ceil(2 * np.abs(b - a).max(axis=1)).astype(int) + 1
+    # segments of like length together: one long segment must not pad all to its length
+    order = np.argsort(n, kind="stable")
+    lo = 0
+    while lo < len(order):
+        hi = int(np.searchsorted(n[order], 2 * n[order[lo]], side="right"))
+        idx = order[lo:hi]
+        out[todo[idx]] = _sampled_free(mask, a[idx], b[idx], n[idx])
+        lo = hi
+    return out
+
+
+def _sampled_free(mask, a, b, n) -> np.ndarray:
     k = np.arange(int(n.max()) + 1)[None, :]
     t = (np.minimum(k, n[:, None]) / n[:, None])[:, :, None]
     pts = np.rint(a[:, None, :] + t * (b - a)[:, None, :]).astype(int)
     h, w = mask.shape
     inside = ((pts >= 0) & (pts < (h, w))).all(axis=(1, 2))
     pts = np.clip(pts, 0, (h - 1, w - 1))
-    out[todo] = inside & mask[pts[..., 0], pts[..., 1]].all(axis=1)
-    return out
+    return inside & mask[pts[..., 0], pts[..., 1]].all(axis=1)

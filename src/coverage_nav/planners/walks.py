@@ -68,7 +68,8 @@ class CellGraph:
         index: (rows, cols) int, the cell index at each lattice position, -1 where none.
         neighbours: (N, 8) int, the neighbour in each of DIRECTIONS when the straight
             segment between the two poses is collision-free, else -1.
-        clear: clearance (px) of the reachable space.
+        lattice: (N, 8) int, the cell at each lattice position around, -1 where none.
+        clear: a lower bound of the clearance (px) of the reachable space.
     """
 
     def __init__(self, prep: common.PreparedArea, grid: common.WorkingGrid):
@@ -78,16 +79,14 @@ class CellGraph:
         n = len(grid.poses)
         self.index = np.full(self.shape, -1, int)
         self.index[grid.cells[:, 0], grid.cells[:, 1]] = np.arange(n)
-        self.clear = prep.clearance
+        self.clear = prep.clear_bound      # enough for segment tests, no new transform
         self.neighbours = self._neighbours()
         self._graph = self._csr()
         self.router = None
 
     def lattice_neighbours(self, i: int) -> np.ndarray:
         """The cells at the 8 lattice positions around cell i (connected or not)."""
-        lat = self.grid.cells[i] + DIRECTIONS
-        ok = ((lat >= 0) & (lat < self.shape)).all(axis=1)
-        nb = self.index[lat[ok, 0], lat[ok, 1]]
+        nb = self.lattice[i]
         return nb[nb >= 0]
 
     def _neighbours(self) -> np.ndarray:
@@ -96,6 +95,7 @@ class CellGraph:
         lat = self.grid.cells[:, None, :] + DIRECTIONS[None, :, :]            # (N, 8, 2)
         ok = ((lat >= 0) & (lat < self.shape)).all(axis=2)
         nb[ok] = self.index[lat[ok][:, 0], lat[ok][:, 1]]
+        self.lattice = nb.copy()        # (N, 8) every lattice neighbour, connected or not
         # the segment test once per pair (i < j), mirrored onto j's opposite direction
         i, d = np.nonzero(nb > np.arange(n)[:, None])
         j = nb[i, d]
