@@ -1,22 +1,32 @@
 """Open-path travelling-salesman solver for the coverage planners (grid_tsp,
 boustrophedon, convex_sensor_placement).
 
-The path starts at a fixed node (the robot) and ends anywhere. Construction by nearest
-neighbour, improvement by 2-opt and Or-opt (segments of 1-3 nodes moved, either way round)
-restricted to each node's K nearest neighbours, as in Johnson & McGeoch, "The travelling
-salesman problem: a case study in local optimization" (1997). Distances are a dense
-(N, N) matrix, e.g. geodesic distances from ``common.pairwise_geodesic``.
+The path starts at a fixed node (the robot) and ends anywhere. ``solve_path`` is what the
+planners call; it uses ``DEFAULT_SOLVER`` when that imports here, else our own search,
+``local_search_path``: construction by nearest neighbour, improvement by 2-opt and Or-opt
+(segments of 1-3 nodes moved, either way round) restricted to each node's K nearest
+neighbours, as in Johnson & McGeoch, "The travelling salesman problem: a case study in
+local optimization" (1997). Distances are a dense (N, N) matrix, e.g. geodesic
+distances from ``common.pairwise_geodesic``. The maintained solvers (LKH-3, OR-Tools) are
+wrapped in ``tsp_solvers``; scripts/bench_tsp compares them on the planners' tours.
 """
 from __future__ import annotations
 
+import logging
 import math
 import time
 
 import numpy as np
 
+from coverage_nav.planners import tsp_solvers
+
 NEIGHBOURS = 10         # candidate list size for 2-opt / Or-opt moves
 MAX_PASSES = 20         # improvement passes at most (it converges in 5-8 on 1200 nodes)
 TIME_LIMIT = None       # s of wall time, or None: a wall-clock cap makes plans load-dependent
+# solve_path's solver (tsp_solvers.SOLVERS): LKH-3 where elkai is installed, measured
+# 2-3 % shorter and faster than ours on the grid_tsp and convex_sensor_placement tours
+# (docs/results/tsp_solvers.md); ours, which needs nothing installed, is the fallback
+DEFAULT_SOLVER = "lkh"
 EPS = 1e-9
 
 
@@ -125,8 +135,8 @@ def _or_opt_pass(dist, order, neigh) -> tuple:
     return order, improved
 
 
-def solve_path(dist: np.ndarray, start: int = 0, time_limit: float | None = TIME_LIMIT,
-               neighbours: int = NEIGHBOURS, max_passes: int = MAX_PASSES) -> tuple:
+def local_search_path(dist: np.ndarray, start: int = 0, time_limit: float | None = TIME_LIMIT,
+                      neighbours: int = NEIGHBOURS, max_passes: int = MAX_PASSES) -> tuple:
     """Short open path through every node, starting at ``start``.
 
     Improves until no 2-opt / Or-opt move helps or ``max_passes`` passes, so the result
@@ -154,3 +164,38 @@ def solve_path(dist: np.ndarray, start: int = 0, time_limit: float | None = TIME
         passes += 1
     info.update(length=path_length(dist, order), passes=passes)
     return order, info
+
+
+_log = logging.getLogger(__name__)
+_announced = set()
+
+
+def solver_in_use(size: int) -> str:
+    """The solver ``solve_path`` uses for ``size`` nodes: DEFAULT_SOLVER where it is
+    installed and takes that size, else ours; logged once per process and choice."""
+    name = DEFAULT_SOLVER
+    if name != "ours" and name not in tsp_solvers.available():
+        name, why = "ours", f"{DEFAULT_SOLVER} is not installed"
+    elif name == "lkh" and size > tsp_solvers.LKH_MAX_NODES:
+        name, why = "ours", f"{size} nodes is over lkh's {tsp_solvers.LKH_MAX_NODES}"
+    else:
+        why = "the default"
+    if (name, why) not in _announced:
+        _announced.add((name, why))
+        _log.info("tsp: solver %s (%s)", name, why)
+    return name
+
+
+def solve_path(dist: np.ndarray, start: int = 0, time_limit: float | None = TIME_LIMIT,
+               neighbours: int = NEIGHBOURS, max_passes: int = MAX_PASSES) -> tuple:
+    """Short open path through every node from ``start``: (order, info) with info =
+    {"nn_length", "length", "passes", "solver"} (the nearest-neighbour construction's
+    length, the result's, our search's passes (0 for another solver), its name)."""
+    dist = np.asarray(dist, float)
+    name = solver_in_use(len(dist)) if len(dist) > 3 else "ours"
+    if name == "ours":
+        order, info = local_search_path(dist, start, time_limit, neighbours, max_passes)
+        return order, dict(info, solver="ours")
+    order, _ = tsp_solvers.solve(name, dist, start, time_limit)
+    return order, {"nn_length": path_length(dist, nearest_neighbour(dist, start)),
+                   "length": path_length(dist, order), "passes": 0, "solver": name}
