@@ -140,14 +140,14 @@ class HeightGrid:
         bottom = z00 + tx * (z10 - z00)
         return bottom + ty * (z01 + tx * (z11 - z01) - bottom)
 
-    def height_and_slope(self, x, y):
-        """Heights and the surface's slope (rad) at map points (bilinear gradient)."""
+    def height_and_gradient(self, x, y):
+        """Heights and the surface's gradient (dz/dx, dz/dy) at map points (bilinear)."""
         i, tx, ty = self._cells(x, y)
         z00, z10, z01, z11 = self._corners(i)
         bottom, top = z00 + tx * (z10 - z00), z01 + tx * (z11 - z01)
         gx = ((z10 - z00) + ty * ((z11 - z01) - (z10 - z00))) / self.resolution
         gy = (top - bottom) / self.resolution
-        return bottom + ty * (top - bottom), np.arctan(np.hypot(gx, gy))
+        return bottom + ty * (top - bottom), gx, gy
 
     @property
     def extent(self) -> tuple:

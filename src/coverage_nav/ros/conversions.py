@@ -7,9 +7,11 @@ the message's field offsets and point_step, so layouts such as ouster-ros' survi
 from __future__ import annotations
 
 import numpy as np
-from geometry_msgs.msg import TransformStamped
+import math
+
+from geometry_msgs.msg import Quaternion, TransformStamped
 from nav_msgs.msg import Odometry
-from sensor_msgs.msg import PointCloud2, PointField
+from sensor_msgs.msg import Imu, PointCloud2, PointField
 
 from coverage_nav.ros.grid_msgs import quaternion_to_yaw, yaw_to_quaternion
 
@@ -78,3 +80,30 @@ def make_transform(stamp, parent: str, child: str, x: float, y: float, yaw: floa
         float(x), float(y), float(z)
     t.transform.rotation = yaw_to_quaternion(float(yaw))
     return t
+
+
+GRAVITY = 9.80665   # m/s^2, what an accelerometer at rest reads along the vertical
+
+
+def rpy_to_quaternion(roll: float, pitch: float, yaw: float) -> Quaternion:
+    """geometry_msgs/Quaternion of R = Rz(yaw) Ry(pitch) Rx(roll) (REP-103)."""
+    cr, sr = math.cos(roll / 2), math.sin(roll / 2)
+    cp, sp = math.cos(pitch / 2), math.sin(pitch / 2)
+    cy, sy = math.cos(yaw / 2), math.sin(yaw / 2)
+    return Quaternion(x=sr * cp * cy - cr * sp * sy, y=cr * sp * cy + sr * cp * sy,
+                      z=cr * cp * sy - sr * sp * cy, w=cr * cp * cy + sr * sp * sy)
+
+
+def make_imu(stamp, frame_id: str, roll: float, pitch: float, yaw: float, yaw_rate: float) -> Imu:
+    """sensor_msgs/Imu of a base at rest on a tilted surface: its orientation, yaw rate and
+    gravity in the body frame (what levels a cloud taken on a slope)."""
+    msg = Imu()
+    msg.header.stamp = stamp
+    msg.header.frame_id = frame_id
+    msg.orientation = rpy_to_quaternion(roll, pitch, yaw)
+    msg.angular_velocity.z = float(yaw_rate)
+    # R^T (0, 0, g): the specific force of gravity seen from the tilted body.
+    msg.linear_acceleration.x = -GRAVITY * math.sin(pitch)
+    msg.linear_acceleration.y = GRAVITY * math.cos(pitch) * math.sin(roll)
+    msg.linear_acceleration.z = GRAVITY * math.cos(pitch) * math.cos(roll)
+    return msg

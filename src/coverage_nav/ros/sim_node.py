@@ -3,6 +3,9 @@
 Publishes /clock, /odom + TF odom->base_link, static TF base_link->os_sensor,
 /ground_truth/odom, /ouster/points, /sim/points_labeled, /sim/collisions,
 /sim/people (std_msgs/String, JSON: the people figures of coverage_nav.sim.people, latched),
+on a world with terrain /imu/data (sensor_msgs/Imu in base_link: the true roll, pitch, yaw,
+yaw rate and gravity) and /sim/terrain (std_msgs/String, JSON: max_tilt_deg,
+dropoff_crossings, tipped_over; latched),
 /ground_truth/coverage_percent and, with ~fake_localization, TF map->odom from the
 ground truth. Serves /sim/teleport (coverage_nav/Teleport) and /sim/save_report
 (std_srvs/Trigger). Executes /cmd_vel (geometry_msgs/Twist) through the core's watchdog
@@ -26,13 +29,13 @@ import tf2_ros
 from geometry_msgs.msg import Pose2D, Twist
 from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Clock
-from sensor_msgs.msg import PointCloud2
+from sensor_msgs.msg import Imu, PointCloud2
 from std_msgs.msg import Float32, String, UInt32
 from std_srvs.srv import Trigger, TriggerResponse
 
 from coverage_nav.robot_config import RobotConfigError
 from coverage_nav.ros.robot_params import robot_from_params
-from coverage_nav.ros.conversions import array_to_pointcloud2, make_odometry, make_transform
+from coverage_nav.ros.conversions import array_to_pointcloud2, make_imu, make_odometry, make_transform
 from coverage_nav.ros.stop_request import StopRequest
 from coverage_nav.sim.report import save_report
 from coverage_nav.sim.settings import SimConfigError, load_sim_config
@@ -76,6 +79,9 @@ class SimNode:
             "coverage": rospy.Publisher("ground_truth/coverage_percent", Float32, queue_size=5, latch=True),
             "people": rospy.Publisher("sim/people", String, queue_size=5, latch=True),
         }
+        if self.sim.ride is not None:
+            self.pubs["imu"] = rospy.Publisher("imu/data", Imu, queue_size=20)
+            self.pubs["terrain"] = rospy.Publisher("sim/terrain", String, queue_size=5, latch=True)
         self.tf = tf2_ros.TransformBroadcaster()
         self.static_tf = tf2_ros.StaticTransformBroadcaster()
         m = self.sim.robot.lidar.mount
@@ -154,6 +160,13 @@ class SimNode:
         self.pubs["odom"].publish(make_odometry(stamp, "odom", "base_link", odom,
                                                 (sim.odometry.v, sim.odometry.w)))
         self.pubs["truth"].publish(make_odometry(stamp, "map", "base_link", truth, sim.velocity))
+        if sim.attitude is not None:
+            att = sim.attitude
+            self.pubs["imu"].publish(make_imu(stamp, "base_link", att.roll, att.pitch, truth[2], sim.velocity[1]))
+        if out.tipped_over:
+            rospy.logerr("sim: the robot tipped over at (%.2f, %.2f): %s", truth[0], truth[1],
+                         sim.ride.tipped_over)
+            self._publish_terrain()
         if out.collision:
             rospy.logwarn("sim: collision #%d with %s at (%.2f, %.2f)", sim.collisions,
                           out.collision, truth[0], truth[1])
@@ -172,9 +185,14 @@ class SimNode:
             self.pubs["coverage"].publish(Float32(sim.coverage_percent()))
             self.pubs["collisions"].publish(UInt32(sim.collisions))
             self._publish_people()
+            self._publish_terrain()
 
     def _publish_people(self) -> None:
         self.pubs["people"].publish(String(json.dumps(self.sim.people.figures())))
+
+    def _publish_terrain(self) -> None:
+        if "terrain" in self.pubs:
+            self.pubs["terrain"].publish(String(json.dumps(self.sim.terrain_figures())))
 
 
 def main(stop: StopRequest | None = None) -> int:

@@ -100,7 +100,10 @@ class Simulator:
         self._stopped_by_watchdog = True
         self._next_scan = 1.0 / self.robot.lidar.rate   # the first sweep ends one period in
         self._last_cover = None
-        self.attitude = self.ride.attitude(self.pose) if self.ride is not None else None
+        self.attitude = None
+        if self.ride is not None:
+            self.attitude = self.ride.attitude(self.pose)
+            self.ride.observe(0.0, self.pose, self.attitude)
         self._record_coverage()
 
     # --- commands -------------------------------------------------------------------

@@ -92,7 +92,8 @@ class TerrainCaster:
         near = (dh >= d[np.maximum(kk - 2, 0)]) & (dh <= d[np.minimum(kk + 1, k_max - 1)])
         dh = np.where(first, d[0], np.where(near, dh, d_bin))
         dist[hit] = dh
-        _, slope[hit] = self.grid.height_and_slope(sx + dh * np.cos(az), sy + dh * np.sin(az))
+        _, gx, gy = self.grid.height_and_gradient(sx + dh * np.cos(az), sy + dh * np.sin(az))
+        slope[hit] = np.arctan(np.hypot(gx, gy))
         return dist, slope
 
     def _gap(self, sensor, az, t, d):

@@ -14,8 +14,13 @@ power limits it (constant power: v sin θ stays that of full speed at the full-s
 uphill past ``max_climb_deg`` the tracks slip and the base stalls (it may still back off).
 Past ``tip_over_pitch_deg`` or ``tip_over_roll_deg`` the base tips over and the run fails.
 
-A drop-off under the footprint: a sample point whose ground lies DROP_HEIGHT or more below
-the ground under base_link; a crossing is each time the footprint comes over one.
+A drop-off under the footprint, a fall of DROP_HEIGHT or more that the tracks cannot follow:
+a sample point whose ground lies DROP_HEIGHT or more below the ground under base_link (a
+step or a cliff), or one lower than base_link on a face steeper than max_climb_deg where
+the ground, a climb-limit's run (DROP_HEIGHT / tan(max_climb)) further down the face, lies
+DROP_HEIGHT or more below the highest ground under the footprint (a sloping crest edge). A
+robot nosing into a berm is not over a drop: the face there is higher than base_link. A
+crossing is each time the footprint comes over a drop-off.
 """
 from __future__ import annotations
 
@@ -78,11 +83,22 @@ class TerrainRide:
 
     def attitude(self, pose) -> Attitude:
         pts = transform(self.samples, pose)
-        z = self.grid.height(pts[:, 0], pts[:, 1])
+        z, gx, gy = self.grid.height_and_gradient(pts[:, 0], pts[:, 1])
         a, b, c = self._fit @ z
         norm = math.sqrt(1.0 + b * b + c * c)
         return Attitude(z=float(a), pitch=-math.atan(b), roll=math.asin(c / norm),
-                        tilt=math.atan(math.hypot(b, c)), drop=float(z[-1] - z.min()))
+                        tilt=math.atan(math.hypot(b, c)), drop=self._drop(pts, z, gx, gy))
+
+    def _drop(self, pts, z, gx, gy) -> float:
+        """m, the deepest fall under the footprint (see the module's docstring)."""
+        step = float(z[-1] - z.min())
+        grade = np.hypot(gx, gy)
+        face = (grade > math.tan(self.max_climb)) & (z < z[-1])
+        if not face.any():
+            return step
+        run = DROP_HEIGHT / math.tan(self.max_climb) / grade[face]     # along -gradient
+        below = self.grid.height(pts[face, 0] - run * gx[face], pts[face, 1] - run * gy[face])
+        return max(step, float(z.max() - below.min()))
 
     def speed_limits(self, att: Attitude) -> tuple:
         """(forward, reverse) m/s limits on the grade under the robot (both >= 0)."""
