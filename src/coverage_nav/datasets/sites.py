@@ -99,13 +99,17 @@ def _window_mask(shape, polygons) -> tuple:
     return (slice(r0, r1), slice(c0, c1)), mask > 0
 
 
-def _stockpiles(site: _Site) -> None:
-    rng = site.rng
-    for _ in range(int(rng.integers(*STOCKPILES))):
-        r = rng.uniform(*STOCKPILE_M) / RESOLUTION
-        at = site.spot(1.6 * r)
+def _blob_outlines(site: _Site, counts: tuple, radius_m: tuple, lumps: float,
+                   points: int) -> list:
+    """Outlines (px) of ``counts`` lumpy blobs of ``radius_m``, each placed clear of the
+    rest (a blob that finds no room is left out)."""
+    rng, out = site.rng, []
+    for _ in range(int(rng.integers(*counts))):
+        r = rng.uniform(*radius_m) / RESOLUTION
+        at = site.spot(1.6 * r)                 # 1.6: the lumps reach out that far
         if at:
-            site.solid([_lumpy(rng, *at, r, 0.25)], "stockpile")
+            out.append(_lumpy(rng, *at, r, lumps, n=points))
+    return out
 
 
 def _machines(site: _Site) -> None:
@@ -138,33 +142,22 @@ def _containers(site: _Site) -> None:
             site.solid([_box(*at, length, width, heading)], "container")
 
 
-def _boulders(site: _Site) -> None:
-    rng = site.rng
-    for _ in range(int(rng.integers(*BOULDERS))):
-        r = rng.uniform(*BOULDER_M) / RESOLUTION
-        at = site.spot(1.6 * r)
-        if at:
-            site.solid([_lumpy(rng, *at, r, 0.2, n=16)], "boulder")
-
-
-def _puddles(site: _Site) -> None:
-    """Unknown patches on open ground (no return from water or a dip), not obstacles."""
-    rng = site.rng
-    for _ in range(int(rng.integers(*PUDDLES))):
-        r = rng.uniform(*PUDDLE_M) / RESOLUTION
-        at = site.spot(1.6 * r)
-        if at:
-            window, mask = _window_mask(site.img.shape, [_lumpy(rng, *at, r, 0.3, n=16)])
-            site.img[window][mask] = UNKNOWN
-            site.counts["puddle"] = site.counts.get("puddle", 0) + 1
-
-
 def generate(index: int, seed: int = 0) -> GridMap:
     """Site number ``index`` of set ``seed`` (the same on every machine)."""
     rng = np.random.default_rng([seed, index, 0x517E])
     site = _Site(rng)
-    for place in (_stockpiles, _containers, _machines, _boulders, _puddles):
-        place(site)       # largest first: the small ones fill the gaps the big ones leave
+    # largest first: the small ones fill the gaps the big ones leave
+    for poly in _blob_outlines(site, STOCKPILES, STOCKPILE_M, 0.25, 48):
+        site.solid([poly], "stockpile")
+    _containers(site)
+    _machines(site)
+    for poly in _blob_outlines(site, BOULDERS, BOULDER_M, 0.2, 16):
+        site.solid([poly], "boulder")
+    # puddles: unknown patches on open ground (no return from water or a dip)
+    for poly in _blob_outlines(site, PUDDLES, PUDDLE_M, 0.3, 16):
+        window, mask = _window_mask(site.img.shape, [poly])
+        site.img[window][mask] = UNKNOWN
+        site.counts["puddle"] = site.counts.get("puddle", 0) + 1
     generated.speckle(site.img, rng, SPECKLE_PER_M2, RESOLUTION)
     return GridMap(site.img, RESOLUTION, (0.0, 0.0, 0.0),
                    meta={"kind": "site", "obstacles": dict(site.counts),
