@@ -50,7 +50,7 @@ def maps(tmp_path):
 
 
 def _without_timing(rows):
-    return [{k: v for k, v in r.items() if k not in ("planning_time", "cpu_time", "peak_rss_mb")} for r in rows]
+    return [{k: v for k, v in r.items() if k not in ("planning_time", "cpu_time", "peak_rss_mb", "finish_time")} for r in rows]
 
 
 def _csv(path):

@@ -18,7 +18,7 @@ import os
 
 import numpy as np
 
-from coverage_nav.evaluation.benchmark import EXTRA_FIGURES
+from coverage_nav.evaluation.benchmark import EXTRA_FIGURES, FINISH_SEP, base_name
 from coverage_nav.evaluation.metrics import FIGURES
 from coverage_nav.evaluation.results_file import git_commit, machine  # noqa: F401 (report.json's git, machine)
 
@@ -50,7 +50,8 @@ TABLE = (("coverage_free", "C% free", 2), ("coverage_coverable", "C% coverable",
          ("coverage_limit", "C% free limit", 2),
          ("planning_time", "T_c [s]", 3), ("cpu_time", "job CPU [s]", 3),
          ("peak_rss_mb", "peak RSS [MiB]", 0), ("path_length", "P_len [m]", 2),
-         ("rotation", "θ_T [rad]", 2), ("pose_separation", "λ_path", 2), ("n_poses", "poses", 0))
+         ("rotation", "θ_T [rad]", 2), ("pose_separation", "λ_path", 2), ("n_poses", "poses", 0),
+         ("finish_time", "finish T [s]", 3), ("finish_poses", "finish poses", 0))
 
 
 def _number(v):
@@ -113,6 +114,23 @@ def _paper_cell(name, fig, digits):
     return "" if v is None else _cell({"mean": v[0], "std": v[1]}, digits)
 
 
+def finish_adds(summary: dict, base: str) -> dict:
+    """{figure: mean with the gaps finish - mean without} for one algorithm (None where
+    either mean is missing): what our finishing adds to the algorithm's own plan."""
+    none, gaps = summary[f"{base}{FINISH_SEP}none"], summary[f"{base}{FINISH_SEP}gaps"]
+    out = {}
+    for fig, _, _ in TABLE:
+        a, b = (none.get(fig) or {}).get("mean"), (gaps.get(fig) or {}).get("mean")
+        out[fig] = None if a is None or b is None else b - a
+    return out
+
+
+def _finish_row(summary: dict, base: str) -> str:
+    adds = finish_adds(summary, base)
+    cells = ["–" if adds[f] is None else f"{adds[f]:+.{d}f}" for f, _, d in TABLE]
+    return "| | finish adds (gaps − none) | " + " | ".join(cells) + " | |"
+
+
 def markdown(report: dict, figures: list) -> str:
     """report.md: the table in the paper's layout, failures, setup, figures."""
     head = "| algorithm | | " + " | ".join(t for _, t, _ in TABLE) + " | failures |"
@@ -121,13 +139,24 @@ def markdown(report: dict, figures: list) -> str:
              f"{_seconds(report['wall_time_s'])}"
              f"{'' if report.get('complete', True) else ' (incomplete run)'}; "
              "mean ± std over successful plans; "
-             "the paper's row (HouseExpo, Table tab:benchmark) below each.", "",
+             "the paper's row (HouseExpo, Table tab:benchmark) below each"
+             + ("; NAME@none is the algorithm's own plan, NAME@gaps with our gap-filling "
+                "finish, and the row between them what the finish adds"
+                if any(FINISH_SEP in n for n in report["summary"]) else "") + ".", "",
              head, "|" + "---|" * (len(TABLE) + 3)]
-    for name, figs in report["summary"].items():
+    names = list(report["summary"])
+    for i, name in enumerate(names):
+        figs = report["summary"][name]
         cells = [_cell(figs.get(f), d) for f, _, d in TABLE]
-        lines.append(f"| {name} | ours | " + " | ".join(cells) + f" | {report['failures'][name]} |")
-        if name in PAPER:
-            paper = [_paper_cell(name, f, d) for f, _, d in TABLE]
+        base, _, mode = name.partition(FINISH_SEP)
+        label = f"ours, finish {mode}" if mode else "ours"
+        lines.append(f"| {name} | {label} | " + " | ".join(cells)
+                     + f" | {report['failures'][name]} |")
+        last = i + 1 == len(names) or base_name(names[i + 1]) != base
+        if last and f"{base}{FINISH_SEP}none" in names and f"{base}{FINISH_SEP}gaps" in names:
+            lines.append(_finish_row(report["summary"], base))
+        if last and base in PAPER:
+            paper = [_paper_cell(base, f, d) for f, _, d in TABLE]
             lines.append("| | paper | " + " | ".join(paper) + " | |")
     lines += ["", f"## Failures and maps below {COVERAGE_TARGET:g} % (free)", ""]
     for name in report["summary"]:

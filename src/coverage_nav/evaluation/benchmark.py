@@ -26,7 +26,7 @@ import math
 import os
 import time
 import traceback
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 
 import numpy as np
 from scipy import ndimage
@@ -46,7 +46,11 @@ PREVIEW_MAPS = 3          # maps whose plans are kept for the qualitative figure
 # cpu_time: CPU seconds of the whole job (plan and scoring), to tell a slow planner from a
 # busy machine (wall time / CPU time > 1 when other processes share the cores);
 # peak_rss_mb: the worker's peak resident set (MiB) while it planned (peak_memory)
-EXTRA_FIGURES = ("coverage_limit", "cpu_time", "peak_rss_mb")
+# finish_time / finish_poses / finish_length: what our gap-filling finish spent and added
+# (s, poses, straight-line m; planners' finish_* diagnostics), 0 for --finish none
+EXTRA_FIGURES = ("coverage_limit", "cpu_time", "peak_rss_mb", "finish_time", "finish_poses",
+                 "finish_length")
+FINISH_SEP = "@"          # "grid_tsp@none": a planner run with param finish = none
 COLUMNS = (("map_id", "algorithm", "status", "width", "height") + FIGURES + EXTRA_FIGURES
            + ("n_outside", "n_disconnected", "reason"))
 STATUSES = ("ok", "error", "timeout", "crash", "skipped")
@@ -71,8 +75,39 @@ class Settings:
 
 # --- one job ---------------------------------------------------------------------------
 
+def finish_variants(algorithms: list, finishes: list | None) -> list:
+    """``["grid_tsp"], ["none", "gaps"]`` -> ``["grid_tsp@none", "grid_tsp@gaps"]`` (one
+    row per algorithm and finish); None: the names as given (the planners' default)."""
+    if not finishes:
+        return list(algorithms)
+    return [f"{a}{FINISH_SEP}{f}" for a in algorithms for f in finishes]
+
+
+def parse_finishes(text: str) -> list:
+    """``"none,gaps"`` -> ``["none", "gaps"]``; ValueError naming --finish otherwise."""
+    items = [t.strip() for t in text.split(",") if t.strip()]
+    bad = [t for t in items if t not in common.FINISHES]
+    if bad or not items or len(set(items)) != len(items):
+        raise ValueError(f"--finish {text!r}: expected a comma list of distinct values from "
+                         f"{', '.join(common.FINISHES)}")
+    return items
+
+
+def base_name(name: str) -> str:
+    """The algorithm of a row name (``grid_tsp@none`` -> ``grid_tsp``)."""
+    return name.split(FINISH_SEP)[0]
+
+
 def resolve_planner(name: str):
-    """A planner by registry name, or ``package.module:function`` for one of your own."""
+    """A planner by registry name, or ``package.module:function`` for one of your own;
+    ``NAME@none`` / ``NAME@gaps`` runs it with that ``finish`` parameter."""
+    if FINISH_SEP in name:
+        base, _, mode = name.partition(FINISH_SEP)
+        if mode not in common.FINISHES:
+            raise PlanningError(f"planner {name!r}: finish {mode!r} is not one of "
+                                f"{', '.join(common.FINISHES)}")
+        planner = resolve_planner(base)
+        return lambda problem: planner(replace(problem, params={**problem.params, "finish": mode}))
     if ":" in name:
         module, _, func = name.partition(":")
         try:
@@ -186,6 +221,7 @@ def run_job(dataset, map_id: str, algorithm: str, settings: Settings,
         row.update(peak_rss_mb=peak_memory.peak_mib())
         poses = np.asarray(plan.poses, float).reshape(-1, 3)
         row.update(evaluate_plan(problem, poses, seconds, prep=prep))
+        row.update(_finish_cost(plan.diagnostics))
         checks = check_plan(problem, poses, prep=prep)
     except TimeoutError as exc:
         return {"row": dict(row, status="timeout", reason=str(exc)), "poses": None}
@@ -197,6 +233,13 @@ def run_job(dataset, map_id: str, algorithm: str, settings: Settings,
                cpu_time=time.process_time() - cpu0)
     keep = map_id in settings.preview_ids
     return {"row": row, "poses": np.round(poses, 4).tolist() if keep else None}
+
+
+def _finish_cost(diag) -> dict:
+    """The finish's time, poses and length from a plan's diagnostics ("" when absent)."""
+    diag = diag if isinstance(diag, dict) else {}
+    return {"finish_time": diag.get("finish_time_s", ""), "finish_poses": diag.get("finish_poses", ""),
+            "finish_length": diag.get("finish_length_m", "")}
 
 
 # --- results files -----------------------------------------------------------------------

@@ -268,7 +268,7 @@ def plan(problem: CoverageProblem) -> CoveragePlan:
     extra = 0
     if prep.finish == "gaps":       # step VI is ours: the published planner stops at V
         seq, extra = finish.timed_finish(prep, walks.add_covering_poses, seq,
-                                         prep.param("fill_goal", common.FILL_GOAL), dist,
+                                         prep.param("wall_goal", walks.WALL_GOAL), dist,
                                          inner=True)
     diag = {"cells": n_cells, "doors": len(doors), "contour_poses": n_contour,
             "levels": int(max((lv for ls in loops.values() for lv, _ in ls), default=-1) + 1),

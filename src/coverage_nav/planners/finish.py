@@ -245,6 +245,15 @@ def thin_poses(prep: PreparedArea, rc_seq, spacing_px: float) -> np.ndarray:
     return seq[keep]
 
 
+def _slivers(prep: PreparedArea, seq) -> tuple:
+    """What fill_gaps leaves below ``fill_goal``: pieces smaller than its least gain, which
+    one pose may still cover several of; a lazy greedy set cover over the outline and
+    inner candidates (walks.add_covering_poses) takes them, most pixels first."""
+    from coverage_nav.planners import walks     # walks builds on this module
+    return walks.add_covering_poses(prep, seq, prep.param("fill_goal", FILL_GOAL),
+                                    prep.clear_bound, inner=True)
+
+
 def _thin(prep, seq):
     thinned = thin_poses(prep, seq, float(prep.param("pose_spacing", POSE_SPACING)) * prep.rc_px)
     return thinned, len(thinned) - len(np.reshape(seq, (-1, 2)))
@@ -264,6 +273,7 @@ def finish_plan(prep: PreparedArea, rc_seq, algorithm: str, t0: float,
     diag["thinned_poses"] = -int(dropped)
     if prep.finish == "gaps" and prep.param("fill_gaps", FILL_GAPS):
         seq, diag["gap_poses"] = timed_finish(prep, fill_gaps, seq)
+        seq, diag["sliver_poses"] = timed_finish(prep, _slivers, seq)
     if prep.param("connect", CONNECT) and len(seq) > 1:
         seq, diag["detours"] = connect(prep, seq)
     seq = np.reshape(np.asarray(seq, int), (-1, 2))

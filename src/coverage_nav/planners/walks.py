@@ -36,6 +36,8 @@ from coverage_nav.planners.masks import clearance, segments_free  # noqa: F401 (
 DIRECTIONS = np.array([(0, 1), (1, 1), (1, 0), (1, -1), (0, -1), (-1, -1), (-1, 0), (-1, 1)])
 HEADINGS = np.arctan2(DIRECTIONS[:, 0], DIRECTIONS[:, 1])
 WALL_SPACING = 0.5          # × r_c between wall-pass candidates
+WALL_GOAL = 0.99            # fraction of coverable pixels the wall passes aim at (the gap
+                            # filling then goes on to fill_goal with fewer, fuller poses)
 
 
 def wrap_angle(a):
@@ -372,7 +374,7 @@ def finish_walk(prep: common.PreparedArea, grid, graph: CellGraph, order, name: 
     seq, wall = grid.poses[order], 0
     if prep.finish == "gaps":       # ours, not the published walk: the wall passes
         seq, wall = finish.timed_finish(prep, add_covering_poses, seq,
-                                        prep.param("fill_goal", common.FILL_GOAL), graph.clear)
+                                        prep.param("wall_goal", WALL_GOAL), graph.clear)
     diag = {"cells": int(len(grid.cells)), "cell_px": grid.cell_px,
             "revisits": int(len(order) - len(set(order))), "wall_poses": wall}
     return finish.finish_plan(prep, link_all(prep, seq, graph.clear), name, t0, diag)
