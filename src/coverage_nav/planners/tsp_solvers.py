@@ -49,53 +49,75 @@ def available() -> list:
     return ["ours"] + [s for s in SOLVERS[1:] if _importable(_MODULES[s])]
 
 
+def _longest_finite(dist: np.ndarray) -> float:
+    """The longest finite distance, row by row (no full-size temporary)."""
+    top = 0.0
+    for row in dist:
+        finite = row[np.isfinite(row)]
+        top = max(top, float(finite.max()) if len(finite) else 0.0)
+    return top or 1.0
+
+
+def _int_row(row: np.ndarray, top: float) -> np.ndarray:
+    """One row of distances as int64 costs; unreachable (inf) pairs get 10 x the longest
+    finite one, so a solver avoids them when it can and still returns a tour when not."""
+    return np.rint(np.where(np.isfinite(row), row, 10.0 * top) * INT_SCALE).astype(np.int64)
+
+
 def integer_costs(dist: np.ndarray) -> np.ndarray:
-    """The distances as int64 costs; unreachable (inf) pairs get 10 x the longest finite
-    cost, so a solver avoids them when it can and still returns a tour when it cannot."""
+    """The whole matrix as int64 costs, with a last row and column of zeros: the dummy
+    node D (OR-Tools' end; LKH builds its rows one by one, ``_lkh_rows``)."""
     d = np.asarray(dist, float)
-    finite = np.isfinite(d)
-    top = float(d[finite].max()) if finite.any() else 1.0
-    return np.rint(np.where(finite, d, 10.0 * top) * INT_SCALE).astype(np.int64)
-
-
-def _with_dummy(cost: np.ndarray) -> np.ndarray:
-    """``cost`` with a last row and column of zeros: the dummy node D."""
-    n = len(cost)
+    n, top = len(d), _longest_finite(d)
     out = np.zeros((n + 1, n + 1), np.int64)
-    out[:n, :n] = cost
+    for i in range(n):
+        out[i, :n] = _int_row(d[i], top)
     return out
 
 
-def _lkh_problem(cost: np.ndarray) -> str:
-    """TSPLIB text of an integer matrix (elkai's reader takes FULL_MATRIX only)."""
-    rows = (" ".join(map(str, row)) for row in cost.tolist())
-    return (f"TYPE : TSP\nDIMENSION : {len(cost)}\nEDGE_WEIGHT_TYPE : EXPLICIT\n"
+def _lkh_rows(dist: np.ndarray, start: int):
+    """The rows of LKH's closed problem, one at a time (a 5000-node matrix is never
+    copied whole): the costs, D last at 0 from everyone, and PENALTY on the start's edges
+    except (start, D) and (start, start)."""
+    n, top = len(dist), _longest_finite(dist)
+    penalty = 2 * int(round(10.0 * top * INT_SCALE)) + 1
+    for i in range(n):
+        row = np.append(_int_row(dist[i], top), 0)
+        row[start] += penalty
+        if i == start:
+            row[:n] += penalty
+            row[start] = 0
+        yield row
+    yield np.zeros(n + 1, np.int64)
+
+
+def _lkh_problem(dist: np.ndarray, start: int) -> str:
+    """TSPLIB text of the closed problem (elkai's reader takes FULL_MATRIX only)."""
+    rows = (" ".join(map(str, row.tolist())) for row in _lkh_rows(dist, start))
+    return (f"TYPE : TSP\nDIMENSION : {len(dist) + 1}\nEDGE_WEIGHT_TYPE : EXPLICIT\n"
             f"EDGE_WEIGHT_FORMAT : FULL_MATRIX\nEDGE_WEIGHT_SECTION\n" + "\n".join(rows) + "\n")
 
 
-def _lkh_tour(cost: np.ndarray) -> list:
-    """LKH's tour (0-based, each node once) of a symmetric integer matrix. elkai's C entry
-    takes LKH's own parameters, so the search is sized for these tours (LKH_PARAMETERS);
-    an elkai without it gets the public call (LKH's defaults, several times slower)."""
+def _lkh_tour(dist: np.ndarray, start: int) -> list:
+    """LKH's tour (0-based, each node and D once). elkai's C entry takes LKH's own
+    parameters, so the search is sized for these tours (LKH_PARAMETERS); an elkai
+    without it gets the public call (LKH's defaults, several times slower)."""
     import elkai
     entry = getattr(getattr(elkai, "_elkai", None), "solve_problem", None)
     if entry is None:
-        return elkai.DistanceMatrix(cost.tolist()).solve_tsp(runs=LKH_RUNS)[:-1]
+        rows = [row.tolist() for row in _lkh_rows(dist, start)]
+        return elkai.DistanceMatrix(rows).solve_tsp(runs=LKH_RUNS)[:-1]
     params = f"RUNS = {LKH_RUNS}\n{LKH_PARAMETERS}PROBLEM_FILE = :stdin:\n"
-    return [i - 1 for i in entry(params, _lkh_problem(cost))]
+    return [i - 1 for i in entry(params, _lkh_problem(dist, start))]
 
 
 def lkh_path(dist: np.ndarray, start: int = 0) -> np.ndarray:
     """Open path from ``start`` by LKH-3 (elkai); ValueError above LKH_MAX_NODES."""
+    dist = np.asarray(dist, float)
     n = len(dist)
     if n > LKH_MAX_NODES:
         raise ValueError(f"lkh: {n} nodes, over LKH_MAX_NODES = {LKH_MAX_NODES}")
-    cost = _with_dummy(integer_costs(dist))
-    penalty = 2 * int(cost.max()) + 1
-    cost[start, :n] += penalty
-    cost[:n, start] += penalty
-    cost[start, start] = 0
-    tour = _lkh_tour(cost)
+    tour = _lkh_tour(dist, start)
     k = tour.index(n)
     path = tour[k + 1:] + tour[:k]                  # the tour read from D, D left out
     if path[0] != start:
@@ -107,7 +129,7 @@ def ortools_path(dist: np.ndarray, start: int = 0, time_limit: float | None = No
     """Open path from ``start`` by OR-Tools' routing solver."""
     from ortools.constraint_solver import pywrapcp, routing_enums_pb2
     n = len(dist)
-    cost = _with_dummy(integer_costs(dist))
+    cost = integer_costs(dist)
     manager = pywrapcp.RoutingIndexManager(n + 1, 1, [start], [n])
     routing = pywrapcp.RoutingModel(manager)
     # the matrix itself, not a Python callback: the search then never calls back into Python
