@@ -56,9 +56,11 @@ def problem_from_request(req, default_map, defaults: dict) -> CoverageProblem:
         if not math.isfinite(value) or value < 0:
             raise PlanningError(f"request.{name} must be >= 0 (0 = default), got {value}")
         radii[name] = value if value > 0 else defaults[name]
+    params = dict(defaults.get("params", {}))
+    if "finish" in defaults:        # the node's ~finish (config/coverage_planner.yaml)
+        params["finish"] = defaults["finish"]
     return CoverageProblem(grid=grid, area=None if area is None else area.tolist(),
-                           target=target, start=start, params=dict(defaults.get("params", {})),
-                           **radii)
+                           target=target, start=start, params=params, **radii)
 
 
 def poses_to_path(poses, frame_id: str, stamp) -> Path:
