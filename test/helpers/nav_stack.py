@@ -17,11 +17,13 @@ CONTROLLERS = {"move_base": ("navigation.launch", "move_base"),      # launch fi
                "rl": ("rl_controller.launch", "rl_controller")}
 
 
-def start_stack(ros, world, name, rtf=RTF, map_yaml=None, controller="move_base", model=None):
+def start_stack(ros, world, name, rtf=RTF, map_yaml=None, controller="move_base", model=None, nav_cmd=None):
     """Sim (fake_localization) + map_server, perception and the controller: move_base
     (navigation.launch) or rl (rl_controller.launch; ``model``: its policy file, None: the
     config's); returns the processes and the controller's MoveBase client.
-    `map_yaml`: serve this map (worlds written by tests name their map freely)."""
+    `map_yaml`: serve this map (worlds written by tests name their map freely).
+    `nav_cmd`: start move_base with this command instead (parameters loaded beforehand:
+    a user's own configuration, coverage_nav.ros.user_nav_params)."""
     import rospy
     from move_base_msgs.msg import MoveBaseAction
     import actionlib
@@ -34,7 +36,7 @@ def start_stack(ros, world, name, rtf=RTF, map_yaml=None, controller="move_base"
                         "fake_localization:=true", f"map_server:={'false' if map_yaml else 'true'}"],
                        f"{name}_sim"),
              ros.spawn(["roslaunch", "coverage_nav", "perception.launch"], f"{name}_perception"),
-             ros.spawn(["roslaunch", "coverage_nav", launch] + ([f"model:={model}"] if model else []),
+             ros.spawn(nav_cmd or ["roslaunch", "coverage_nav", launch] + ([f"model:={model}"] if model else []),
                        f"{name}_nav")]
     if map_yaml:
         procs.append(ros.spawn(["rosrun", "coverage_nav", "map_server", map_yaml], f"{name}_map"))

@@ -1,6 +1,7 @@
 """A ROS user's parameters (issue 28, item 1): move_base started with a configuration in the
-shape of a TurtleBot3-like robot's navigation package (a plugin-less costmap_common and DWA,
-loaded as its move_base.launch loads them; written here, not copied) comes up, saying in one
+shape of a TurtleBot3-like robot's navigation package (test/configs/turtlebot3_like: a
+plugin-less costmap_common and DWA, loaded as its move_base.launch loads them; written for
+the tests, not copied) comes up, saying in one
 warning which parameters it does not use and in the real stack's words which names are
 deprecated; one with a local planner that is not implemented refuses to start, naming it; and
 our own launch files' parameters keep the effective values they had before the parameters took
@@ -11,46 +12,11 @@ import time
 
 import pytest
 import yaml
+from user_configs import TURTLEBOT3_IGNORED as IGNORED, specs
+
+from coverage_nav.ros.user_nav_params import load_files
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
-
-# A TurtleBot3-like robot's move_base configuration, file by file (its shapes: a plugin-less
-# costmap_common, global/local costmap files with static_map, DWA with lateral limits at 0).
-COSTMAP_COMMON = {
-    "obstacle_range": 2.5, "raytrace_range": 3.0,
-    "footprint": [[-0.2, -0.15], [-0.2, 0.15], [0.08, 0.15], [0.08, -0.15]],
-    "inflation_radius": 0.8, "cost_scaling_factor": 4.0,
-    "map_type": "costmap", "observation_sources": "scan",
-    "scan": {"sensor_frame": "base_scan", "data_type": "LaserScan", "topic": "scan",
-             "marking": True, "clearing": True},
-}
-GLOBAL_COSTMAP = {"global_costmap": {"global_frame": "map", "robot_base_frame": "base_footprint",
-                                     "update_frequency": 5.0, "publish_frequency": 2.0,
-                                     "transform_tolerance": 0.5, "static_map": True}}
-LOCAL_COSTMAP = {"local_costmap": {"global_frame": "odom", "robot_base_frame": "base_footprint",
-                                   "update_frequency": 5.0, "publish_frequency": 2.0,
-                                   "transform_tolerance": 0.5, "static_map": False,
-                                   "rolling_window": True, "width": 3, "height": 3,
-                                   "resolution": 0.05}}
-MOVE_BASE = {"shutdown_costmaps": False, "controller_frequency": 10.0, "planner_patience": 5.0,
-             "controller_patience": 15.0, "conservative_reset_dist": 3.0, "planner_frequency": 5.0,
-             "oscillation_timeout": 10.0, "oscillation_distance": 0.2}
-DWA = {"DWAPlannerROS": {
-    "max_vel_x": 0.2, "min_vel_x": -0.2, "max_vel_y": 0.0, "min_vel_y": 0.0,
-    "max_vel_trans": 0.2, "min_vel_trans": 0.1, "max_vel_theta": 2.5, "min_vel_theta": 1.2,
-    "acc_lim_x": 2.0, "acc_lim_y": 0.0, "acc_lim_theta": 3.0,
-    "xy_goal_tolerance": 0.05, "yaw_goal_tolerance": 0.15, "latch_xy_goal_tolerance": False,
-    "sim_time": 1.5, "vx_samples": 10, "vy_samples": 0, "vth_samples": 30, "controller_frequency": 10.0,
-    "path_distance_bias": 30.0, "goal_distance_bias": 20.0, "occdist_scale": 0.02,
-    "forward_point_distance": 0.3, "stop_time_buffer": 0.2, "scaling_speed": 0.25,
-    "max_scaling_factor": 0.2, "oscillation_reset_dist": 0.05, "publish_traj_pc": True,
-    "publish_cost_grid_pc": True, "rot_stopped_vel": 0.1}}
-
-# What this move_base does not use of it, in its one warning (names below its namespace).
-IGNORED = ["DWAPlannerROS/max_scaling_factor", "DWAPlannerROS/min_vel_trans",
-           "DWAPlannerROS/publish_cost_grid_pc (true: only false is implemented",
-           "DWAPlannerROS/publish_traj_pc (true: only false is implemented",
-           "DWAPlannerROS/scaling_speed", "DWAPlannerROS/stop_time_buffer"]
 
 
 def _load(ros, ns, files, tmp_path):
@@ -61,13 +27,11 @@ def _load(ros, ns, files, tmp_path):
         subprocess.run(["rosparam", "load", str(path), f"{ns}/{sub}".rstrip("/") or "/"], env=ros.env, check=True)
 
 
-def _user_config(ros, ns, tmp_path, local_planner):
-    _load(ros, ns, [("costmap_common_params.yaml", COSTMAP_COMMON, "move_base/global_costmap"),
-                    ("costmap_common_params.yaml", COSTMAP_COMMON, "move_base/local_costmap"),
-                    ("local_costmap_params.yaml", LOCAL_COSTMAP, "move_base"),
-                    ("global_costmap_params.yaml", GLOBAL_COSTMAP, "move_base"),
-                    ("move_base_params.yaml", MOVE_BASE, "move_base"),
-                    ("dwa_local_planner_params.yaml", DWA, "move_base")], tmp_path)
+def _user_config(ros, ns, local_planner):
+    """The TurtleBot3-like files of test/configs/turtlebot3_like (a plugin-less costmap_common,
+    global/local costmap files with static_map, DWA with lateral limits at 0) as its
+    move_base.launch loads them, and its launch file's local planner <param>."""
+    load_files(ros.env, specs("turtlebot3_like"), ns)
     subprocess.run(["rosparam", "set", f"{ns}/move_base/base_local_planner", local_planner], env=ros.env, check=True)
 
 
@@ -89,10 +53,10 @@ def _delete(ros, ns):
     subprocess.run(["rosparam", "delete", ns], env=ros.env, capture_output=True)
 
 
-def test_turtlebot3_like_config_comes_up_and_lists_what_it_ignores(ros, tmp_path):
+def test_turtlebot3_like_config_comes_up_and_lists_what_it_ignores(ros):
     # In a namespace of its own (as <group ns>): its action and topics cannot meet other tests'.
     ns = "/user_tb3"
-    _user_config(ros, ns, tmp_path, "dwa_local_planner/DWAPlannerROS")
+    _user_config(ros, ns, "dwa_local_planner/DWAPlannerROS")
     try:
         import actionlib
         import rospy
@@ -132,9 +96,9 @@ def test_turtlebot3_like_config_comes_up_and_lists_what_it_ignores(ros, tmp_path
         _delete(ros, ns)
 
 
-def test_a_local_planner_that_is_not_implemented_is_refused(ros, tmp_path):
+def test_a_local_planner_that_is_not_implemented_is_refused(ros):
     ns = "/user_teb"
-    _user_config(ros, ns, tmp_path, "teb_local_planner/TebLocalPlannerROS")
+    _user_config(ros, ns, "teb_local_planner/TebLocalPlannerROS")
     try:
         out = subprocess.run(["rosrun", "coverage_nav", "move_base"], env=dict(ros.env, ROS_NAMESPACE=ns),
                              capture_output=True, text=True, timeout=30)
