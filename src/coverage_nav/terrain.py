@@ -123,11 +123,23 @@ class HeightGrid:
         """Flat index of the lower-left of the 4 cells around each point, and the
         fractions between them; points outside read the edge values."""
         h, w = self.z.shape
-        fx = np.minimum(np.maximum((np.asarray(x, float) - self.origin[0]) / self.resolution - 0.5, 0.0), w - 1.0)
-        fy = np.minimum(np.maximum((np.asarray(y, float) - self.origin[1]) / self.resolution - 0.5, 0.0), h - 1.0)
+        inv = 1.0 / self.resolution
+        fx = np.array(x, dtype=float)          # copies: the steps below work in place
+        fy = np.array(y, dtype=float)
+        fx -= self.origin[0] + 0.5 * self.resolution
+        fy -= self.origin[1] + 0.5 * self.resolution
+        fx *= inv
+        fy *= inv
+        # In place: this runs on every ray sample of every scan.
+        np.minimum(np.maximum(fx, 0.0, out=fx), w - 1.0, out=fx)
+        np.minimum(np.maximum(fy, 0.0, out=fy), h - 1.0, out=fy)
         ix = np.minimum(fx.astype(np.intp), w - 2)
         iy = np.minimum(fy.astype(np.intp), h - 2)
-        return iy * w + ix, fx - ix, fy - iy
+        fx -= ix
+        fy -= iy
+        iy *= w
+        iy += ix
+        return iy, fx, fy
 
     def _corners(self, i):
         # 1-D takes: far cheaper than 2-D fancy indexing on a large raster.

@@ -121,6 +121,7 @@ class Lidar:
         self.t_ns = (np.arange(b.columns) * (1e9 / self.cfg.rate / b.columns)).astype(np.uint32)
         self.ground = ground
         self.caster = TerrainCaster(ground, b.columns, self.cfg.max_range) if ground is not None else None
+        self._dirs64 = b.dirs.astype(float) if ground is not None else None
         self.max_climb = math.radians(robot.max_climb_deg)
 
     def sensor_pose(self, pose) -> tuple:
@@ -186,7 +187,7 @@ class Lidar:
         b = self.beams
         rot = rotation(pose[2], attitude.pitch, attitude.roll)
         sx, sy, sz = np.array([pose[0], pose[1], attitude.z]) + rot @ self.mount
-        world = b.dirs.astype(float) @ rot.T                        # (H, W, 3) in the map
+        world = self._dirs64 @ rot.T                                # (H, W, 3) in the map
         horiz = np.hypot(world[..., 0], world[..., 1])
         tan = world[..., 2] / horiz
         az = np.arctan2(world[..., 1], world[..., 0])

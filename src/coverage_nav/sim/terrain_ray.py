@@ -79,10 +79,11 @@ class TerrainCaster:
         if not hit.any():
             return dist, slope
         j, kk, t, az = beam_bin[hit], k[hit], beam_tan[hit], beam_az[hit]
+        ca, sa = np.cos(az), np.sin(az)
         first = kk == 0                       # the ground rises within the first sample
         lo = np.maximum(kk - 1, 0)
         d_lo, d_hi = d[lo], d[kk]
-        f_lo, f_hi = self._gap(sensor, az, t, d_lo), self._gap(sensor, az, t, d_hi)
+        f_lo, f_hi = self._gap(sensor, ca, sa, t, d_lo), self._gap(sensor, ca, sa, t, d_hi)
         # The secant along the beam's own azimuth (exact on a plane, even where the bin's
         # bracket is off by a hair); where it leaves the samples around k, the bin's bracket.
         with np.errstate(divide="ignore", invalid="ignore"):
@@ -92,11 +93,12 @@ class TerrainCaster:
         near = (dh >= d[np.maximum(kk - 2, 0)]) & (dh <= d[np.minimum(kk + 1, k_max - 1)])
         dh = np.where(first, d[0], np.where(near, dh, d_bin))
         dist[hit] = dh
-        _, gx, gy = self.grid.height_and_gradient(sx + dh * np.cos(az), sy + dh * np.sin(az))
+        _, gx, gy = self.grid.height_and_gradient(sx + dh * ca, sy + dh * sa)
         slope[hit] = np.arctan(np.hypot(gx, gy))
         return dist, slope
 
-    def _gap(self, sensor, az, t, d):
-        """Ground height minus the ray's height at horizontal distance d along azimuth az."""
+    def _gap(self, sensor, ca, sa, t, d):
+        """Ground height minus the ray's height at horizontal distance d along the
+        azimuth whose cosine and sine are ca, sa."""
         sx, sy, sz = sensor
-        return self.grid.height(sx + d * np.cos(az), sy + d * np.sin(az)) - (sz + t * d)
+        return self.grid.height(sx + d * ca, sy + d * sa) - (sz + t * d)
