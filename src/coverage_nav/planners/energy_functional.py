@@ -33,7 +33,7 @@ from scipy import ndimage
 
 from coverage_nav.planners import common, walks
 from coverage_nav.planners.base import CoveragePlan, CoverageProblem
-from coverage_nav.planners.walks import DIRECTIONS, HEADINGS, CellGraph, wrap_angle
+from coverage_nav.planners.walks import DIRECTIONS, HEADINGS, CellGraph
 
 NAME = "energy_functional"
 
@@ -41,17 +41,15 @@ WALLS_ATTRACT = True
 STEP_LENGTH = np.hypot(DIRECTIONS[:, 0], DIRECTIONS[:, 1])     # d_t of each direction (cells)
 
 
-def energies(p_theta: float, n_in_l) -> np.ndarray:
-    """(8,) E(p, n) for the neighbour n in each of DIRECTIONS, with n_in_l[d] of its 8
-    neighbours in L: d_t + d_r + N(n)."""
-    d_r = np.abs(wrap_angle(p_theta - HEADINGS)) / (math.pi / 2)
-    return STEP_LENGTH + d_r + 4.0 - np.asarray(n_in_l, float) / 2.0
+_HEADINGS, _STEPS = HEADINGS.tolist(), STEP_LENGTH.tolist()
 
 
 def energy(p_theta: float, direction: int, n_in_l: float) -> float:
     """E(p, n) for the neighbour n in DIRECTIONS[direction], with n_in_l of its 8
     neighbours in L."""
-    return float(energies(p_theta, np.full(8, n_in_l))[direction])
+    # plain floats (a walk evaluates eight a step; numpy's per-call cost would dominate)
+    turn = abs((p_theta - _HEADINGS[direction] + math.pi) % (2 * math.pi) - math.pi)
+    return _STEPS[direction] + turn / (math.pi / 2) + 4.0 - float(n_in_l) / 2.0
 
 
 def greedy_step(neighbours: np.ndarray, p_theta: float, visited: np.ndarray,
@@ -64,14 +62,14 @@ def greedy_step(neighbours: np.ndarray, p_theta: float, visited: np.ndarray,
         visited: (N,) bool.
         in_l: (N,) count of each cell's 8 neighbours that are in L.
     """
-    ok = neighbours >= 0
-    ok[ok] = ~visited[neighbours[ok]]
-    if not ok.any():
-        return -1, -1
-    e = np.where(ok, energies(p_theta, in_l[np.maximum(neighbours, 0)]), np.inf)
-    # ties (within rounding): the first direction (counter-clockwise from +x)
-    d = int(np.argmax(e <= e.min() + 1e-12))
-    return int(neighbours[d]), d
+    best, best_e = (-1, -1), math.inf
+    for d, n in enumerate(neighbours.tolist()):
+        if n < 0 or visited[n]:
+            continue
+        e = energy(p_theta, d, in_l[n])
+        if e < best_e - 1e-12:       # ties: the first direction (counter-clockwise from +x)
+            best, best_e = (n, d), e
+    return best
 
 
 def _initial_in_l(graph: CellGraph, walls_attract: bool) -> np.ndarray:
