@@ -52,6 +52,16 @@ def test_bad_requests_name_the_field(mutate, words):
         problem_from_request(req, room(), DEFAULTS)
 
 
+def test_the_node_finish_goes_into_the_problem_and_a_bad_one_is_named():
+    req = PlanCoverageRequest()
+    square(req, 1, 1, 3, 3)
+    assert "finish" not in problem_from_request(req, room(), DEFAULTS).params  # planners' gaps
+    none = problem_from_request(req, room(), dict(DEFAULTS, finish="none"))
+    assert none.params["finish"] == "none"
+    resp = handle(req, room(), dict(DEFAULTS, finish="most"), None, PlanCoverageResponse)
+    assert not resp.success and resp.message.startswith("finish: expected one of none, gaps")
+
+
 def test_handle_never_raises_and_lists_algorithms():
     req = PlanCoverageRequest(algorithm="spiral")
     resp = handle(req, room(), DEFAULTS, None, PlanCoverageResponse)
