@@ -126,3 +126,22 @@ def missing_frames(move_base: dict, sources, known_frames) -> list:
     named = [move_base.get(cm, {}).get("robot_base_frame", "base_link") for cm in COSTMAPS]
     named += [s.sensor_frame for s in sources if s.sensor_frame]
     return sorted({f.lstrip("/") for f in named} - set(known_frames))
+
+
+_POINT = re.compile(r"\[\s*([-+0-9.eE]+)\s*,\s*([-+0-9.eE]+)\s*\]")
+
+
+def footprint_points(text: str) -> list:
+    """move_base --print-params' footprint ("[x, y] [x, y] ...") as [(x, y), ...]."""
+    return [(float(x), float(y)) for x, y in _POINT.findall(text)]
+
+
+def body_outside(footprint, body, tolerance: float = 0.01) -> dict:
+    """How far (m) the simulated robot's ``body`` reaches past the files' ``footprint`` on
+    each side ("front", "back", "left", "right"), sides within ``tolerance`` left out: a
+    footprint smaller than the body the simulator drives means planned paths that touch."""
+    def extent(points):
+        xs, ys = [p[0] for p in points], [p[1] for p in points]
+        return {"front": max(xs), "back": -min(xs), "left": max(ys), "right": -min(ys)}
+    have, need = extent(footprint), extent(body)
+    return {side: round(need[side] - have[side], 3) for side in have if need[side] - have[side] > tolerance}

@@ -13,7 +13,8 @@ import pytest
 import yaml
 from user_configs import TURTLEBOT3_IGNORED, nav_params_args, specs
 
-from coverage_nav.ros.user_nav_params import for_simulator, load_files, load_robot, start_up
+from coverage_nav.robot_config import load_robot_config
+from coverage_nav.ros.user_nav_params import footprint_notes, for_simulator, load_files, load_robot, start_up
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 
@@ -103,6 +104,9 @@ def test_robot_shaped_configs_load_with_nothing_renamed(ros, robot):
         assert {k: verdict.values.get(k) for k in values} == values
         user = for_simulator(rospy.get_param(f"{ns}/move_base"), ns)
         assert user.remaps == [f"{ns}/{r}" for r in remaps] and user.frames == frames and not user.unserved
+        # The Jackal's and TurtleBot3's own footprints are smaller than the body the simulator drives.
+        notes = footprint_notes(verdict.values, load_robot_config().footprint)
+        assert len(notes) == (0 if robot == "husky_like" else 2), notes
     finally:
         _delete(ros, ns)
 

@@ -7,8 +7,8 @@ import yaml
 from test_bad_input_args import tool
 from user_configs import specs
 
-from coverage_nav.nav_params import (NavParamsError, missing_frames, observation_sources, parse_nav_params,
-                                     sensor_remaps)
+from coverage_nav.nav_params import (NavParamsError, body_outside, footprint_points, missing_frames,
+                                     observation_sources, parse_nav_params, sensor_remaps)
 
 
 @pytest.mark.parametrize("content,arg,message", [
@@ -99,3 +99,13 @@ def test_a_source_without_a_simulated_type_is_left_unserved_and_defaults_follow_
 def test_nav_params_error_is_a_value_error_naming_the_argument():
     with pytest.raises(NavParamsError, match="'x=y': y: no such file"):
         parse_nav_params("x=y")
+
+
+def test_a_footprint_smaller_than_the_simulated_body_is_measured_side_by_side():
+    body = [(0.40, 0.42), (-0.40, 0.42), (-0.40, -0.42), (0.40, -0.42)]
+    small = footprint_points("[-0.3, -0.25] [-0.3, 0.25] [0.3, 0.25] [0.3, -0.25]")
+    assert small == [(-0.3, -0.25), (-0.3, 0.25), (0.3, 0.25), (0.3, -0.25)]
+    assert body_outside(small, body) == {"front": 0.1, "back": 0.1, "left": 0.17, "right": 0.17}
+    assert body_outside(footprint_points("[0.42, 0.44] [-0.42, 0.44] [-0.42, -0.44] [0.42, -0.44]"), body) == {}
+    # within the centimetre of tolerance at the front, 2 cm short on the left
+    assert body_outside([(0.395, 0.40), (-0.5, 0.40), (-0.5, -0.42), (0.395, -0.42)], body) == {"left": 0.02}

@@ -36,9 +36,10 @@ def robot_topics(namespace: str, topics=MISSION_TOPICS) -> list:
 
 
 def record_command(recorder: str, path: str, node: str, namespace: str, topics) -> list:
-    """argv of rosbag's recorder writing ``topics`` to ``path`` (lz4 chunks: ~4x smaller
-    than raw at a few % of a core) as node ``namespace``/``node``."""
-    return [recorder, "-O", path, "--lz4", f"__name:={node}", f"__ns:={namespace}", *topics]
+    """argv of rosbag's recorder writing ``topics`` to ``path`` (lz4 chunks: 8x smaller than
+    raw in a mission of simple) as node ``namespace``/``node``, quiet (no line per topic in
+    the coordinator's output)."""
+    return [recorder, "-q", "-O", path, "--lz4", f"__name:={node}", f"__ns:={namespace}", *topics]
 
 
 class MissionBag:

@@ -12,7 +12,8 @@ import re
 import subprocess
 from dataclasses import dataclass, field
 
-from coverage_nav.nav_params import NavParamsError, missing_frames, observation_sources, sensor_remaps
+from coverage_nav.nav_params import (NavParamsError, body_outside, footprint_points, missing_frames,
+                                     observation_sources, sensor_remaps)
 from coverage_nav.paths import package_root
 
 # What the simulator and the cloud filter publish, in base_link (virtual walls included).
@@ -75,6 +76,19 @@ def start_up(env, namespace: str = "/") -> StartUp:
     values = dict(line.split(": ", 1) for line in _ANSI.sub("", out.stdout).splitlines()
                   if ": " in line and not line.startswith(("[", " ")))
     return StartUp(out.returncode != 0, messages, values)
+
+
+def footprint_notes(values: dict, body) -> list:
+    """A line per costmap whose footprint (the files', or /robot's where they give none) the
+    simulated robot's ``body`` reaches past: its contacts are then the files' doing."""
+    notes = []
+    for costmap in ("global_costmap", "local_costmap"):
+        past = body_outside(footprint_points(values.get(f"{costmap}/footprint", "")), body)
+        if past:
+            sides = ", ".join(f"{side} {m:.2f} m" for side, m in past.items())
+            notes.append(f"{costmap}/footprint is smaller than the simulated robot ({sides} past it): "
+                         "expect contacts")
+    return notes
 
 
 def _message(line: str) -> str:
