@@ -90,3 +90,23 @@ def test_without_the_library_solve_path_falls_back_to_ours(monkeypatch, caplog):
 def test_unknown_solver_is_refused_by_name():
     with pytest.raises(ValueError, match="tsp solver 'lkh3': choose from ours, lkh, ortools"):
         tsp_solvers.solve("lkh3", euclidean(5, 9), 0)
+
+
+def test_bench_tsp_refuses_an_unknown_solver_by_name(tmp_path):
+    from test_bad_input_args import tool
+    proc = tool("bench_tsp", ["--solvers", "ours,concorde"], tmp_path, timeout=120)
+    assert proc.returncode == 2
+    assert "--solvers 'ours,concorde': choose from ours, lkh, ortools" in proc.stderr
+
+
+def test_bench_tsp_solves_a_planners_own_tour_with_each_solver(tmp_path):
+    import json
+    from test_bad_input_args import tool
+    proc = tool("bench_tsp", ["--dataset", "synthetic:1", "--algorithms", "convex_sensor_placement",
+                              "--solvers", "ours,lkh", "--json"], tmp_path, timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    rows = {r["solver"]: r for r in json.loads(proc.stdout.strip().splitlines()[-1])["rows"]}
+    assert rows["ours"]["tours"] == 1 and float(rows["ours"]["length / ours (mean)"]) == 1.0
+    assert int(rows["ours"]["nodes"].split("-")[0]) > 50           # a real tour, not a toy
+    if "lkh" in tsp_solvers.available():
+        assert float(rows["lkh"]["length / ours (worst)"]) <= 1.0 + 1e-3
