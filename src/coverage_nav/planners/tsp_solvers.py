@@ -29,7 +29,7 @@ LKH_RUNS = 1             # LKH restarts: one run is already within ~1 % on these
 # a short subgradient ascent and 5 candidate edges per node; on the grid_tsp tours
 # of synthetic maps as short as LKH's defaults at a quarter of the time (scripts/bench_tsp)
 LKH_PARAMETERS = "MAX_TRIALS = 30\nINITIAL_PERIOD = 30\nMAX_CANDIDATES = 5\n"
-LKH_MAX_NODES = 6000     # elkai takes the matrix as text: 3.6e7 numbers at most
+LKH_MAX_NODES = 2000     # measured up to ~600 nodes (bench_tsp); larger tours: ours
 SOLVERS = ("ours", "lkh", "ortools")
 
 
