@@ -148,3 +148,14 @@ def test_the_recorder_is_subscribed_before_the_mission_goes_on(ros, tmp_path):
         bag.close()
     assert wait_for(lambda: os.path.isfile(path), 5.0)
     assert not os.path.exists(path + ".active")
+
+
+def test_without_rosbags_recorder_the_error_names_the_package(monkeypatch, tmp_path):
+    """The coordinator logs this and runs the mission without its bag (Coordinator._start_bag)."""
+    import roslib.packages
+    from coverage_nav.ros import mission_bag
+    monkeypatch.setattr(roslib.packages, "find_node", lambda pkg, node: [])
+    with pytest.raises(RuntimeError, match=r"rosbag's recorder \(rosbag/record\) is not installed "
+                                           r"\(Debian: python3-rosbag\)"):
+        mission_bag.MissionBag(str(tmp_path / "mission.bag"))
+    assert not (tmp_path / "mission.bag").exists()

@@ -92,7 +92,7 @@ class Coordinator:
             self.report_root, "coverage_mission-" + datetime.datetime.now().strftime("%Y%m%d-%H%M%S"))
         os.makedirs(folder, exist_ok=True)
         rospy.loginfo("coordinator: mission report in %s", folder)
-        bag = MissionBag(os.path.join(folder, "mission.bag")) if self.record else None
+        bag = self._start_bag(folder) if self.record else None
         mission, status, nav = None, "aborted", None
         try:
             mission, nav, status = self._run(goal)
@@ -107,6 +107,15 @@ class Coordinator:
                 nav.cancel()
             stop_robot(self.cmd_pub)
         self._finish(goal, mission, status, folder, bag, time.time() - started_wall)
+
+    def _start_bag(self, folder):
+        """The mission's recorder, or None (said in the log) when it cannot start: a mission
+        runs and reports without its bag rather than not at all."""
+        try:
+            return MissionBag(os.path.join(folder, "mission.bag"))
+        except (OSError, RuntimeError) as exc:
+            rospy.logerr("coordinator: no mission.bag: %s", exc)
+            return None
 
     def _mission_goal(self, goal) -> MissionGoal:
         area = np.array([[p.x, p.y] for p in goal.area.polygon.points], float).reshape(-1, 2)
