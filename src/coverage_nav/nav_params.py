@@ -57,7 +57,23 @@ def parse_nav_params(text: str) -> tuple:
         if not isinstance(doc, dict):
             raise NavParamsError(f"{text!r}: {path}: the top level must be a mapping of parameter names, "
                                  f"not {type(doc).__name__}")
+        bad = _non_string_key(doc)
+        if bad:
+            raise NavParamsError(f"{text!r}: {path}: {bad}: parameter names must be strings (rosparam refuses it)")
     return ns, os.path.abspath(path)
+
+
+def _non_string_key(tree: dict, where: str = ""):
+    """The first "ns/key" whose key is not a string (YAML's 1: or true:), else None."""
+    for key, value in tree.items():
+        name = f"{where}/{key}" if where else str(key)
+        if not isinstance(key, str):
+            return name
+        if isinstance(value, dict):
+            found = _non_string_key(value, name)
+            if found:
+                return found
+    return None
 
 
 def nav_params_arg(text: str) -> tuple:

@@ -17,6 +17,7 @@ from coverage_nav.nav_params import (NavParamsError, body_outside, footprint_poi
     ("a: [1, 2\n", "move_base=f.yaml", "'move_base=f.yaml': f.yaml: not YAML at line 2"),
     ("- 1\n- 2\n", "move_base=f.yaml", "f.yaml: the top level must be a mapping of parameter names, not list"),
     ("a: 1\n", "move base=f.yaml", "namespace 'move base' is not a ROS name"),
+    ("DWAPlannerROS:\n  1: 0.5\n", "move_base=f.yaml", "f.yaml: DWAPlannerROS/1: parameter names must be strings"),
     ("a: 1\n", "=f.yaml", "namespace '' is not a ROS name"),
 ])
 def test_bench_navigation_refuses_a_bad_nav_params_argument_in_one_line(tmp_path, content, arg, message):
