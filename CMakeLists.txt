@@ -15,7 +15,7 @@ find_package(catkin REQUIRED COMPONENTS
 
 catkin_python_setup()
 
-add_message_files(FILES SafetyState.msg)
+add_message_files(FILES SafetyState.msg Track.msg TrackArray.msg)
 add_service_files(FILES PlanCoverage.srv Teleport.srv)
 add_action_files(FILES CoverageMission.action)
 generate_messages(DEPENDENCIES ${CN_MSG_DEPS})

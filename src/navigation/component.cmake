@@ -10,6 +10,7 @@ add_library(cn_navigation_core STATIC
   ${CN_NAV_DIR}/layers.cpp
   ${CN_NAV_DIR}/inflation.cpp
   ${CN_NAV_DIR}/keepout.cpp
+  ${CN_NAV_DIR}/people_layer.cpp
   ${CN_NAV_DIR}/layered_costmap.cpp
   ${CN_NAV_DIR}/navfn.cpp
   ${CN_NAV_DIR}/navfn_path.cpp
@@ -33,9 +34,8 @@ if(NOT CN_NAV_CORE_ONLY AND EXISTS ${CN_NAV_DIR}/ros/move_base_node.cpp)
     ${CN_NAV_DIR}/ros/ros_backend.cpp
     ${CN_NAV_DIR}/ros/params.cpp)
   target_link_libraries(move_base cn_navigation_core ${catkin_LIBRARIES})
-  if(catkin_EXPORTED_TARGETS)
-    add_dependencies(move_base ${catkin_EXPORTED_TARGETS})
-  endif()
+  # The people layer subscribes to coverage_nav/TrackArray: its header is generated first.
+  add_dependencies(move_base ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
 endif()
 
 cn_install_targets(move_base navigation_bench)

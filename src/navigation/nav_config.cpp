@@ -177,6 +177,17 @@ SourceConfig readSource(const Scope& s, const std::string& name, bool pre_hydro)
   return c;
 }
 
+void readPeople(const Scope& s, LayerConfig& l) {
+  PeopleLayerParams& pp = l.people;
+  l.tracks_topic = s.text("topic", l.tracks_topic);
+  pp.horizon = s.number("horizon", pp.horizon);
+  pp.stale_after = s.number("stale_after", pp.stale_after);
+  pp.margin = s.number("margin", pp.margin);
+  pp.max_speed = s.number("max_speed", pp.max_speed);
+  const std::string why = checkPeopleLayerParams(pp);
+  if (!why.empty()) throw ConfigError(s.p.fullName(s.own) + ": " + why);
+}
+
 void readObstacle(const Scope& s, LayerConfig& l, bool master_unknown, bool voxel, bool pre_hydro) {
   l.track_unknown_space = s.flag("track_unknown_space", master_unknown);
   l.max_obstacle_height = s.number("max_obstacle_height", 2.0);
@@ -227,10 +238,14 @@ LayerConfig readLayer(ParamReader& p, const CostmapConfig& cm, const std::string
   } else if (type == "coverage_nav::KeepOutLayer") {
     l.kind = LayerConfig::Kind::KeepOut;
     l.area_topic = s.text("topic", "/coverage_area");
+  } else if (type == "coverage_nav::PeopleLayer") {
+    l.kind = LayerConfig::Kind::People;
+    readPeople(s, l);
   } else {
     throw ConfigError(p.fullName(joinName(cm.name, "plugins")) + ": layer '" + name + "' of type '" + type +
                       "' is not implemented (costmap_2d::StaticLayer, costmap_2d::ObstacleLayer, "
-                      "costmap_2d::VoxelLayer, costmap_2d::InflationLayer, coverage_nav::KeepOutLayer)");
+                      "costmap_2d::VoxelLayer, costmap_2d::InflationLayer, coverage_nav::KeepOutLayer, "
+                      "coverage_nav::PeopleLayer)");
   }
   return l;
 }
@@ -483,7 +498,7 @@ CostmapConfig readCostmapConfig(ParamReader& p, const std::string& name, const P
     }
     LayerConfig l = readLayer(p, c, pl.first, pl.second, c.pre_hydro);
     for (const auto& other : c.layers)
-      if (other.kind == l.kind && (l.kind == LayerConfig::Kind::Static || l.kind == LayerConfig::Kind::KeepOut))
+      if (other.kind == l.kind && l.kind != LayerConfig::Kind::Obstacle && l.kind != LayerConfig::Kind::Inflation)
         throw ConfigError(p.fullName(in("plugins")) + ": only one " + l.type);
     c.layers.push_back(std::move(l));
   }
@@ -567,6 +582,11 @@ void describeCostmap(std::ostream& os, const CostmapConfig& c) {
       }
       case LayerConfig::Kind::KeepOut:
         os << m << "topic: " << l.area_topic << "\n";
+        break;
+      case LayerConfig::Kind::People:
+        os << m << "topic: " << l.tracks_topic << "\n" << m << "horizon: " << l.people.horizon << "\n" << m
+           << "stale_after: " << l.people.stale_after << "\n" << m << "margin: " << l.people.margin << "\n" << m
+           << "max_speed: " << l.people.max_speed << "\n";
         break;
       case LayerConfig::Kind::Inflation: {
         const auto& p = l.inflation;

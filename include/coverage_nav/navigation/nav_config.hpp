@@ -15,6 +15,7 @@
 #include "coverage_nav/navigation/layers.hpp"
 #include "coverage_nav/navigation/move_base_core.hpp"
 #include "coverage_nav/navigation/navfn.hpp"
+#include "coverage_nav/navigation/people_layer.hpp"
 #include "coverage_nav/navigation/param_tree.hpp"
 
 namespace coverage_nav {
@@ -39,7 +40,7 @@ struct SourceConfig {
 
 /** One layer of a costmap, in the order of `plugins` (bottom first). */
 struct LayerConfig {
-  enum class Kind { Static, Obstacle, Inflation, KeepOut };
+  enum class Kind { Static, Obstacle, Inflation, KeepOut, People };
   Kind kind = Kind::Static;
   std::string name, type;
   // static layer
@@ -53,6 +54,9 @@ struct LayerConfig {
   InflationParams inflation;
   // keep-out layer (ours)
   std::string area_topic = "/coverage_area";
+  // people layer (ours): coverage_nav/TrackArray topic, relative to move_base's namespace
+  std::string tracks_topic = "people/tracks";
+  PeopleLayerParams people;
 };
 
 /** One costmap_2d namespace (global_costmap, local_costmap). */

@@ -33,6 +33,12 @@ CostmapROS::CostmapROS(const CostmapConfig& config, ros::NodeHandle& private_nh,
         area_topic_ = l.area_topic;
         area_sub_ = ros::NodeHandle().subscribe(area_topic_, 1, &CostmapROS::onArea, this);
         break;
+      case LayerConfig::Kind::People:
+        people_ = std::make_shared<PeopleLayer>(l.people);
+        layered_.addLayer(people_);
+        tracks_topic_ = ros::NodeHandle().resolveName(l.tracks_topic);
+        tracks_sub_ = ros::NodeHandle().subscribe(tracks_topic_, 5, &CostmapROS::onTracks, this);
+        break;
       case LayerConfig::Kind::Inflation:
         inflation_ = std::make_shared<InflationLayer>(l.inflation);
         layered_.addLayer(inflation_);
@@ -107,6 +113,25 @@ void CostmapROS::onArea(const geometry_msgs::PolygonStampedConstPtr& msg) {
   area_frame_ = msg->header.frame_id.empty() ? "map" : msg->header.frame_id;
   ROS_INFO("%s: keep-out area of %zu vertices in '%s'", config_.name.c_str(), area_.size(), area_frame_.c_str());
   placeArea();
+}
+
+void CostmapROS::onTracks(const coverage_nav::TrackArrayConstPtr& msg) {
+  const std::string frame = msg->header.frame_id.empty() ? "map" : msg->header.frame_id;
+  Pose2D t;  // the tracks' frame in ours; the latest: map -> odom moves slowly
+  if (frame != config_.global_frame && !lookup(config_.global_frame, frame, ros::Time(0), t)) {
+    ROS_WARN_THROTTLE(5.0, "%s: %s: header.frame_id '%s': no transform to %s; tracks ignored", config_.name.c_str(),
+                      tracks_topic_.c_str(), frame.c_str(), config_.global_frame.c_str());
+    return;
+  }
+  const double stamp = msg->header.stamp.toSec();
+  std::vector<MovingTrack> tracks;
+  tracks.reserve(msg->tracks.size());
+  for (const auto& k : msg->tracks)
+    tracks.push_back({k.id, k.position.x, k.position.y, k.velocity.x, k.velocity.y, k.radius, stamp});
+  const std::vector<std::string> refused = people_->setTracks(tracks, ros::Time::now().toSec(), t);
+  if (!refused.empty())
+    ROS_WARN_THROTTLE(5.0, "%s: %s: %zu of %zu tracks ignored: %s", config_.name.c_str(), tracks_topic_.c_str(),
+                      refused.size(), tracks.size(), refused.front().c_str());
 }
 
 void CostmapROS::placeArea() {
@@ -265,6 +290,7 @@ void CostmapROS::update() {
     if (lookup(config_.global_frame, map_frame_, ros::Time(0), map_pose)) static_->setMapPose(map_pose);
   }
   placeArea();  // map -> odom moves with localization: the area moves in a local costmap
+  if (people_) people_->setTime(now.toSec());
   if (robotPose(robot) || !layered_.rollingWindow()) layered_.update(robot.x, robot.y);
   last_update_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }

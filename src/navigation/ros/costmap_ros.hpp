@@ -2,7 +2,7 @@
 // lists them (nav_config.hpp: plugin-style or converted from pre-Hydro parameters), /map into
 // the static layer, LaserScan / PointCloud / PointCloud2 observation sources into their obstacle
 // layer (3-D points, min/max_obstacle_height in the global frame), robot pose from TF, the grid
-// published as OccupancyGrid.
+// published as OccupancyGrid; people/tracks (coverage_nav/TrackArray) into the people layer.
 #pragma once
 
 #include <geometry_msgs/PolygonStamped.h>
@@ -15,6 +15,8 @@
 #include <tf2/LinearMath/Transform.h>
 #include <tf2_ros/buffer.h>
 
+#include <coverage_nav/TrackArray.h>
+
 #include <array>
 #include <deque>
 #include <memory>
@@ -24,6 +26,7 @@
 #include "coverage_nav/navigation/keepout.hpp"
 #include "coverage_nav/navigation/layers.hpp"
 #include "coverage_nav/navigation/nav_config.hpp"
+#include "coverage_nav/navigation/people_layer.hpp"
 
 namespace coverage_nav {
 namespace nav {
@@ -79,6 +82,8 @@ class CostmapROS {
   void subscribe(Source& src);
   void onMap(const nav_msgs::OccupancyGridConstPtr& msg);
   void onArea(const geometry_msgs::PolygonStampedConstPtr& msg);
+  /** The tracks, moved into the global frame, into the people layer (bad ones named, dropped). */
+  void onTracks(const coverage_nav::TrackArrayConstPtr& msg);
   /** The last received area, transformed into the global frame, into the keep-out layer. */
   void placeArea();
   void queue(Source& src, Pending&& p);
@@ -101,6 +106,9 @@ class CostmapROS {
   std::string area_topic_, area_frame_;
   Polygon area_;  // in area_frame_; empty: no area
   ros::Subscriber area_sub_;
+  std::shared_ptr<PeopleLayer> people_;
+  std::string tracks_topic_;
+  ros::Subscriber tracks_sub_;
   std::vector<std::unique_ptr<Source>> sources_;
   std::string map_frame_;
   ros::Subscriber map_sub_;
