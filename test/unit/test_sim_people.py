@@ -121,9 +121,11 @@ def test_the_simulators_summary_holds_the_people_figures(tmp_path):
 
 # --- the mission report's fields -------------------------------------------------------
 def test_safety_counts_read_json_and_message_fields_and_refuse_the_rest():
-    assert safety_counts({"state": "clear", "stops": 3, "slowdowns": 7}) == (3, 7)
-    assert safety_counts(SimpleNamespace(stops=2, slowdowns=0, state="stop")) == (2, 0)
-    assert safety_counts({"stops": 1}) == (1, None)
+    assert safety_counts({"state": "clear", "stops": 3, "slowdowns": 7}) == (3, 7, None, None)
+    assert safety_counts(SimpleNamespace(stops=2, slowdowns=0, state="stop", stop_time=1.5,
+                                         slow_time=0)) == (2, 0, 1.5, 0.0)
+    assert safety_counts({"stops": 1}) == (1, None, None, None)
+    assert safety_counts({"slow_time": "long", "stop_time": float("inf")}) is None
     assert safety_counts({"state": "clear"}) is None and safety_counts(SimpleNamespace()) is None
     assert safety_counts({"stops": "many", "slowdowns": -1}) is None
     assert safety_counts({"stops": True, "slowdowns": float("nan")}) is None
@@ -132,12 +134,15 @@ def test_safety_counts_read_json_and_message_fields_and_refuse_the_rest():
 def test_people_and_safety_fields_are_null_without_their_topics():
     out = people_and_safety(None, None)
     assert set(out) == {"contacts_moving", "contacts_total", "min_distance_to_people_m",
-                        "time_stopped_for_people_s", "safety_stops", "safety_slowdowns"}
+                        "time_stopped_for_people_s", "safety_stops", "safety_slowdowns",
+                        "safety_stop_time_s", "safety_slow_time_s"}
     assert all(v is None for v in out.values())
     people = {"contacts_total": 2, "contacts_moving": 0, "min_distance_to_people_m": 0.61,
               "time_stopped_for_people_s": 12.5}
-    out = people_and_safety(people, (5, 9), (2, 4))
-    assert out == {**people, "safety_stops": 3, "safety_slowdowns": 5}     # this mission's
+    out = people_and_safety(people, (5, 9, 30.0, 12.0), (2, 4, 10.0, 2.0))
+    assert out == {**people, "safety_stops": 3, "safety_slowdowns": 5,     # this mission's
+                   "safety_stop_time_s": 20.0, "safety_slow_time_s": 10.0}
+    assert people_and_safety(people, (5, 9), (2, 4))["safety_stop_time_s"] is None  # an older limiter
     assert people_and_safety(people, (1, 9), (2, 4))["safety_stops"] == 1   # the limiter restarted
     assert people_and_safety(people, (5, None), None)["safety_slowdowns"] is None
     assert {"contacts_moving", "safety_stops"} <= set(FIGURES)

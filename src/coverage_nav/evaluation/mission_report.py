@@ -129,20 +129,23 @@ def reachable_coverage_percent(world, area, trajectory, robot_radius: float,
 # Beside people and machines (issue 20): the simulator's /sim/people figures
 # (coverage_nav.sim.people), and the safety_limiter's interventions from /safety/state.
 PEOPLE_FIGURES = ("contacts_moving", "contacts_total", "min_distance_to_people_m", "time_stopped_for_people_s")
-SAFETY_FIGURES = ("safety_stops", "safety_slowdowns")
+SAFETY_FIGURES = ("safety_stops", "safety_slowdowns", "safety_stop_time_s", "safety_slow_time_s")
+# /safety/state's fields behind SAFETY_FIGURES: counts, then seconds a moving command was held
+# at zero or slowed (what the limiter costs a mission, beside how often it acted)
+SAFETY_FIELDS = (("stops", int), ("slowdowns", int), ("stop_time", float), ("slow_time", float))
 
 
 def safety_counts(state) -> tuple | None:
-    """(stops, slowdowns) so far of a /safety/state, a mapping (its JSON) or a message with
-    fields ``stops`` and ``slowdowns``; either may be None where it lacks it or it is not a
-    count; None when it has neither."""
+    """(stops, slowdowns, stop_time, slow_time) so far of a /safety/state, a mapping (its
+    JSON) or a message with those fields; each None where it lacks it or it is not a
+    non-negative number; None when it has none of them."""
     get = state.get if isinstance(state, dict) else (lambda k: getattr(state, k, None))
     counts = []
-    for key in ("stops", "slowdowns"):
+    for key, kind in SAFETY_FIELDS:
         v = get(key)
         ok = isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) and v >= 0
-        counts.append(int(v) if ok else None)
-    return None if counts == [None, None] else tuple(counts)
+        counts.append(kind(v) if ok else None)
+    return None if all(c is None for c in counts) else tuple(counts)
 
 
 def people_and_safety(people: dict | None, safety: tuple | None, safety_start: tuple | None = None) -> dict:
@@ -150,11 +153,12 @@ def people_and_safety(people: dict | None, safety: tuple | None, safety_start: t
     SAFETY_FIGURES: the counts of the last /safety/state less those at the mission's start
     (a limiter restarted since: its own counts), None without a /safety/state."""
     out = {k: (people or {}).get(k) for k in PEOPLE_FIGURES}
-    now = safety or (None, None)
-    start = safety_start or (None, None)
+    none = (None,) * len(SAFETY_FIGURES)
+    now = safety or none
+    start = safety_start or none
     for key, n, n0 in zip(SAFETY_FIGURES, now, start):
         out[key] = None if n is None else n - n0 if n0 is not None and n >= n0 else n
-    return out
+    return {key: None for key in SAFETY_FIGURES} | out
 
 
 def git_commit() -> str:
