@@ -103,3 +103,19 @@ def check_matrix(problem: CoverageProblem, nodes: int, what: str) -> None:
     would not fit the memory budget; ``what`` names the nodes for the message."""
     _refuse_memory(f"the distance matrix of {nodes} {what} ({nodes} x {nodes})",
                    float(nodes) ** 2 * BYTES_PER_MATRIX_ENTRY, problem)
+
+
+def placement_tour_nodes(coverable_cells: int, rc_px: float) -> int:
+    """Fewest poses that can cover ``coverable_cells`` with discs of ``rc_px`` cells'
+    radius (each covers at most pi r_c^2 cells): a lower bound of a placement tour's
+    nodes, known before any pose is placed."""
+    return int(coverable_cells / max(math.pi * rc_px ** 2, 1.0)) + 1
+
+
+def check_placement_tour(problem: CoverageProblem, coverable_cells: int, rc_px: float) -> None:
+    """Refuse, before placing any pose, a placement planner (convex_sensor_placement)
+    whose tour's distance matrix cannot fit even at its fewest poses: on a hectare site
+    with r_c 0.58 m that is >= 8549 poses, >= 2.7 GiB, found in milliseconds rather than
+    after a set cover over 1e5 candidates."""
+    nodes = placement_tour_nodes(coverable_cells, rc_px) + 1        # + the start
+    check_matrix(problem, nodes, "poses at the least (coverable area / disc area)")
