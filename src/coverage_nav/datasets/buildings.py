@@ -175,8 +175,10 @@ def _room_row(floor: _Floor, y0: float, y1: float, below: bool, above: bool, cro
             a, b = (a, cross[0]) if cross[0] - a > b - cross[1] else (cross[1], b)
             if b - a < 1.5:
                 continue                  # a sliver beside the cross corridor: no room
-            floor.rect(a - t, y0, a, y1, OCCUPIED) if a > 0 else None
-            floor.rect(b, y0, b + t, y1, OCCUPIED) if b < floor.length else None
+            if a > 0:                     # walls between the room and the cross corridor
+                floor.rect(a - t, y0, a, y1, OCCUPIED)
+            if b < floor.length:
+                floor.rect(b, y0, b + t, y1, OCCUPIED)
         floor.rooms.append((a, y0, b, y1))
         if k > 0 and edges[k] == a and rng.random() >= HALL_P:
             floor.rect(a - t / 2, y0, a + t / 2, y1, OCCUPIED)
