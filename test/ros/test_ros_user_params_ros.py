@@ -232,7 +232,8 @@ def _golden(text):
 # odom_topic sat in move_base's namespace). One value differs on purpose:
 # global_costmap/track_unknown_space was 1; costmap_2d would copy it into the obstacle layer, so
 # the file leaves it unset and the costs stay the same (gtest
-# NavParams.TheGlobalMastersTrackUnknownSpaceLeavesItsCostsAlone).
+# NavParams.TheGlobalMastersTrackUnknownSpaceLeavesItsCostsAlone). The local costmap's
+# people_layer came later (moving tracks' predicted paths; gtest PeopleLayer.*).
 NAVIGATION_LAUNCH = """
 planner_frequency: 1
 controller_frequency: 10
@@ -289,7 +290,7 @@ local_costmap/height: 8
 local_costmap/origin_x: 0
 local_costmap/origin_y: 0
 local_costmap/footprint: [0.42, 0.44] [-0.42, 0.44] [-0.42, -0.44] [0.42, -0.44]
-local_costmap/plugins: static_layer costmap_2d::StaticLayer, obstacle_layer costmap_2d::ObstacleLayer, keepout_layer coverage_nav::KeepOutLayer, inflation_layer costmap_2d::InflationLayer
+local_costmap/plugins: static_layer costmap_2d::StaticLayer, obstacle_layer costmap_2d::ObstacleLayer, keepout_layer coverage_nav::KeepOutLayer, people_layer coverage_nav::PeopleLayer, inflation_layer costmap_2d::InflationLayer
 local_costmap/static_layer/map_topic: /map
 local_costmap/static_layer/track_unknown_space: 0
 local_costmap/static_layer/lethal_cost_threshold: 100
@@ -306,6 +307,11 @@ local_costmap/obstacle_layer/scan/marking: 1
 local_costmap/obstacle_layer/scan/clearing: 1
 local_costmap/obstacle_layer/scan/expected_update_rate: 0.25
 local_costmap/keepout_layer/topic: /coverage_area
+local_costmap/people_layer/topic: people/tracks
+local_costmap/people_layer/horizon: 2
+local_costmap/people_layer/stale_after: 0.5
+local_costmap/people_layer/margin: 0.1
+local_costmap/people_layer/max_speed: 3
 local_costmap/inflation_layer/inflation_radius: 1
 local_costmap/inflation_layer/cost_scaling_factor: 3
 local_costmap/inflation_layer/inflate_unknown: 0

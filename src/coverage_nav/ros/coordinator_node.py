@@ -43,6 +43,7 @@ from coverage_nav.ros.grid_msgs import msg_to_gridmap
 from coverage_nav.ros.mission_bag import MissionBag
 from coverage_nav.ros.mission_io import (RosNavigation, RosPlanner, RosWorld, polygon_msg, stop_robot,
                                          truth_trajectory)
+from coverage_nav.ros.moving_obstacles import feed_needed
 from coverage_nav.ros.planner_service import poses_to_path
 
 
@@ -58,8 +59,9 @@ class Coordinator:
         self.map_msg = None
         self.safety_start = None       # the safety_limiter's counts when the mission began
         self.give_way = give_way_config(rospy.get_param("~give_way", {}), self.robot)
+        moving = rospy.get_param("~moving_obstacles", {})   # the tracker: for GiveWay, people/tracks
         self.world = RosWorld("map", "base_link", rospy.get_param("~obstacle_topic", ""),
-                              rospy.get_param("~moving_obstacles", {}) if self.config.give_way else None)
+                              moving if feed_needed(moving, self.config.give_way) else None)
         self.area_pub = rospy.Publisher("/coverage_area", PolygonStamped, queue_size=1, latch=True)
         self.plan_pub = rospy.Publisher("/coverage_mission/plan", Path, queue_size=1, latch=True)
         self.marker_pub = rospy.Publisher("/coverage_mission/markers", MarkerArray, queue_size=1, latch=True)

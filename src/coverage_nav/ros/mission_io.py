@@ -159,8 +159,8 @@ class RosWorld:
 
     def __init__(self, map_frame: str, base_frame: str, obstacle_topic: str, moving_obstacles: dict | None = None):
         """``moving_obstacles``: the feed's settings (``moving_obstacles.feed_from_dict``:
-        topic, stale_after, max_range and the tracker's parameters); None: no feed, no
-        tracks (GiveWay off: the tracker would cost ~5 ms a cloud for nothing)."""
+        topic, stale_after, max_range, tracks_topic and the tracker's parameters); None: no
+        feed, no tracks (neither GiveWay nor people/tracks: ~5 ms a cloud for nothing)."""
         self.map_frame, self.base_frame = map_frame, base_frame
         self.lock = threading.Lock()
         self.tf = tf2_ros.Buffer(rospy.Duration(10.0))

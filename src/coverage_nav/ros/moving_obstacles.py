@@ -8,6 +8,10 @@ not merely those with a Kalman velocity (a static box's centroid wanders as the 
 past it and other faces come into view). No cloud for more than
 ``stale_after`` s: a throttled warning and no tracks (move_base already stops on a stale
 scan; a made-up threat would only make the robot dodge nothing).
+
+Each cloud's moving tracks also go out on ``tracks_topic`` (``ros/people_tracks.py``, the
+costmaps' people layer; "" for none). The feed runs when GiveWay or that topic needs it
+(``feed_needed``): the tracker costs ~5 ms a cloud.
 """
 from __future__ import annotations
 
@@ -24,22 +28,25 @@ from sensor_msgs.msg import PointCloud2
 from coverage_nav.perception.tracks import Tracker, TrackerConfig
 from coverage_nav.ros.conversions import pointcloud2_to_array
 from coverage_nav.ros.grid_msgs import quaternion_to_yaw
+from coverage_nav.ros.people_tracks import TRACKS_TOPIC, TrackPublisher
 
 CLOUD_TOPIC = "/points_2d"      # flat obstacle points in base_link (cloud_filter)
 STALE_AFTER = 0.5               # s (sim), older clouds: no tracks
 MAX_RANGE = 15.0                # m, farther points are left out (no threat within the horizon; saves CPU)
-FEED_DEFAULTS = {"topic": CLOUD_TOPIC, "stale_after": STALE_AFTER, "max_range": MAX_RANGE}
+FEED_DEFAULTS = {"topic": CLOUD_TOPIC, "stale_after": STALE_AFTER, "max_range": MAX_RANGE,
+                 "tracks_topic": TRACKS_TOPIC}
 
 
 class MovingObstacleFeed:
     def __init__(self, tf_buffer, map_frame: str = "map", topic: str = CLOUD_TOPIC,
                  stale_after: float = STALE_AFTER, max_range: float = MAX_RANGE,
-                 config: TrackerConfig | None = None):
+                 config: TrackerConfig | None = None, tracks_topic: str = ""):
         self.tf, self.map_frame = tf_buffer, map_frame
         self.stale_after, self.max_range = stale_after, max_range
         self.tracker = Tracker(config or TrackerConfig())
         self.lock = threading.Lock()
         self.received = None            # sim time of the last cloud fed
+        self.tracks_out = TrackPublisher(tracks_topic) if tracks_topic else None
         self.sub = rospy.Subscriber(topic, PointCloud2, self._on_cloud, queue_size=1, buff_size=2 ** 22)
 
     def set_map(self, grid) -> None:
@@ -64,6 +71,9 @@ class MovingObstacleFeed:
                 return                   # a cloud out of order, or the clock jumped back
             self.tracker.update(world, stamp)
             self.received = stamp
+            moving = self.tracker.moving() if self.tracks_out is not None else []
+        if self.tracks_out is not None:
+            self.tracks_out.publish(moving, msg.header.stamp, self.map_frame)
 
     def moving(self) -> list:
         """Moving tracks (id, position, velocity, radius; position predicted to now)."""
@@ -80,11 +90,18 @@ class MovingObstacleFeed:
 
     def close(self) -> None:
         self.sub.unregister()
+        if self.tracks_out is not None:
+            self.tracks_out.close()
+
+
+def feed_needed(doc: dict | None, give_way: bool) -> bool:
+    """Whether the tracker must run: for GiveWay, or to publish the tracks (``tracks_topic``)."""
+    return give_way or bool(dict(doc or {}).get("tracks_topic", TRACKS_TOPIC))
 
 
 def feed_from_dict(tf_buffer, map_frame: str, doc: dict | None) -> MovingObstacleFeed:
-    """A feed from a parameter dict: ``topic``, ``stale_after``, ``max_range`` and any
-    ``TrackerConfig`` field; unknown keys are refused by name."""
+    """A feed from a parameter dict: ``topic``, ``stale_after``, ``max_range``,
+    ``tracks_topic`` and any ``TrackerConfig`` field; unknown keys are refused by name."""
     doc = dict(doc or {})
     own = {k: doc.pop(k, v) for k, v in FEED_DEFAULTS.items()}
     names = {f.name for f in fields(TrackerConfig)}
