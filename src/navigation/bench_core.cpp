@@ -1,5 +1,6 @@
 // Micro-benchmarks of the navigation cores: DWA cycle, global plan on a 600 x 600
-// costmap, costmap update per scan. Prints one JSON object (medians in ms).
+// costmap, costmap update per scan (the local one also with a people layer of 3 walkers).
+// Prints one JSON object (medians in ms).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -11,6 +12,7 @@
 #include "coverage_nav/navigation/footprint.hpp"
 #include "coverage_nav/navigation/layers.hpp"
 #include "coverage_nav/navigation/navfn.hpp"
+#include "coverage_nav/navigation/people_layer.hpp"
 
 using namespace coverage_nav::nav;
 using Clock = std::chrono::steady_clock;
@@ -70,6 +72,34 @@ Observation scan(double x, double y, std::mt19937& rng) {
   return o;
 }
 
+// Local rolling costmap 6 x 6 m: obstacle (+ people) + inflation.
+struct Local {
+  std::shared_ptr<ObstacleLayer> obs = std::make_shared<ObstacleLayer>(false);
+  std::shared_ptr<PeopleLayer> people;
+  LayeredCostmap costmap{true, false};
+  explicit Local(bool with_people) {
+    costmap.addLayer(obs);
+    if (with_people) costmap.addLayer(people = std::make_shared<PeopleLayer>(PeopleLayerParams{}));
+    costmap.addLayer(std::make_shared<InflationLayer>(inflation()));
+    costmap.resize(120, 120, 0.05, 0, 0);
+  }
+};
+
+// ms per scan update; with a people layer, 3 walkers at 1 m/s whose tracks come with every
+// scan (as people/tracks does).
+std::vector<double> localUpdates(Local& local, std::mt19937& rng) {
+  return timeIt(50, [&](int i) {
+    const double x = 10.0 + 0.05 * i, t = 0.1 * i;
+    local.obs->addObservation(scan(x, 10.0, rng));
+    if (local.people) {
+      local.people->setTracks({{1, 8.0 + t, 11.5, 1.0, 0.0, 0.3, t}, {2, 12.0, 8.0 + t, 0.0, 1.0, 0.3, t},
+                               {3, 13.0 - t, 10.5, -1.0, 0.0, 0.3, t}}, t);
+      local.people->setTime(t);
+    }
+    local.costmap.update(x, 10.0);
+  });
+}
+
 }  // namespace
 
 int main() {
@@ -93,17 +123,9 @@ int main() {
     global.update(0, 0);
   });
 
-  // Local rolling costmap 6 x 6 m.
-  auto lobs = std::make_shared<ObstacleLayer>(false);
-  auto linfl = std::make_shared<InflationLayer>(inflation());
-  LayeredCostmap local(true, false);
-  local.addLayer(lobs);
-  local.addLayer(linfl);
-  local.resize(120, 120, 0.05, 0, 0);
-  const auto local_update = timeIt(50, [&](int i) {
-    lobs->addObservation(scan(10.0 + 0.05 * i, 10.0, rng));
-    local.update(10.0 + 0.05 * i, 10.0);
-  });
+  Local local(false), with_people(true);
+  const auto local_update = localUpdates(local, rng);
+  const auto people_update = localUpdates(with_people, rng);
 
   // Global plan corner to corner on the 600 x 600 map (free cells found near the corners).
   NavfnPlanner planner;
@@ -120,13 +142,14 @@ int main() {
   dwa.setPlan(line);
   Twist2D cmd;
   const Pose2D pose{12.45, 10.0, 0.2};
-  const auto dwa_ms = timeIt(200, [&](int) { dwa.computeVelocity(local.costmap(), pose, {0.5, 0.0}, cmd); });
+  const auto dwa_ms = timeIt(200, [&](int) { dwa.computeVelocity(local.costmap.costmap(), pose, {0.5, 0.0}, cmd); });
 
   std::printf("{\"dwa_cycle_ms\": %.3f, \"dwa_samples\": %d, \"global_plan_ms\": %.3f, "
               "\"global_plan_found\": %s, \"global_plan_size\": %d, \"costmap_update_ms\": %.3f, "
-              "\"global_costmap_update_ms\": %.3f, \"local_costmap_update_ms\": %.3f}\n",
+              "\"global_costmap_update_ms\": %.3f, \"local_costmap_update_ms\": %.3f, "
+              "\"local_people_update_ms\": %.3f}\n",
               median(dwa_ms), dwa.evaluated(), median(plan_ms), planned ? "true" : "false", n,
               std::max(median(global_update), median(local_update)), median(global_update),
-              median(local_update));
+              median(local_update), median(people_update));
   return 0;
 }
