@@ -1,4 +1,4 @@
-"""World files (docs/architecture.md §6): the map, the real world, obstacles, actors, start and area.
+"""World files (docs/architecture.md §6): the map, the real world, obstacles, actors, terrain, start and area.
 
 ``load_world(path)`` reads ``maps/<name>.world.yaml`` and checks every field; anything
 malformed raises WorldFormatError whose message names the file and the field, e.g.
@@ -207,7 +207,7 @@ def _read_heightmap_file(r: FieldReader, path: str, name: str) -> np.ndarray:
             raw = np.load(path, allow_pickle=False)
         except (ValueError, OSError) as exc:
             r.fail(name, f"cannot be read as .npy: {exc}")
-        if raw.ndim != 2 or raw.dtype.kind not in "iuf":
+        if raw.ndim != 2 or raw.size == 0 or raw.dtype.kind not in "iuf":
             r.fail(name, f"must hold a 2-D numeric array, got {raw.dtype} of shape {raw.shape}")
         if not np.isfinite(raw).all():
             r.fail(name, "holds non-finite heights")

@@ -158,11 +158,12 @@ class Lidar:
         if sz is None:
             top = np.asarray(top) - self.mount[2]
         else:   # each shape stands on the ground under it; a wall on the ground where it is hit
-            wall_base = self.ground.height(sx + np.nan_to_num(d_wall, posinf=0.0) * dx,
-                                           sy + np.nan_to_num(d_wall, posinf=0.0) * dy)
-            base = np.vstack([wall_base[None]] + ([self.ground.height(*np.array(centres).T)[:, None]
-                                                   * np.ones((1, b.columns))] if centres else []))
-            top = np.asarray(top)[:, None] + base - sz
+            reach = np.where(np.isfinite(d_wall), d_wall, 0.0)
+            base = [self.ground.height(sx + reach * dx, sy + reach * dy)[None]]
+            if centres:
+                under = self.ground.height(*np.array(centres).T)
+                base.append(np.broadcast_to(under[:, None], (len(centres), b.columns)))
+            top = np.asarray(top)[:, None] + np.vstack(base) - sz
         label = np.asarray(label, dtype=np.uint8)
         if len(top) > MAX_CANDIDATES:
             # Farther shapes are almost always hidden; keep the nearest few per column.

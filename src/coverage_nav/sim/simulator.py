@@ -81,7 +81,7 @@ class Simulator:
         self.base = SkidSteer(self.limits)
         self.odometry = Odometry(self.config.odometry, odo_rng)
         self.checker = CollisionChecker(world.truth_map, self.robot.footprint, world.obstacles)
-        terrain = getattr(world, "terrain", None)
+        terrain = world.terrain
         self.ground = terrain.raster(world.truth_map.extent) if terrain is not None else None
         self.ride = TerrainRide(self.ground, self.robot) if terrain is not None else None
         self.lidar = Lidar(world, self.robot, self.config.lidar, self.config.wall_height,
