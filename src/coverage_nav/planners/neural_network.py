@@ -51,7 +51,7 @@ import numpy as np
 
 from coverage_nav.planners import common, walks
 from coverage_nav.planners.base import CoveragePlan, CoverageProblem
-from coverage_nav.planners.walks import HEADINGS, CellGraph, wrap_angle
+from coverage_nav.planners.walks import HEADINGS, CellGraph
 
 NAME = "neural_network"
 
@@ -101,27 +101,36 @@ def walk(graph: CellGraph, start: int, start_yaw: float, model: Shunting, c: flo
     w = model.weights()
     order, cur, heading = [start], start, start_yaw
     uphill_left = max(graph.shape)          # bound on moves over covered cells in a row
+    # plain Python lists for the per-step choice among 8 neighbours (numpy's per-call
+    # cost would dominate); the lattice update stays one convolution
+    neighbours, headings, cell_rc = graph.neighbours.tolist(), HEADINGS.tolist(), cells.tolist()
+    left = [n]
 
     def cover(i):
-        visited[i] = True
+        if not visited[i]:
+            visited[i] = True
+            left[0] -= 1
         inputs[cells[i, 0], cells[i, 1]] = 0.0
 
     cover(start)
-    while not visited.all():
+    while left[0] > 0:
         x = model.step(x, inputs, w)
         if record is not None:
             record.append(x.copy())
-        nb = graph.neighbours[cur]
-        dirs = np.nonzero(nb >= 0)[0]
-        act = x[cells[nb[dirs], 0], cells[nb[dirs], 1]]
-        turn = np.abs(wrap_angle(HEADINGS[dirs] - heading))
-        score = act + c * (1.0 - turn / math.pi)
-        best = int(np.argmax(score)) if len(dirs) else -1
-        x_cur = x[cells[cur, 0], cells[cur, 1]]
-        if best >= 0 and (not visited[nb[dirs[best]]] or (act[best] > x_cur and uphill_left > 0)):
-            j = int(nb[dirs[best]])
+        best, best_score, best_act = -1, -math.inf, 0.0
+        for d, j in enumerate(neighbours[cur]):
+            if j < 0:
+                continue
+            act = float(x[cell_rc[j][0], cell_rc[j][1]])
+            turn = abs((headings[d] - heading + math.pi) % (2 * math.pi) - math.pi)
+            score = act + c * (1.0 - turn / math.pi)
+            if score > best_score:          # ties: the first direction, as argmax
+                best, best_score, best_act = d, score, act
+        x_cur = float(x[cell_rc[cur][0], cell_rc[cur][1]])
+        j = neighbours[cur][best] if best >= 0 else -1
+        if best >= 0 and (not visited[j] or (best_act > x_cur and uphill_left > 0)):
             uphill_left = uphill_left - 1 if visited[j] else max(graph.shape)
-            path, heading = [j], float(HEADINGS[dirs[best]])
+            path, heading = [j], headings[best]
         else:
             # dead end: shortest path to the nearest uncovered cell
             path = graph.escape(cur, ~visited)
