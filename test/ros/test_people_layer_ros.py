@@ -12,6 +12,7 @@ import time
 import numpy as np
 import pytest
 import yaml
+from rosutil import wait_for
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 NS = "/ppl"                                  # move_base's namespace: people/tracks is /ppl/people/tracks
@@ -73,20 +74,6 @@ def _cost(grid, x, y):
     return grid.data[j * grid.info.width + i]
 
 
-def _log(ros, name):
-    with open(os.path.join(ros.home, name + ".log")) as f:
-        return f.read()
-
-
-def _wait(predicate, timeout):
-    deadline = time.time() + timeout
-    while time.time() < deadline:
-        if predicate():
-            return True
-        time.sleep(0.05)
-    return False
-
-
 def test_the_local_costmap_keeps_a_tracks_predicted_path_lethal_until_it_goes_stale(ros, tmp_path):
     import rospy
     from coverage_nav.msg import TrackArray
@@ -102,7 +89,7 @@ def test_the_local_costmap_keeps_a_tracks_predicted_path_lethal_until_it_goes_st
         proc = ros.spawn(["rosrun", "coverage_nav", "move_base"], "ppl_move_base", {"ROS_NAMESPACE": NS})
         sub = rospy.Subscriber(f"{NS}/move_base/local_costmap/costmap", OccupancyGrid, grids.append)
         pub = rospy.Publisher(f"{NS}/people/tracks", TrackArray, queue_size=2)
-        assert _wait(lambda: pub.get_num_connections() > 0 and grids, 60), _log(ros, "ppl_move_base")
+        assert wait_for(lambda: pub.get_num_connections() > 0 and grids, 60), ros.log("ppl_move_base")
         # In odom: a walker at (-2, 1.2) going +x at 1 m/s, radius 0.3; sent in the map frame.
         x, y = _to_map(-2.0, 1.2)
         yaw = MAP_IN_ODOM[2]
@@ -113,7 +100,7 @@ def test_the_local_costmap_keeps_a_tracks_predicted_path_lethal_until_it_goes_st
             pub.publish(_tracks(last, "ppl_map", [(x, y, vx, vy, 0.3)]))
             time.sleep(0.1)
         g = grids[-1]
-        assert [_cost(g, px, 1.2) for px in (-1.8, -1.0, 0.0)] == [100, 100, 100], _log(ros, "ppl_move_base")[-2000:]
+        assert [_cost(g, px, 1.2) for px in (-1.8, -1.0, 0.0)] == [100, 100, 100], ros.log("ppl_move_base")
         assert _cost(g, -2.9, 1.2) < 100 and _cost(g, -1.0, 2.0) < 100      # behind it, beside it
         assert _cost(g, 1.2, 1.2) < 100                                        # past the 2 s horizon
         assert _cost(g, -1.0, 1.9) >= 99                                       # inflated: the robot keeps off
@@ -121,7 +108,7 @@ def test_the_local_costmap_keeps_a_tracks_predicted_path_lethal_until_it_goes_st
         assert 700 <= lethal <= 1100, lethal    # ~2 m x 0.85 m plus the disc: ~900 cells of 5 cm
         # Stopped: cleared once the last track is older than stale_after, not before.
         n = len(grids)
-        assert _wait(lambda: any(100 not in gr.data for gr in grids[n:]), 5.0)
+        assert wait_for(lambda: any(100 not in gr.data for gr in grids[n:]), 5.0)
         first_clear = next(gr for gr in grids[n:] if 100 not in gr.data)
         assert (first_clear.header.stamp - last).to_sec() >= stale_after
         # Bad tracks and frames: named in the log, the good track still painted, the node alive.
@@ -132,10 +119,10 @@ def test_the_local_costmap_keeps_a_tracks_predicted_path_lethal_until_it_goes_st
                                                              (x, y, vx, vy, 0.3)]))
             time.sleep(0.1)
         m = len(grids)
-        assert _wait(lambda: any(_cost(gr, -1.0, 1.2) == 100 for gr in grids[m:]), 3.0)
-        log = _log(ros, "ppl_move_base")
-        assert "header.frame_id 'nowhere': no transform to ppl_odom" in log, log[-2000:]
-        assert "2 of 3 tracks ignored: track 0: velocity.x is nan" in log, log[-2000:]
+        assert wait_for(lambda: any(_cost(gr, -1.0, 1.2) == 100 for gr in grids[m:]), 3.0)
+        log = ros.log("ppl_move_base")
+        assert "header.frame_id 'nowhere': no transform to ppl_odom" in log, log
+        assert "2 of 3 tracks ignored: track 0: velocity.x is nan" in log, log
         assert proc.poll() is None and "ignored parameters" not in log
         sub.unregister()
         pub.unregister()
@@ -161,7 +148,7 @@ def test_the_feed_publishes_each_clouds_moving_tracks(ros):
     got = []
     sub = rospy.Subscriber("/ppl_feed/tracks", TrackArray, got.append)
     try:
-        assert _wait(lambda: feed.tracks_out.pub.get_num_connections() > 0, 10)
+        assert wait_for(lambda: feed.tracks_out.pub.get_num_connections() > 0, 10)
         rng = np.random.default_rng(2)
         sensor = np.array([4.0, 1.0])
         start, vel = np.array([-1.0, 5.0]), np.array([1.0, 0.0])
@@ -174,7 +161,7 @@ def test_the_feed_publishes_each_clouds_moving_tracks(ros):
             stamps.append(rospy.Time(100, k * 100_000_000))
             feed._on_cloud(point_cloud2.create_cloud_xyz32(Header(stamp=stamps[-1], frame_id="ppl_feed_base"),
                                                           local.tolist()))
-        assert _wait(lambda: len(got) == 40, 10), len(got)
+        assert wait_for(lambda: len(got) == 40, 10), len(got)
         assert [m.header.stamp for m in got] == stamps and {m.header.frame_id for m in got} == {"map"}
         assert got[0].tracks == []                # not moving yet: nothing, but an array all the same
         assert all(len(m.tracks) <= 1 for m in got)

@@ -8,23 +8,16 @@
 
 #include "coverage_nav/navigation/footprint.hpp"
 #include "coverage_nav/navigation/layers.hpp"
+#include "panther_inflation.hpp"
 
 using namespace coverage_nav::nav;
 
 namespace {
 
-InflationParams panther() {
-  InflationParams p;
-  p.inflation_radius = 1.0;
-  p.cost_scaling_factor = 3.0;
-  p.inscribed_radius = 0.40;
-  return p;
-}
-
 struct Stack {
   std::shared_ptr<StaticLayer> stat = std::make_shared<StaticLayer>(StaticLayerParams{});
   std::shared_ptr<ObstacleLayer> obs = std::make_shared<ObstacleLayer>(false);
-  std::shared_ptr<InflationLayer> infl = std::make_shared<InflationLayer>(panther());
+  std::shared_ptr<InflationLayer> infl = std::make_shared<InflationLayer>(panther(0.40));
   LayeredCostmap lc{false, false};
   Stack(int n, double res) {
     lc.addLayer(stat);
@@ -66,7 +59,7 @@ TEST(Inflation, CostsFollowTheFormula) {
   s.stat->setMap(100, 100, 0.05, 0.0, 0.0, occ);
   s.lc.update(0, 0);
   const Costmap2D& cm = s.lc.costmap();
-  const InflationParams p = panther();
+  const InflationParams p = panther(0.40);
   EXPECT_EQ(cm.cost(50, 50), kLethal);
   for (int dx = 1; dx < 30; ++dx) {
     const double d = dx * 0.05;
@@ -84,7 +77,7 @@ TEST(Inflation, CostsFollowTheFormula) {
 
 TEST(Inflation, ShouldNotCreateUnknownsAndKeepsUnknownBelowInscribed) {
   auto stat = std::make_shared<StaticLayer>(StaticLayerParams{});
-  auto infl = std::make_shared<InflationLayer>(panther());
+  auto infl = std::make_shared<InflationLayer>(panther(0.40));
   LayeredCostmap lc(false, true);
   lc.addLayer(stat);
   lc.addLayer(infl);
@@ -138,7 +131,7 @@ TEST(Inflation, DistanceTransformEqualsBruteForceOnRandomScenes) {
   for (double res : resolutions) {
     for (double radius : radii) {
       for (bool inflate_unknown : {false, true}) {
-        InflationParams p = panther();
+        InflationParams p = panther(0.40);
         p.inflation_radius = radius;
         p.inscribed_radius = std::min(0.40, radius * 0.6);
         p.inflate_unknown = inflate_unknown;
@@ -242,7 +235,7 @@ TEST(ObstacleLayer, IgnoresReturnsBeyondObstacleRangeAndFreeRaysClear) {
 
 TEST(LayeredCostmap, RollingWindowKeepsObstaclesInPlace) {
   auto obs = std::make_shared<ObstacleLayer>(false);
-  auto infl = std::make_shared<InflationLayer>(panther());
+  auto infl = std::make_shared<InflationLayer>(panther(0.40));
   LayeredCostmap lc(true, false);
   lc.addLayer(obs);
   lc.addLayer(infl);

@@ -8,18 +8,11 @@
 #include <memory>
 
 #include "coverage_nav/navigation/keepout.hpp"
+#include "panther_inflation.hpp"
 
 using namespace coverage_nav::nav;
 
 namespace {
-
-InflationParams panther() {
-  InflationParams p;
-  p.inflation_radius = 1.0;
-  p.cost_scaling_factor = 3.0;
-  p.inscribed_radius = 0.42;
-  return p;
-}
 
 // A concave (L-shaped) area inside a 10 x 10 m grid at 0.05 m.
 const Polygon kL{{1.0, 1.0}, {8.0, 1.0}, {8.0, 4.0}, {4.0, 4.0}, {4.0, 8.5}, {1.0, 8.5}};

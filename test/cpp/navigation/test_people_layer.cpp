@@ -7,38 +7,27 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "coverage_nav/navigation/nav_config.hpp"
 #include "coverage_nav/navigation/people_layer.hpp"
+#include "panther_inflation.hpp"
 
 using namespace coverage_nav;
 using namespace coverage_nav::nav;
 
 namespace {
 
-InflationParams panther() {
-  InflationParams p;
-  p.inflation_radius = 1.0;
-  p.cost_scaling_factor = 3.0;
-  p.inscribed_radius = 0.42;
-  return p;
-}
-
-PeopleLayerParams params() {
-  PeopleLayerParams p;
-  p.horizon = 2.0;
-  p.stale_after = 0.5;
-  p.margin = 0.1;
-  p.max_speed = 3.0;
-  return p;
-}
+// horizon 2 s, stale_after 0.5 s, margin 0.1 m, max_speed 3 m/s.
+const PeopleLayerParams kParams{2.0, 0.5, 0.1, 3.0};
 
 // A 10 x 10 m grid at 0.05 m from (0, 0): people layer, then inflation.
 struct Scene {
   std::shared_ptr<PeopleLayer> people;
   std::shared_ptr<InflationLayer> infl = std::make_shared<InflationLayer>(panther());
   LayeredCostmap lc{false, false};
-  explicit Scene(const PeopleLayerParams& p = params()) : people(std::make_shared<PeopleLayer>(p)) {
+  explicit Scene(const PeopleLayerParams& p = kParams) : people(std::make_shared<PeopleLayer>(p)) {
     lc.addLayer(people);
     lc.addLayer(infl);
     lc.resize(200, 200, 0.05, 0.0, 0.0);
@@ -48,6 +37,12 @@ struct Scene {
     lc.update(5.0, 5.0);
   }
   uint8_t at(double x, double y) const { return lc.costmap().worldCost(x, y); }
+  /** Per point: lethal or not (1 / 0), in one string to compare at a glance. */
+  std::string lethalAt(const std::vector<Point2D>& points) const {
+    std::string out;
+    for (const Point2D& p : points) out += at(p.x, p.y) == kLethal ? '1' : '0';
+    return out;
+  }
   int lethal() const {
     int n = 0;
     for (uint8_t c : lc.costmap().data()) n += c == kLethal;
@@ -91,10 +86,7 @@ TEST(PeopleLayer, ThePathIsPredictedToNowAndMovesOn) {
   Scene s;
   ASSERT_TRUE(s.people->setTracks({walker(10.0)}, 10.0).empty());
   s.update(10.4);  // 0.4 s on: the walker is at (2.4, 5), its path ends at (4.4, 5)
-  EXPECT_NE(s.at(1.9, 5.0), kLethal);
-  EXPECT_EQ(s.at(2.4, 5.0), kLethal);
-  EXPECT_EQ(s.at(4.75, 5.0), kLethal);
-  EXPECT_NE(s.at(4.95, 5.0), kLethal);
+  EXPECT_EQ(s.lethalAt({{1.9, 5.0}, {2.4, 5.0}, {4.75, 5.0}, {4.95, 5.0}}), "0110");
 }
 
 TEST(PeopleLayer, StaleTracksAreClearedAndLeftOnesToo) {
@@ -167,8 +159,7 @@ TEST(PeopleLayer, BadFieldsAreRefusedByNameTheOthersKept) {
   EXPECT_EQ(refused, expected);
   s.update(10.0);
   EXPECT_EQ(s.people->paintedTracks(), 1u);
-  EXPECT_EQ(s.at(3.0, 2.0), kLethal);
-  EXPECT_NE(s.at(3.0, 5.0), kLethal);
+  EXPECT_EQ(s.lethalAt({{3.0, 2.0}, {3.0, 5.0}}), "10");
 }
 
 TEST(PeopleLayer, ABogusSpeedIsCutToMaxSpeed) {
@@ -178,8 +169,7 @@ TEST(PeopleLayer, ABogusSpeedIsCutToMaxSpeed) {
   fast.vx = 100.0;
   s.people->setTracks({fast}, 10.0);
   s.update(10.0);
-  EXPECT_EQ(s.at(6.9, 5.0), kLethal);  // 3 m/s x 2 s: to (7, 5)
-  EXPECT_NE(s.at(7.6, 5.0), kLethal);
+  EXPECT_EQ(s.lethalAt({{6.9, 5.0}, {7.6, 5.0}}), "10");  // 3 m/s x 2 s: to (7, 5)
 }
 
 TEST(PeopleLayer, TracksInAnotherFrameAreMovedIntoTheCostmaps) {
@@ -190,11 +180,8 @@ TEST(PeopleLayer, TracksInAnotherFrameAreMovedIntoTheCostmaps) {
   t.y = 0.0;
   s.people->setTracks({t}, 10.0, Pose2D{5.0, 1.0, M_PI / 2});
   s.update(10.0);
-  // At (5, 2) in ours, walking +y: lethal up to (5, 4).
-  EXPECT_EQ(s.at(5.0, 2.0), kLethal);
-  EXPECT_EQ(s.at(5.0, 3.9), kLethal);
-  EXPECT_NE(s.at(5.0, 1.4), kLethal);
-  EXPECT_NE(s.at(6.0, 3.0), kLethal);
+  // At (5, 2) in ours, walking +y: lethal up to (5, 4), not behind, not beside.
+  EXPECT_EQ(s.lethalAt({{5.0, 2.0}, {5.0, 3.9}, {5.0, 1.4}, {6.0, 3.0}}), "1100");
 }
 
 TEST(PeopleLayer, ResetForgetsTheTracks) {
@@ -208,7 +195,7 @@ TEST(PeopleLayer, ResetForgetsTheTracks) {
 }
 
 TEST(PeopleLayer, TheRollingWindowKeepsThePathFixedInTheWorld) {
-  std::shared_ptr<PeopleLayer> people = std::make_shared<PeopleLayer>(params());
+  std::shared_ptr<PeopleLayer> people = std::make_shared<PeopleLayer>(kParams);
   LayeredCostmap lc(true, false);
   lc.addLayer(people);
   lc.resize(160, 160, 0.05, 0.0, 0.0);
