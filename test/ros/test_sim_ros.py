@@ -169,3 +169,48 @@ def test_sim_launch_starts_headless_with_its_own_master_and_publishes(ros):
     out = subprocess.run(["rostopic", "echo", "-n", "1", "/sim/collisions"], env=env,
                          capture_output=True, text=True, timeout=30)
     assert "data: 0" in out.stdout, out.stdout + out.stderr
+
+
+def test_sim_node_on_terrain_publishes_the_tilt_and_the_terrain_figures(ros):
+    import json
+    from sensor_msgs.msg import Imu
+    from std_msgs.msg import String
+    env = {"PYTHONPATH": os.path.join(ROOT, "src") + os.pathsep + os.environ.get("PYTHONPATH", "")}
+    got, lock = {}, threading.Lock()
+
+    def keep(msg, topic):
+        with lock:
+            got[topic] = msg
+    subs = [rospy.Subscriber("/imu/data", Imu, keep, callback_args="imu", queue_size=5),
+            rospy.Subscriber("/sim/terrain", String, keep, callback_args="terrain", queue_size=5)]
+    _load_robot(ros)
+    proc = ros.spawn(["/usr/bin/python3", os.path.join(ROOT, "scripts", "sim"), "__name:=sim",
+                      "_world:=" + os.path.join(ROOT, "maps", "ramp.world.yaml"), "_rtf:=2.0"], "sim", env)
+    try:
+        assert _teleport(20.0, 8.0, 0.0).success            # halfway up the 9.46 deg ramp, facing up
+        climb = math.atan(2.0 / 12.0)
+
+        def level_pitch():
+            with lock:
+                q = got.get("imu")
+                if q is None:
+                    return None
+                o = q.orientation                     # pitch of a yaw-0 quaternion
+                return math.asin(max(-1.0, min(1.0, 2 * (o.w * o.y - o.z * o.x))))
+        end = time.time() + 20
+        while time.time() < end and (level_pitch() is None or abs(level_pitch() + climb) > 1e-3):
+            time.sleep(0.05)
+        assert level_pitch() == pytest.approx(-climb, abs=1e-3), ros.log("sim")
+        acc = got["imu"].linear_acceleration
+        assert acc.x == pytest.approx(9.80665 * math.sin(climb), abs=1e-3)    # gravity, nose up
+        end = time.time() + 10
+        while time.time() < end and json.loads(got.get("terrain", String("{}")).data or "{}").get(
+                "max_tilt_deg", 0.0) < 9.0:
+            time.sleep(0.05)
+        figures = json.loads(got["terrain"].data)
+        assert figures["max_tilt_deg"] == pytest.approx(math.degrees(climb), abs=0.01)
+        assert figures["dropoff_crossings"] == 0 and figures["tipped_over"] is None
+    finally:
+        for s in subs:
+            s.unregister()
+        ros.stop(proc)
