@@ -173,3 +173,21 @@ DIGESTS = {"obstacle": "901deb7cf0d005b5f3fffb48af10a091a876e5d6161dc980d7f37928
 @pytest.mark.parametrize("name", sorted(DIGESTS))
 def test_worlds_without_terrain_run_bit_for_bit_as_before(name):
     assert run_digest(os.path.join(ROOT, "maps", f"{name}.world.yaml")) == DIGESTS[name]
+
+
+def test_the_robot_rides_a_png_heightmap(tmp_path):
+    import cv2
+    # A 16-bit PNG grade: 1 mm per unit, rising 0.1 m per 0.5 m cell towards +y (11.3 deg).
+    rows = np.arange(40)[::-1, None] * 100 + 1000          # row 0 is the top (north): highest
+    cv2.imwrite(str(tmp_path / "grade.png"), np.repeat(rows, 40, axis=1).astype(np.uint16))
+    path = tmp_path / "hm.world.yaml"
+    path.write_text(f"map: {os.path.join(ROOT, 'maps', 'obstacle.yaml')}\nrobot: {{start: [5.0, 5.0, 1.5708]}}\n"
+                    "area: [[0, 0], [10, 0], [10, 10], [0, 10]]\n"
+                    "terrain:\n  heightmap: {file: grade.png, resolution: 0.5, origin: [-5.0, -5.0],"
+                    " height_scale: 0.001}\n")
+    sim = Simulator(load_world(str(path)), lidar=False)
+    grade = math.degrees(math.atan(0.1 / 0.5))
+    assert math.degrees(sim.attitude.pitch) == pytest.approx(-grade, abs=1e-3)   # facing up it
+    assert math.degrees(sim.attitude.roll) == pytest.approx(0.0, abs=1e-3)
+    # (5, 5) is 10 m = 20 cells above y = -5; the bottom cell's centre reads 1.0 m.
+    assert sim.attitude.z == pytest.approx(1.0 + (10.0 - 0.25) * 0.2, abs=1e-4)
