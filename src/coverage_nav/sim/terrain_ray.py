@@ -82,15 +82,16 @@ class TerrainCaster:
         ca, sa = np.cos(az), np.sin(az)
         first = kk == 0                       # the ground rises within the first sample
         lo = np.maximum(kk - 1, 0)
-        d_lo, d_hi = d[lo], d[kk]
+        d_lo, d_hi = d.take(lo), d.take(kk)
         f_lo, f_hi = self._gap(sensor, ca, sa, t, d_lo), self._gap(sensor, ca, sa, t, d_hi)
         # The secant along the beam's own azimuth (exact on a plane, even where the bin's
         # bracket is off by a hair); where it leaves the samples around k, the bin's bracket.
         with np.errstate(divide="ignore", invalid="ignore"):
             dh = d_lo - f_lo * (d_hi - d_lo) / (f_hi - f_lo)
-            fb_lo, fb_hi = (a[j, lo] - t) * d_lo, (a[j, kk] - t) * d_hi
+            row = a.ravel()                   # flat takes: cheaper than 2-D fancy indexing
+            fb_lo, fb_hi = (row.take(j * k_max + lo) - t) * d_lo, (row.take(j * k_max + kk) - t) * d_hi
             d_bin = d_lo + np.clip(-fb_lo / (fb_hi - fb_lo), 0.0, 1.0) * (d_hi - d_lo)
-        near = (dh >= d[np.maximum(kk - 2, 0)]) & (dh <= d[np.minimum(kk + 1, k_max - 1)])
+        near = (dh >= d.take(np.maximum(kk - 2, 0))) & (dh <= d.take(np.minimum(kk + 1, k_max - 1)))
         dh = np.where(first, d[0], np.where(near, dh, d_bin))
         dist[hit] = dh
         _, gx, gy = self.grid.height_and_gradient(sx + dh * ca, sy + dh * sa)
