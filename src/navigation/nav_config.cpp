@@ -502,6 +502,12 @@ CostmapConfig readCostmapConfig(ParamReader& p, const std::string& name, const P
         throw ConfigError(p.fullName(in("plugins")) + ": only one " + l.type);
     c.layers.push_back(std::move(l));
   }
+  bool inflated = false;  // a people layer above the inflation layer gets its paths uninflated
+  for (const auto& l : c.layers) {
+    inflated = inflated || l.kind == LayerConfig::Kind::Inflation;
+    if (inflated && l.kind == LayerConfig::Kind::People)
+      p.warn(name + ": " + l.name + " comes after the inflation layer: its paths are not inflated (list it before)");
+  }
   return c;
 }
 

@@ -277,6 +277,27 @@ TEST(PeopleLayerParams, DefaultsAndRefusals) {
   EXPECT_THROW(readCostmapConfig(r2, "local_costmap", nullptr), ConfigError);
 }
 
+TEST(PeopleLayerParams, APeopleLayerAboveTheInflationLayerIsWarnedOf) {
+  const auto warnings = [](const std::vector<std::string>& order) {
+    ParamValue t = peopleTree({});
+    std::vector<ParamValue> layers;
+    for (const auto& type : order) {
+      ParamValue l = ParamValue::makeMap();
+      l.set("name", type == "costmap_2d::InflationLayer" ? "inflation_layer" : "people_layer");
+      l.set("type", type);
+      layers.push_back(l);
+    }
+    t.set("local_costmap/plugins", ParamValue::makeList(layers));
+    ParamReader r(t, "/move_base");
+    readCostmapConfig(r, "local_costmap", nullptr);
+    return r.warnings();
+  };
+  const std::vector<std::string> above = {
+      "local_costmap: people_layer comes after the inflation layer: its paths are not inflated (list it before)"};
+  EXPECT_EQ(warnings({"costmap_2d::InflationLayer", "coverage_nav::PeopleLayer"}), above);
+  EXPECT_TRUE(warnings({"coverage_nav::PeopleLayer", "costmap_2d::InflationLayer"}).empty());
+}
+
 TEST(PeopleLayerParams, SocialNavigationLayersTypesAreNotAliases) {
   // ProxemicLayer paints a Gaussian of people's positions, not a lethal predicted path: refused.
   ParamValue t = peopleTree({});
