@@ -39,6 +39,14 @@ cloud_filter:                    # the node's private parameters
   ground_max_step: 0.1           # organized clouds: two beams of a column this far apart in z ...
   ground_max_step_angle: 60.0    # deg, ... and this steep are a vertical structure, not ground
 
+  # organized clouds: terrain-following ground per column, traced outward from the robot
+  max_terrain_slope: 15.0        # deg, steeper rises are faces; /robot/max_climb_deg replaces it
+  terrain_step_tolerance: 0.05   # m, rise allowed on top of the slope: range noise of two returns
+  # organized clouds: drop-offs, ground the beams should have hit ahead of the last ground seen
+  drop_min_depth: 0.3            # m, a beam this far below the continued ground marks an edge
+  drop_max_range: 10.0           # m, beams due to hit ground farther are not judged (grazing: weak)
+  drop_slope_window: 1.5         # m, ground behind the last seen that gives the slope continued
+
   voxel_size: 0.05               # VoxelGrid edge (nearest kept) and /points_2d grid: a costmap cell
 
   # /scan geometry (pointcloud_to_laserscan names)

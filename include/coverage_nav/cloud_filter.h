@@ -9,8 +9,12 @@
 //   3. transform into the target frame (base_link) and CropBox removal of the robot's body;
 //   4. local ground estimation (GroundEstimator: a RANSAC plane with slope tolerance plus a
 //      grid of local minima of the residual; in organized clouds, returns on vertical
-//      structures - two beams of a column one above the other - do not vote), then the band
+//      structures - two beams of a column one above the other - do not vote); in organized
+//      clouds the local ground follows the terrain (TerrainTracer: per column, outward from
+//      the robot, ground rises no faster than max_terrain_slope), then the band
 //      [min_obstacle_height, max_obstacle_height] above the local ground;
+//   4b. organized clouds: drop-offs (DropoffDetector: ground the beams should have hit and
+//      did not) become obstacle returns at the edge, in the band and so in /scan;
 //   5. VoxelGrid: one real point per voxel, the one nearest the robot (keeps scans exact);
 //   6. the flat cloud (z = 0), de-duplicated on a 2-D grid of the same size.
 // The custom stages replace PCL's filters of the same name because those (kd-tree radius
@@ -25,7 +29,9 @@
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
+#include "coverage_nav/dropoff_detector.h"
 #include "coverage_nav/ground_estimator.h"
+#include "coverage_nav/terrain_tracer.h"
 #include "coverage_nav/voxel_hash.h"
 
 namespace coverage_nav {
@@ -53,6 +59,7 @@ struct CloudFilterParams {
   double min_obstacle_height = 0.15;  ///< m
   double max_obstacle_height = 2.0;   ///< m
   GroundParams ground;
+  TerrainParams terrain;  ///< organized clouds: terrain-following ground and drop-offs
   // down-sampling
   double voxel_size = 0.05;  ///< m, edge of the VoxelGrid cube and of the 2-D grid
 };
@@ -68,6 +75,7 @@ struct FilterStages {
 /// Sizes after each stage of the last call (for logs and tests).
 struct FilterCounts {
   std::size_t input = 0, valid = 0, cropped = 0, obstacles = 0, voxels = 0, flat = 0;
+  std::size_t drop_edges = 0;  ///< columns with a drop-off mark
 };
 
 /// Drops invalid points: non-finite, zero, outside [min_range, max_range]. Keeps the layout.
@@ -103,6 +111,8 @@ class CloudFilter {
   const CloudFilterParams& params() const { return params_; }
   const GroundEstimator& ground() const { return ground_; }
   const FilterCounts& counts() const { return counts_; }
+  /// The last call's drop-off marks (empty for unorganized clouds: no "no return" there).
+  const std::vector<DropEdge>& dropEdges() const { return drops_.edges(); }
   /// The last call's obstacle returns in the height band (target frame), before the
   /// VoxelGrid: what /scan is binned from. Binned from `flat`, one point per 5 cm cell,
   /// bins nearer than ~3 m (1 deg < 5 cm) lost their return to a neighbour and read "free":
@@ -124,14 +134,24 @@ class CloudFilter {
   void transformAndCrop(const Cloud& in, const Eigen::Isometry3f& sensor_to_target, const std::vector<uint8_t>& mask,
                         FilterStages* stages);
   const std::vector<uint8_t>& verticalMask(const Cloud& in, const std::vector<uint8_t>& mask);
+  void traceTerrain(const Cloud& in, const Eigen::Isometry3f& sensor_to_target);
+  float heightOfCropped(std::size_t k) const;
+  void addDropEdges();
 
   CloudFilterParams params_;
   GroundEstimator ground_;
+  RangeImageGeometry geometry_;
+  TerrainTracer tracer_;
+  DropoffDetector drops_;
+  bool traced_ = false;  // the last cloud was organized: heights from tracer_
   VoxelHash voxels_;
   FilterCounts counts_;
   // Reused between calls to avoid allocations.
   Cloud cropped_;                     // target frame, body removed
   std::vector<uint8_t> candidates_;   // per cropped_ point: may be ground
+  std::vector<uint32_t> source_;      // per cropped_ point: its input index
+  std::vector<uint8_t> state_;        // per input point: PointState
+  std::vector<float> plane_height_, range_;  // per input point: above the plane, horizontal
   std::vector<Eigen::Vector3f> base_;  // per input point: target-frame position
   std::vector<uint8_t> mask_, vertical_;  // per input point: valid, on a vertical structure
   Cloud band_;                            // in the height band, before the VoxelGrid

@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <vector>
 
+#include <Eigen/Core>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
@@ -44,6 +45,12 @@ struct GroundPlane {
   double height(double x, double y) const { return a * x + b * y + c; }
 };
 
+/// Height above the fitted plane, along its normal, less the noise offset: linear in x, y, z.
+struct PlaneHeight {
+  float a = 0.f, b = 0.f, c = 0.f, normal_z = 1.f, offset = 0.f;  ///< plane z = a x + b y + c
+  float operator()(const Eigen::Vector3f& p) const { return (p.z() - a * p.x() - b * p.y() - c) * normal_z - offset; }
+};
+
 class GroundEstimator {
  public:
   explicit GroundEstimator(const GroundParams& params = GroundParams());
@@ -57,6 +64,8 @@ class GroundEstimator {
   float heightAbove(float x, float y, float z) const;
 
   const GroundPlane& plane() const { return plane_; }
+  /// heightAbove() without the local residual grid: the reference of TerrainTracer.
+  PlaneHeight planeHeight() const;
 
  private:
   int cellIndex(float x, float y) const;  // -1 outside the grid

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -38,8 +39,14 @@ struct Scene {
   float ramp_start = 5.f;  ///< m
   float ramp_deg = 0.f;    ///< deg
 
+  /// Optional terrain z = terrain(x, y) in place of the flat ground and the ramp (slopes,
+  /// berms, drop-offs); cast by marching each ray in terrain_step steps, then bisection.
+  std::function<float(float, float)> terrain;
+  float terrain_step = 0.02f;  ///< m, along the ray: finer than the narrowest feature
+
   /// Ground height at (x, y).
-  float groundAt(float x, float /*y*/) const {
+  float groundAt(float x, float y) const {
+    if (terrain) return terrain(x, y);
     return ramp_deg > 0.f && x > ramp_start ? (x - ramp_start) * std::tan(ramp_deg * float(M_PI) / 180.f) : 0.f;
   }
 };

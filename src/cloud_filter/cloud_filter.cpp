@@ -105,6 +105,10 @@ std::size_t countReturns(const Cloud& cloud) {
   return n;
 }
 
+bool organized(const Cloud& cloud) {
+  return cloud.height > 1 && static_cast<std::size_t>(cloud.width) * cloud.height == cloud.size();
+}
+
 }  // namespace
 
 std::vector<uint8_t> validMask(const Cloud& cloud, double min_range, double max_range) {
@@ -125,8 +129,7 @@ void validMask(const Cloud& cloud, double min_range, double max_range, std::vect
 
 void removeIsolated(const Cloud& cloud, const CloudFilterParams& p, std::vector<uint8_t>& mask) {
   if (p.outlier_min_neighbors <= 0 || cloud.empty()) return;
-  const bool organized = cloud.height > 1 && static_cast<std::size_t>(cloud.width) * cloud.height == cloud.size();
-  if (organized)
+  if (organized(cloud))
     removeIsolatedOrganized(cloud, p, mask);
   else
     removeIsolatedUnorganized(cloud, p, mask);
@@ -143,7 +146,8 @@ bool inBodyPadding(const CloudFilterParams& p, float x, float y, float z) {
   return !bare && inBody(p, x, y, z);
 }
 
-CloudFilter::CloudFilter(const CloudFilterParams& params) : params_(params), ground_(params.ground) {}
+CloudFilter::CloudFilter(const CloudFilterParams& params)
+    : params_(params), ground_(params.ground), tracer_(params.terrain, params.min_obstacle_height), drops_(params.terrain) {}
 
 void CloudFilter::transformAndCrop(const Cloud& in, const Eigen::Isometry3f& sensor_to_target,
                                    const std::vector<uint8_t>& mask, FilterStages* stages) {
@@ -158,7 +162,9 @@ void CloudFilter::transformAndCrop(const Cloud& in, const Eigen::Isometry3f& sen
   const std::vector<uint8_t>& vertical = verticalMask(in, mask);
   cropped_.clear();
   candidates_.clear();
+  source_.clear();
   padding_.clear();
+  state_.assign(in.size(), kNoPoint);
   cropped_.reserve(in.size());
   candidates_.reserve(in.size());
   if (stages) stages->valid.clear();
@@ -168,18 +174,21 @@ void CloudFilter::transformAndCrop(const Cloud& in, const Eigen::Isometry3f& sen
     if (stages) stages->valid.push_back(in.points[i]);
     const Eigen::Vector3f& b = base_[i];
     if (inBody(params_, b.x(), b.y(), b.z())) {
+      state_[i] = kBody;
       if (inBodyPadding(params_, b.x(), b.y(), b.z())) padding_.push_back(pcl::PointXYZ(b.x(), b.y(), b.z()));
       continue;
     }
     cropped_.push_back(pcl::PointXYZ(b.x(), b.y(), b.z()));
     candidates_.push_back(vertical.empty() || !vertical[i]);
+    source_.push_back(static_cast<uint32_t>(i));
+    state_[i] = candidates_.back() ? kCandidate : kVertical;
   }
   counts_.cropped = cropped_.size();
 }
 
-// Organized clouds: a return whose neighbour pixel in the same column (the beam above or
-// below) sits at nearly the same horizontal distance but clearly higher or lower belongs to
-// a vertical structure. Empty when the cloud is unorganized.
+// Organized clouds: a return whose neighbour in the same column (the next valid beam above or
+// below) sits at nearly the same horizontal distance but clearly higher or lower belongs to a
+// vertical structure. Empty when the cloud is unorganized.
 const std::vector<uint8_t>& CloudFilter::verticalMask(const Cloud& in, const std::vector<uint8_t>& mask) {
   std::vector<uint8_t>& vertical = vertical_;
   vertical.clear();
@@ -188,16 +197,55 @@ const std::vector<uint8_t>& CloudFilter::verticalMask(const Cloud& in, const std
   vertical.assign(in.size(), 0);
   const float step = static_cast<float>(params_.ground.ground_max_step);
   const float slope = static_cast<float>(std::tan(params_.ground.ground_max_step_angle * M_PI / 180.0));
-  for (std::size_t r = 0; r + 1 < h; ++r) {
-    for (std::size_t c = 0; c < w; ++c) {
-      const std::size_t i = r * w + c, j = i + w;
-      if (!mask[i] || !mask[j]) continue;
-      const Eigen::Vector3f d = base_[i] - base_[j];
-      const float dz = std::abs(d.z());
-      if (dz > step && dz > slope * std::hypot(d.x(), d.y())) vertical[i] = vertical[j] = 1;
+  // Neighbours are the next valid beams of the column: a dust return dropped between two
+  // beams of a wall must not leave the wall's foot unmarked (it then climbs in as ground).
+  for (std::size_t c = 0; c < w; ++c) {
+    std::size_t j = in.size();  // the previous valid beam of this column
+    for (std::size_t r = 0; r < h; ++r) {
+      const std::size_t i = r * w + c;
+      if (!mask[i]) continue;
+      if (j < in.size()) {
+        const Eigen::Vector3f d = base_[i] - base_[j];
+        const float dz = std::abs(d.z());
+        if (dz > step && dz > slope * std::hypot(d.x(), d.y())) vertical[i] = vertical[j] = 1;
+      }
+      j = i;
     }
   }
   return vertical;
+}
+
+// Organized clouds: the terrain-following ground per column, then the drop-offs beyond it.
+void CloudFilter::traceTerrain(const Cloud& in, const Eigen::Isometry3f& sensor_to_target) {
+  geometry_.read(in, mask_);
+  const PlaneHeight plane = ground_.planeHeight();
+  plane_height_.resize(in.size());
+  range_.resize(in.size());
+  for (uint32_t i : source_) {
+    plane_height_[i] = plane(base_[i]);
+    range_[i] = std::hypot(base_[i].x(), base_[i].y());
+  }
+  tracer_.trace(geometry_, static_cast<int>(in.width), state_, plane_height_, range_);
+  drops_.detect(in, geometry_, sensor_to_target, plane, base_, state_, tracer_.isGround(),
+                static_cast<float>(params_.max_range));
+  counts_.drop_edges = drops_.edges().size();
+}
+
+// Height above the local ground of cropped_ point k: the terrain trace's where there is one.
+float CloudFilter::heightOfCropped(std::size_t k) const {
+  if (!traced_) {
+    const auto& q = cropped_.points[k];
+    return ground_.heightAbove(q.x, q.y, q.z);
+  }
+  const uint32_t i = source_[k];
+  return plane_height_[i] - tracer_.ground()[i];
+}
+
+// A drop-off reads as a low obstacle standing on the last ground before the edge: in the
+// height band (twice its floor above that ground), so /scan, /points_2d and the costmaps see it.
+void CloudFilter::addDropEdges() {
+  const float lift = static_cast<float>(2.0 * params_.min_obstacle_height);
+  for (const DropEdge& e : drops_.edges()) band_.push_back(pcl::PointXYZ(e.ground.x(), e.ground.y(), e.ground.z() + lift));
 }
 
 void CloudFilter::filter(const Cloud& sensor_cloud, const Eigen::Isometry3f& sensor_to_target, Cloud& obstacles,
@@ -210,16 +258,20 @@ void CloudFilter::filter(const Cloud& sensor_cloud, const Eigen::Isometry3f& sen
 
   transformAndCrop(sensor_cloud, sensor_to_target, mask, stages);
   ground_.estimate(cropped_, &candidates_);
+  traced_ = organized(sensor_cloud);
+  if (traced_) traceTerrain(sensor_cloud, sensor_to_target);
   Cloud& band = band_;
   band.clear();
   band.reserve(cropped_.size());
   const float h0 = static_cast<float>(params_.min_obstacle_height), h1 = static_cast<float>(params_.max_obstacle_height);
   if (stages) stages->ground.clear();
-  for (const auto& q : cropped_.points) {
-    const float h = ground_.heightAbove(q.x, q.y, q.z);
+  for (std::size_t k = 0; k < cropped_.size(); ++k) {
+    const auto& q = cropped_.points[k];
+    const float h = heightOfCropped(k);
     if (h >= h0 && h <= h1) band.push_back(q);
     else if (stages && h < h0) stages->ground.push_back(q);
   }
+  if (traced_) addDropEdges();
   counts_.obstacles = band.size();
   near_band_.clear();
   for (const auto& q : padding_.points) {

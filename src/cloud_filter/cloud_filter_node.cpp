@@ -82,6 +82,10 @@ std::vector<ParamRef> paramTable(CloudFilterParams& f, ScanParams& sc, NodeParam
           {"ground_ransac_iterations", nullptr, &g.ground_ransac_iterations},
           {"ground_local_tolerance", &g.ground_local_tolerance}, {"ground_max_step", &g.ground_max_step},
           {"ground_max_step_angle", &g.ground_max_step_angle},
+          {"max_terrain_slope", &f.terrain.max_terrain_slope},
+          {"terrain_step_tolerance", &f.terrain.terrain_step_tolerance},
+          {"drop_min_depth", &f.terrain.drop_min_depth}, {"drop_max_range", &f.terrain.drop_max_range},
+          {"drop_slope_window", &f.terrain.drop_slope_window},
           {"voxel_size", &f.voxel_size},
           {"angle_min", &sc.angle_min}, {"angle_max", &sc.angle_max}, {"angle_increment", &sc.angle_increment},
           {"use_inf", nullptr, nullptr, &sc.use_inf},
@@ -108,6 +112,13 @@ std::string checkParams(const CloudFilterParams& f, const ScanParams& sc) {
   if (!(f.ground.ground_cell_size > 0.0 && f.ground.ground_grid_range > 0.0)) return "need ground_cell_size, ground_grid_range > 0";
   if (f.ground.ground_grid_range / f.ground.ground_cell_size > 2000.0) return "ground grid too large (ground_grid_range / ground_cell_size > 2000)";
   if (f.outlier_removal && !(f.outlier_radius > 0.0)) return "need outlier_radius > 0";
+  const TerrainParams& t = f.terrain;
+  if (!(t.max_terrain_slope > 0.0 && t.max_terrain_slope < 60.0)) return "need 0 < max_terrain_slope < 60 (deg)";
+  if (!(t.terrain_step_tolerance >= 0.0 && t.terrain_step_tolerance < f.min_obstacle_height))
+    return "need 0 <= terrain_step_tolerance < min_obstacle_height";
+  if (!(t.drop_min_depth > 0.0)) return "need drop_min_depth > 0";
+  if (!(t.drop_max_range >= 0.0 && t.drop_max_range <= f.max_range)) return "need 0 <= drop_max_range <= max_range";
+  if (!(t.drop_slope_window > 0.0)) return "need drop_slope_window > 0";
   if (sc.size() <= 0) return "need angle_increment > 0 and angle_min < angle_max";
   if (!(sc.range_max > sc.range_min)) return "need range_min < range_max";
   return "";
@@ -123,6 +134,8 @@ class CloudFilterNode {
       if (p.s) pnh.param(p.name, *p.s, *p.s);
     }
     applyRobot(readRobotParams(), fp_, sp_, np_);
+    // The climbing limit is the robot's fact where its description gives one.
+    ros::param::get("/robot/max_climb_deg", fp_.terrain.max_terrain_slope);
     const std::string bad = checkParams(fp_, sp_);
     if (!bad.empty()) throw std::invalid_argument("cloud_filter parameters: " + bad);
     filter_ = std::make_unique<CloudFilter>(fp_);

@@ -10,6 +10,8 @@ target_include_directories(coverage_nav_scan SYSTEM PUBLIC ${PCL_INCLUDE_DIRS} $
 add_library(coverage_nav_cloud_filter
   src/cloud_filter/cloud_filter.cpp
   src/cloud_filter/ground_estimator.cpp
+  src/cloud_filter/terrain_tracer.cpp
+  src/cloud_filter/dropoff_detector.cpp
   src/cloud_filter/cloud_io.cpp)
 target_include_directories(coverage_nav_cloud_filter SYSTEM PUBLIC ${PCL_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
 target_link_libraries(coverage_nav_cloud_filter coverage_nav_scan ${PCL_COMMON_LIBRARIES} ${catkin_LIBRARIES})

@@ -180,6 +180,11 @@ void GroundEstimator::smoothResiduals() {
   for (int c : occupied_) residual_[c] = scratch_[c];
 }
 
+PlaneHeight GroundEstimator::planeHeight() const {
+  return {static_cast<float>(plane_.a), static_cast<float>(plane_.b), static_cast<float>(plane_.c), normal_z_,
+          offset_};
+}
+
 float GroundEstimator::heightAbove(float x, float y, float z) const {
   // Along the plane's normal, not along z: things stand perpendicular to the ground they
   // stand on, and a pitched robot sees them leaning (z overstates heights by 1 / cos tilt).

@@ -38,8 +38,25 @@ float rayWalls(const Eigen::Vector3f& o, const Eigen::Vector3f& d, const Scene& 
   return (o.z() + t * d.z()) <= s.wall_height ? t : kInf;
 }
 
+// Distance along the ray to the terrain: the first step that ends below it, refined by
+// bisection to well under the range noise.
+float rayTerrain(const Eigen::Vector3f& o, const Eigen::Vector3f& d, const Scene& s) {
+  auto below = [&](float t) {
+    const Eigen::Vector3f p = o + t * d;
+    return p.z() <= s.terrain(p.x(), p.y());
+  };
+  for (float t = s.terrain_step; t <= s.max_range; t += s.terrain_step) {
+    if (!below(t)) continue;
+    float lo = t - s.terrain_step, hi = t;
+    for (int k = 0; k < 12; ++k) (below(0.5f * (lo + hi)) ? hi : lo) = 0.5f * (lo + hi);
+    return hi;
+  }
+  return kInf;
+}
+
 // Distance along the ray to the ground (flat, then the optional ramp rising along +x).
 float rayGround(const Eigen::Vector3f& o, const Eigen::Vector3f& d, const Scene& s) {
+  if (s.terrain) return rayTerrain(o, d, s);
   float t = kInf;
   if (d.z() < 0.f) {
     const float tf = -o.z() / d.z();
