@@ -147,3 +147,10 @@ def test_people_and_safety_fields_are_null_without_their_topics():
     assert people_and_safety(people, (5, None), None)["safety_slowdowns"] is None
     assert {"contacts_moving", "safety_stops"} <= set(FIGURES)
     assert "| contacts_moving | 0 |" in markdown(out)
+
+
+def test_terrain_figures_are_copied_from_sim_terrain_and_null_without_it():
+    from coverage_nav.evaluation.mission_report import terrain_report
+    assert terrain_report(None) == {"max_tilt_deg": None, "dropoff_crossings": None, "tipped_over": None}
+    got = terrain_report({"max_tilt_deg": 12.5, "dropoff_crossings": 1, "tipped_over": None, "extra": 3})
+    assert got == {"max_tilt_deg": 12.5, "dropoff_crossings": 1, "tipped_over": None}

@@ -161,6 +161,16 @@ def people_and_safety(people: dict | None, safety: tuple | None, safety_start: t
     return {key: None for key in SAFETY_FIGURES} | out
 
 
+# On terrain worlds (the simulator's /sim/terrain): the steepest tilt, footprint crossings of
+# drops >= 0.5 m, and the tip-over (None, or where and when) that fails the run.
+TERRAIN_FIGURES = ("max_tilt_deg", "dropoff_crossings", "tipped_over")
+
+
+def terrain_report(terrain: dict | None) -> dict:
+    """The report's TERRAIN_FIGURES from the last /sim/terrain; None each without it."""
+    return {k: (terrain or {}).get(k) for k in TERRAIN_FIGURES}
+
+
 def git_commit() -> str:
     try:
         return subprocess.run(["git", "rev-parse", "HEAD"], cwd=ROOT, capture_output=True,

@@ -35,7 +35,7 @@ from coverage_nav.coordinator.mission import MissionGoal, MissionState
 from coverage_nav.coordinator.stages.area_check import MissionError, check_goal
 from coverage_nav.coordinator.tick_timing import TickTiming
 from coverage_nav.evaluation.mission_report import (boundary_violation, people_and_safety, physical_limit_min,
-                                                    swept_coverage, write_report)
+                                                    swept_coverage, terrain_report, write_report)
 from coverage_nav.msg import CoverageMissionAction, CoverageMissionFeedback, CoverageMissionResult
 from coverage_nav.planners.base import ALGORITHMS
 from coverage_nav.ros.robot_params import robot_from_params
@@ -280,6 +280,7 @@ class Coordinator:
             "poses_skipped_give_way": m.poses_skipped_give_way,
             "replans": m.replans, "arcs_driven": m.arcs_driven, "arcs_planned": m.arcs_planned,
             **people_and_safety(self.world.people, self.world.safety.counts, self.safety_start),
+            **terrain_report(self.world.terrain),
             **self.timing.figures(),
             "events": m.events,
             "plans": [{k: v for k, v in p.items() if k != "poses"} | {"n_poses": len(p["poses"])} for p in m.plans],

@@ -175,6 +175,7 @@ class RosWorld:
         self.true_percent = None
         self.collisions = None
         self.people = None             # the last /sim/people figures (dict), simulation only
+        self.terrain = None            # the last /sim/terrain figures (dict), terrain worlds only
         self.safety = SafetyState()
         self.believed_percent = None
         self.subs = [rospy.Subscriber("/coverage/grid", OccupancyGrid, self._on_cov, queue_size=1),
@@ -182,7 +183,8 @@ class RosWorld:
                      rospy.Subscriber("/ground_truth/odom", Odometry, self._on_truth, queue_size=5),
                      rospy.Subscriber("/ground_truth/coverage_percent", Float32, self._set, "true_percent"),
                      rospy.Subscriber("/sim/collisions", UInt32, self._set, "collisions"),
-                     rospy.Subscriber("/sim/people", String, self._on_people, queue_size=5),
+                     rospy.Subscriber("/sim/people", String, self._on_json, "people", queue_size=5),
+                     rospy.Subscriber("/sim/terrain", String, self._on_json, "terrain", queue_size=5),
                      rospy.Subscriber("/odom", Odometry, self._on_odom, queue_size=1)]
         self.odom_stamp = None
         if obstacle_topic:
@@ -206,13 +208,15 @@ class RosWorld:
     def _set(self, msg, name):
         setattr(self, name, msg.data)
 
-    def _on_people(self, msg):
+    def _on_json(self, msg, name):
+        """A simulator's latched JSON figures (/sim/people, /sim/terrain) into ``name``; a
+        message that is not a JSON object is dropped."""
         try:
-            people = json.loads(msg.data)
+            figures = json.loads(msg.data)
         except ValueError:
             return
-        if isinstance(people, dict):
-            self.people = people
+        if isinstance(figures, dict):
+            setattr(self, name, figures)
 
     def _on_cov(self, msg):
         with self.lock:
