@@ -185,13 +185,12 @@ def assign_yaw(xy, start_yaw: float = 0.0) -> np.ndarray:
     if len(xy) < 2:
         return yaw
     d = np.diff(xy, axis=0)
-    step = np.hypot(d[:, 0], d[:, 1])
-    prev = float(start_yaw)
-    for i in range(len(d)):
-        if step[i] > 1e-9:
-            prev = math.atan2(d[i, 1], d[i, 0])
-        yaw[i] = prev
-    yaw[-1] = prev
+    moving = np.hypot(d[:, 0], d[:, 1]) > 1e-9
+    # each step takes the heading of the last moving step up to it (forward fill)
+    last = np.maximum.accumulate(np.where(moving, np.arange(len(d)), -1))
+    heading = np.arctan2(d[:, 1], d[:, 0])
+    yaw[:-1] = np.where(last >= 0, heading[np.maximum(last, 0)], float(start_yaw))
+    yaw[-1] = yaw[-2]
     return yaw
 
 
