@@ -2,8 +2,9 @@
 // should have been hit, and was not.
 //
 // Along each column (as TerrainTracer walks it, lowest beam first), after the first ground
-// return G the ground ahead is predicted as G's ground continued at its local slope (from the
-// ground returns up to drop_slope_window behind G, clamped to the climbing limit). A beam that
+// return G the ground ahead is predicted as G's ground continued at its local slope where it
+// falls (from the ground returns up to drop_slope_window behind G, at most the climbing
+// limit), level where it rises. A beam that
 // descends onto that prediction within drop_max_range (its expected ground intersection) must
 // return from there or nearer. If it returns from farther, or not at all (then: from its end
 // at max_range), the ray passed below the predicted ground by

@@ -18,14 +18,17 @@ inline bool isReturn(const pcl::PointXYZ& q) {
 DropoffDetector::DropoffDetector(const TerrainParams& params)
     : params_(params), max_slope_(static_cast<float>(std::tan(params.max_terrain_slope * M_PI / 180.0))) {}
 
-// Slope of the ground reaching G: from the farthest-back ground return within the window
+// Slope of the ground falling to G (0 when it rises or is level): from the farthest-back
+// ground return within the window
 // (a longer base than the last pair: range noise over 0.4 m is a 2-3 deg slope).
 float DropoffDetector::slopeBehind(float r_g, float h_g) const {
   const float window = static_cast<float>(params_.drop_slope_window);
   for (const auto& s : column_) {
     if (r_g - s.r > window) continue;
     if (r_g - s.r < 0.5f * window) break;  // too short a base: flat
-    return std::clamp((h_g - s.h) / (r_g - s.r), -max_slope_, max_slope_);
+    // A rising continuation is never needed to find a fall, and one noisy return on a
+    // rise (dust kept by outlier removal) raised the prediction into a false edge.
+    return std::clamp((h_g - s.h) / (r_g - s.r), -max_slope_, 0.f);
   }
   return 0.f;
 }

@@ -471,6 +471,7 @@ def test_body_box_takes_the_robot_description_and_spans_the_body_in_z():
 
 
 @pytest.mark.parametrize("node,param", [("cloud_filter", "_voxel_size:=-1.0"), ("cloud_filter", "_angle_increment:=0.0"),
+                                        ("cloud_filter", "_drop_min_depth:=0.0"),
                                         ("virtual_boundary", "_virtual_point_spacing:=0.0")])
 def test_nodes_refuse_unusable_parameters_with_a_message(ros, node, param):
     key = param.split(":=")[0].lstrip("_")
