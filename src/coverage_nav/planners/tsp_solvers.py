@@ -29,7 +29,9 @@ LKH_RUNS = 1             # LKH restarts: one run is already within ~1 % on these
 # a short subgradient ascent and 5 candidate edges per node; on the grid_tsp tours
 # of synthetic maps as short as LKH's defaults at a quarter of the time (scripts/bench_tsp)
 LKH_PARAMETERS = "MAX_TRIALS = 30\nINITIAL_PERIOD = 30\nMAX_CANDIDATES = 5\n"
-LKH_MAX_NODES = 2000     # measured up to ~600 nodes (bench_tsp); larger tours: ours
+# larger tours use ours: LKH is faster than ours on the planners' 200-600-node tours
+# (bench_tsp), but on 3000 random points it took 5.5 s CPU against our 3.3 s (4.5 % shorter)
+LKH_MAX_NODES = 2000
 SOLVERS = ("ours", "lkh", "ortools")
 
 
