@@ -178,3 +178,20 @@ TEST(Terrain, OpenFlatGroundHasNoObstacleAndNoDropLevelOrTilted) {
     EXPECT_LE(flat.size(), 3u);  // a dust or self return that survives, at most
   }
 }
+
+TEST(Terrain, AReturnRaisedOffLevelGroundMakesNoDropOffBeyondIt) {
+  // Dust over the ground that outlier removal keeps (a few neighbours alike, as on the
+  // circuit bag): the 3.92 m ring (row 18, -7.26 deg) of 6 columns returns 0.11 m up at
+  // 3.1 m instead, climbable from the 2.79 m ring. Continued rising from there, the ground
+  // ahead stood ~0.5 m above the 6.57 m ring's real ground: a false edge.
+  syn::Scan scan = syn::render(openTerrain([](float, float) { return 0.f; }));
+  const int w = static_cast<int>(scan.cloud.width);
+  for (int c = 0; c < 6; ++c) {
+    const float az = 2.f * float(M_PI) * c / w;
+    scan.cloud.points[18 * w + c] = pcl::PointXYZ(3.1f * std::cos(az), 3.1f * std::sin(az), 0.11f - 0.5f);
+  }
+  CloudFilter filter;
+  Cloud obstacles, flat;
+  filter.filter(scan.cloud, sensorMount(), obstacles, flat);
+  EXPECT_EQ(filter.counts().drop_edges, 0u);
+}
