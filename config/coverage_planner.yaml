@@ -3,4 +3,7 @@
 # coverage_radius = its coverage_radius.
 algorithm: boustrophedon     # when a request leaves it empty: fewest turns on open areas
 finish: gaps                 # gaps: our gap-filling finish on top; none: the algorithm's own plan
-params: {}                   # per-algorithm parameters (CoverageProblem.params): the planners' own
+# per-algorithm parameters (CoverageProblem.params): the planners' own. Missions fill gaps to
+# 0.99 of the coverable pixels, not the planners' 0.999: the last 1 % is a 1-px strip at the
+# walls that no pose can aim at within the path-tracking error, and 0.999 adds ~30 % of poses
+params: {fill_goal: 0.99}    # per algorithm: CoverageProblem.params

@@ -34,3 +34,14 @@ def test_a_building_fits_the_budget():
     sizing.check_placement_tour(problem, int(prep.coverable.sum()), prep.rc_px)
     # the map itself: 64 B a cell is far under 2 GiB
     assert problem.grid.width * problem.grid.height * sizing.BYTES_PER_CELL < 0.1 * 2 ** 31
+
+
+def test_convex_sensor_placement_refuses_the_site_before_its_set_cover(site, monkeypatch):
+    from coverage_nav.planners import convex_sensor_placement
+    problem, _ = site
+
+    def no_cover(*_):
+        raise AssertionError("the coverage matrix was built for a tour that cannot fit")
+    monkeypatch.setattr(convex_sensor_placement, "coverage_matrix", no_cover)
+    with pytest.raises(PlanningError, match=r"GiB, over the memory budget"):
+        convex_sensor_placement.plan(problem)

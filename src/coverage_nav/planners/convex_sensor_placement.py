@@ -34,7 +34,7 @@ import numpy as np
 from scipy.optimize import Bounds, LinearConstraint, linprog, milp
 from scipy.sparse import csr_matrix
 
-from coverage_nav.planners import common, finish, tsp
+from coverage_nav.planners import common, finish, sizing, tsp
 from coverage_nav.planners.base import CoveragePlan, CoverageProblem
 
 NAME = "convex_sensor_placement"
@@ -180,6 +180,8 @@ def set_cover(a: csr_matrix, prep: common.PreparedArea) -> tuple:
 def plan(problem: CoverageProblem) -> CoveragePlan:
     t0 = time.perf_counter()
     prep = common.prepare(problem)
+    # a tour that cannot fit even at its fewest poses is refused now, not after the set cover
+    sizing.check_placement_tour(problem, int(prep.coverable.sum()), prep.rc_px)
     block = max(2, int(round(prep.param("block_size", BLOCK_SIZE) * prep.rc_px)))
     cand = candidates(prep, prep.param("candidate_spacing", CANDIDATE_SPACING) * prep.rc_px)
     a, n_blocks = coverage_matrix(prep, cand, block)
