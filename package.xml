@@ -59,6 +59,7 @@
   <!-- Python, pip only (no Debian 12 package; requirements.txt pins them and `make setup`
        installs them into .venv, made with system site-packages):
          py_trees (coordinator), rosbags (evaluation.rescore), torch and gymnasium (rl),
+         elkai (LKH-3 for the planners' tours; ours when missing),
          pytest-timeout and pytest-xdist (tests). rosdep cannot install these: run `pip install -r requirements.txt`. -->
 
   <test_depend>rostest</test_depend>
