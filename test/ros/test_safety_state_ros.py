@@ -30,7 +30,8 @@ def test_safety_counts_are_read_from_either_message_type(ros, kind):
             pub = rospy.Publisher(topic, SafetyStateMsg, queue_size=5)
             msg = SafetyStateMsg(state="stop", stops=2, slowdowns=5)
         _publish_until(pub, msg, feed)
-        assert feed.counts == (2, 5)
+        # the message has stop_time and slow_time (0 unless set); this JSON has neither
+        assert feed.counts == ((2, 5, None, None) if kind == "json" else (2, 5, 0.0, 0.0))
     finally:
         feed.close()
         pub.unregister()
@@ -59,7 +60,7 @@ def test_a_safety_state_without_counts_leaves_them_unknown(ros):
         pubs[1].unregister()
         pubs.append(rospy.Publisher("/test_safety_state_bad", String, queue_size=5))
         _publish_until(pubs[2], String(json.dumps({"stops": 1, "slowdowns": 0})), feed)
-        assert feed.counts == (1, 0)
+        assert feed.counts == (1, 0, None, None)       # no stop_time / slow_time in it
     finally:
         feed.close()
         for p in pubs:

@@ -119,8 +119,13 @@ void CostmapROS::onTracks(const coverage_nav::TrackArrayConstPtr& msg) {
   const std::string frame = msg->header.frame_id.empty() ? "map" : msg->header.frame_id;
   Pose2D t;  // the tracks' frame in ours; the latest: map -> odom moves slowly
   if (frame != config_.global_frame && !lookup(config_.global_frame, frame, ros::Time(0), t)) {
-    ROS_WARN_THROTTLE(5.0, "%s: %s: header.frame_id '%s': no transform to %s; tracks ignored", config_.name.c_str(),
-                      tracks_topic_.c_str(), frame.c_str(), config_.global_frame.c_str());
+    const ros::WallTime now = ros::WallTime::now();
+    if (frame != untransformable_frame_ || (now - untransformable_warned_).toSec() >= 5.0) {
+      ROS_WARN("%s: %s: header.frame_id '%s': no transform to %s; tracks ignored", config_.name.c_str(),
+               tracks_topic_.c_str(), frame.c_str(), config_.global_frame.c_str());
+      untransformable_frame_ = frame;
+      untransformable_warned_ = now;
+    }
     return;
   }
   const double stamp = msg->header.stamp.toSec();

@@ -108,6 +108,10 @@ class CostmapROS {
   ros::Subscriber area_sub_;
   std::shared_ptr<PeopleLayer> people_;
   std::string tracks_topic_;
+  // the last frame without a transform that was warned about, and when: a new frame is named
+  // at once, the same one at most every 5 s
+  std::string untransformable_frame_;
+  ros::WallTime untransformable_warned_;
   ros::Subscriber tracks_sub_;
   std::vector<std::unique_ptr<Source>> sources_;
   std::string map_frame_;
