@@ -13,7 +13,7 @@
   <arg name="navigation" default="move_base"/>      <!-- move_base | rl: default MoveBase server of missions, and the one started -->
   <arg name="start_navigation" default="true"/>     <!-- false: start no MoveBase server (one runs elsewhere; tests of a missing server) -->
   <arg name="rl_model" default=""/>                 <!-- rl only: policy file; "" = config/rl_controller.yaml's model_path -->
-  <arg name="safety" default="true"/>               <!-- every controller feeds the safety limiter, the base's only /cmd_vel publisher; false: controllers drive /cmd_vel -->
+  <arg name="safety" default="false"/>              <!-- true: every controller feeds the safety limiter, the base's only /cmd_vel publisher -->
   <arg name="localization" default="amcl"/>         <!-- amcl: our localizer; none: TF map->odom comes from elsewhere -->
   <arg name="initial_pose_x" default="0.0"/>        <!-- m, localizer's initial pose in map -->
   <arg name="initial_pose_y" default="0.0"/>

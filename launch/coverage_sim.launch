@@ -8,7 +8,7 @@
   <arg name="navigation" default="move_base"/>      <!-- move_base | rl -->
   <arg name="start_navigation" default="true"/>     <!-- false: no MoveBase server is started -->
   <arg name="rl_model" default=""/>                 <!-- rl only: policy file; "" = config/rl_controller.yaml's -->
-  <arg name="safety" default="true"/>               <!-- the safety limiter between the controllers and the base; false: none -->
+  <arg name="safety" default="false"/>              <!-- true: the safety limiter between the controllers and the base -->
   <arg name="rtf" default="4"/>                     <!-- x real time; Python loops starve far above 5 -->
   <arg name="localization" default="fake"/>         <!-- amcl: the localizer; fake: the sim's ground truth -->
   <arg name="initial_pose_x" default="0.0"/>        <!-- amcl only: the world's robot start -->
