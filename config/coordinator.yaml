@@ -105,7 +105,7 @@ moving_obstacles:            # ros.moving_obstacles' feed and perception.tracks.
   topic: /points_2d          # flat obstacle points in base_link (cloud_filter)
   stale_after: 0.5           # s, older clouds give no tracks
   max_range: 15.0            # farther points are left out
-  tracks_topic: people/tracks  # moving tracks for the costmaps' people layer; "": none
+  tracks_topic: ""           # people/tracks feeds the people layer; off until missions show it pays
   cell: 0.15                 # clustering grid; points in 8-connected cells join
   min_points: 3              # smaller clusters are noise
   max_extent: 3.0            # larger clusters (unmapped walls) are not tracked; a machine is 2.2

@@ -77,7 +77,5 @@
     <param name="record" value="$(arg record)"/>
     <param name="report_dir" value="$(arg report_dir)"/>
     <param if="$(eval give_way != '')" name="mission/give_way" type="bool" value="$(arg give_way)"/>
-    <!-- rl_controller reads no costmap: no people layer to feed, the tracker runs for GiveWay only -->
-    <param if="$(eval navigation == 'rl')" name="moving_obstacles/tracks_topic" value=""/>
   </node>
 </launch>

@@ -60,8 +60,10 @@ def test_tracks_with_a_bad_field_are_left_out_by_name_the_others_sent():
 
 
 def test_the_tracker_runs_for_give_way_or_for_people_tracks():
-    assert FEED_DEFAULTS["tracks_topic"] == TRACKS_TOPIC == "people/tracks"   # relative: namespaces work
-    assert feed_needed({}, give_way=False)                   # the default publishes
-    assert feed_needed(None, give_way=False)
+    assert TRACKS_TOPIC == "people/tracks"              # relative: namespaces work
+    assert FEED_DEFAULTS["tracks_topic"] == ""          # the people layer is fed only on request
+    assert not feed_needed({}, give_way=False)               # the default publishes nothing
+    assert not feed_needed(None, give_way=False)
+    assert feed_needed({"tracks_topic": TRACKS_TOPIC}, give_way=False)
     assert not feed_needed({"tracks_topic": ""}, give_way=False)
     assert feed_needed({"tracks_topic": ""}, give_way=True)

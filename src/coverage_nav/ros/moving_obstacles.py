@@ -28,13 +28,13 @@ from sensor_msgs.msg import PointCloud2
 from coverage_nav.perception.tracks import Tracker, TrackerConfig
 from coverage_nav.ros.conversions import pointcloud2_to_array
 from coverage_nav.ros.grid_msgs import quaternion_to_yaw
-from coverage_nav.ros.people_tracks import TRACKS_TOPIC, TrackPublisher
+from coverage_nav.ros.people_tracks import TrackPublisher
 
 CLOUD_TOPIC = "/points_2d"      # flat obstacle points in base_link (cloud_filter)
 STALE_AFTER = 0.5               # s (sim), older clouds: no tracks
 MAX_RANGE = 15.0                # m, farther points are left out (no threat within the horizon; saves CPU)
 FEED_DEFAULTS = {"topic": CLOUD_TOPIC, "stale_after": STALE_AFTER, "max_range": MAX_RANGE,
-                 "tracks_topic": TRACKS_TOPIC}
+                 "tracks_topic": ""}     # people/tracks feeds the people layer: off by default
 
 
 class MovingObstacleFeed:
@@ -96,7 +96,7 @@ class MovingObstacleFeed:
 
 def feed_needed(doc: dict | None, give_way: bool) -> bool:
     """Whether the tracker must run: for GiveWay, or to publish the tracks (``tracks_topic``)."""
-    return give_way or bool(dict(doc or {}).get("tracks_topic", TRACKS_TOPIC))
+    return give_way or bool(dict(doc or {}).get("tracks_topic", FEED_DEFAULTS["tracks_topic"]))
 
 
 def feed_from_dict(tf_buffer, map_frame: str, doc: dict | None) -> MovingObstacleFeed:
